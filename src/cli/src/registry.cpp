@@ -1,0 +1,15 @@
+#include "commands.h"
+
+namespace vbi::cli {
+
+const std::vector<AddCommand>& all_commands() {
+  static const std::vector<AddCommand> commands = {
+      add_run_command,
+      add_modal_command,
+      add_validate_command,
+      add_report_command,
+  };
+  return commands;
+}
+
+}  // namespace vbi::cli

@@ -66,6 +66,20 @@ if(PkgConfig_FOUND)
 endif()
 vbi_require(OSMESA_FOUND libosmesa6-dev "OSMesa (off-screen Mesa)")
 
+# oneTBB: cases, realisations and frames spread over the cores (vbi run --jobs N).
+find_package(TBB CONFIG QUIET)
+vbi_require(TBB_FOUND libtbb-dev "oneTBB")
+
+# OpenMPI is optional: without it vbi runs on one machine (threads, --shard K/N).
+option(VBI_WITH_MPI "Spread tasks over MPI ranks (mpirun -np N vbi run ...)" ON)
+if(VBI_WITH_MPI)
+  find_package(MPI QUIET COMPONENTS C)
+  if(NOT MPI_C_FOUND)
+    message(STATUS "vbi: MPI not found (Debian libopenmpi-dev); building without MPI")
+    set(VBI_WITH_MPI OFF)
+  endif()
+endif()
+
 find_file(VBI_FONT_FILE DejaVuSans.ttf PATHS /usr/share/fonts/truetype/dejavu NO_DEFAULT_PATH)
 vbi_require(VBI_FONT_FILE fonts-dejavu-core "the DejaVu Sans font")
 

@@ -11,6 +11,7 @@ packages=(
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
   libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtbb-dev libopenmpi-dev openmpi-bin calculix-ccx
   ffmpeg chromium
 )
 

@@ -41,4 +41,4 @@ if(VBI_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-install(DIRECTORY shaders scenes DESTINATION share/vbi)
+install(DIRECTORY shaders scenes styles DESTINATION share/vbi)

@@ -8,6 +8,7 @@
 #include "html_check.h"
 #include "synthetic_results.h"
 #include "vbi/core/error.h"
+#include "vbi/report/base64.h"
 #include "vbi/report/report.h"
 
 namespace vbi::report {
@@ -40,21 +41,26 @@ std::string without_data_uris(const std::string& html) {
 
 class StudyReport : public ::testing::Test {
  protected:
+  // One report for the whole suite, held by value (the fixture is built once per process).
   static void SetUpTestSuite() {
-    dir_ = new fs::path(testing::fixture_dir("study"));
-    testing::write_synthetic_results(*dir_);
-    write_report(*dir_);
-    html_ = new std::string(read_all(*dir_ / "report.html"));
+    dir_store() = testing::fixture_dir("study");
+    testing::write_synthetic_results(dir_store());
+    write_report(dir_store());
+    html_store() = read_all(dir_store() / "report.html");
+    dir_ = &dir_store();
+    html_ = &html_store();
   }
-  static void TearDownTestSuite() {
-    delete dir_;
-    delete html_;
+  static fs::path& dir_store() {
+    static fs::path d;
+    return d;
   }
-  static fs::path* dir_;
-  static std::string* html_;
+  static std::string& html_store() {
+    static std::string h;
+    return h;
+  }
+  static inline const fs::path* dir_ = nullptr;
+  static inline const std::string* html_ = nullptr;
 };
-fs::path* StudyReport::dir_ = nullptr;
-std::string* StudyReport::html_ = nullptr;
 
 TEST_F(StudyReport, IsWellFormedHtml) {
   auto check = testing::check_html(*html_);
@@ -222,6 +228,36 @@ TEST(Report, MissingOptionalFilesAreNotedNotFatal) {
   EXPECT_NE(html.find("road/original-psd.csv is missing"), std::string::npos);
   EXPECT_NE(html.find("animation/side-by-side.mp4&#39; is missing"), std::string::npos);
   EXPECT_TRUE(testing::check_html(html).errors.empty());
+}
+
+// Issue 17: a still that is a symbolic link to a file outside the results folder (here
+// a secret beside it) is not embedded; the report says so instead.
+TEST(Report, SymlinksOutOfTheResultsFolderAreNotFollowed) {
+  auto root = testing::fixture_dir("symlink");
+  const fs::path dir = root / "results";
+  testing::write_synthetic_results(dir);
+  const std::string secret = "SECRET-OUTSIDE-THE-RESULTS-FOLDER";
+  std::ofstream(root / "secret.png") << secret;
+  fs::remove(dir / "stills" / "original.png");
+  fs::create_symlink(root / "secret.png", dir / "stills" / "original.png");
+  // A linked folder leads outside as well.
+  fs::create_directories(root / "elsewhere");
+  std::ofstream(root / "elsewhere" / "original.csv") << "station_m,left_m,right_m\n0,0,0\n";
+  fs::rename(dir / "road", dir / "road-real");
+  fs::create_directory_symlink(root / "elsewhere", dir / "road");
+  write_report(dir);
+  const std::string html = read_all(dir / "report.html");
+  EXPECT_EQ(html.find(base64_encode(secret).substr(0, 24)), std::string::npos);
+  EXPECT_NE(html.find("&#39;stills/original.png&#39; leads outside the results folder"),
+            std::string::npos);
+  EXPECT_NE(html.find("&#39;road/original.csv&#39; leads outside the results folder"),
+            std::string::npos);
+  EXPECT_EQ(html.find("id=\"fig-road-profile\""), std::string::npos);
+  // A link that stays inside the folder is followed.
+  fs::remove(dir / "road");
+  fs::create_directory_symlink("road-real", dir / "road");
+  write_report(dir);
+  EXPECT_NE(read_all(dir / "report.html").find("id=\"fig-road-profile\""), std::string::npos);
 }
 
 }  // namespace

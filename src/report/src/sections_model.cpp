@@ -1,0 +1,438 @@
+// Sections on what was modelled: the overview, the bridge model and what each case
+// changes, the vehicle, the road and the modal frequencies.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <optional>
+
+#include "html.h"
+#include "sections.h"
+#include "vbi/report/svg_plot.h"
+#include "vbi/road/profile.h"
+
+namespace vbi::report {
+
+namespace fs = std::filesystem;
+
+std::string section_overview(Results& r) {
+  std::string h;
+  h += "<table class=\"facts\">";
+  auto fact = [&](const char* k, const std::string& v) {
+    if (!v.empty()) h += fmt::format("<tr><th>{}</th><td>{}</td></tr>", k, esc(v));
+  };
+  fact("Scene", r.root["scene"].text());
+  fact("vbi version", r.root["vbi_version"].text());
+  fact("Cases", fmt::format("{}", r.cases.size()));
+  if (r.is_study()) fact("Baseline (reductions refer to it)", case_label(r, r.baseline));
+  if (r.is_study()) fact("Compared at probe", r.probe);
+  h += "</table>\n";
+
+  Table t({"Case", "Label", "Description"});
+  for (const auto& c : r.cases)
+    t.row({code(c.name), esc(c.label) + (c.name == r.baseline ? " <em>(baseline)</em>" : ""),
+           esc(c.json["description"].text())});
+  h += t.html();
+  auto assumptions = r.root["assumptions"].strings();
+  if (!assumptions.empty()) {
+    h += "<h3>Study assumptions</h3><ul>";
+    for (const auto& a : assumptions) h += "<li>" + esc(a) + "</li>";
+    h += "</ul>\n";
+  }
+  return h;
+}
+
+std::string section_model(Results& r) {
+  const Case& base = r.is_study() ? *r.find_case(r.baseline) : r.cases.front();
+  JsonView m = base.json["model"];
+  if (!m.exists()) return "<p>The results carry no model description.</p>\n";
+  std::string h;
+  if (r.is_study()) h += fmt::format("<p>Model of the baseline case, {}.</p>\n", esc(base.label));
+  h += "<table class=\"facts\">";
+  auto fact = [&](const char* k, const std::string& v) {
+    if (!v.empty()) h += fmt::format("<tr><th>{}</th><td>{}</td></tr>", k, v);
+  };
+  fact("Kind", esc(m["kind"].text()));
+  fact("Nodes", esc(m["nodes"].text()));
+  fact("Elements", esc(m["elements"].text()));
+  fact("Degrees of freedom", esc(m["dofs"].text()));
+  if (auto mass = m["total_mass_kg"].number())
+    fact("Total mass", fmt::format("{} t", num(*mass / 1000.0)));
+  h += "</table>\n";
+  if (m["figures"].size() > 0) {
+    h += "<h3>Geometry and key figures</h3>\n";
+    Table t({"Figure", "Value", "Unit"});
+    for (std::size_t i = 0; i < m["figures"].size(); ++i) {
+      JsonView f = m["figures"].at(i);
+      // A figure may be a number or a phrase ("127 + 148 + 127").
+      const bool is_num = f["value"].is_number();
+      t.row({esc(f["name"].text()), is_num ? num(*f["value"].number()) : esc(f["value"].text()),
+             esc(f["unit"].text())},
+            {false, true, false});
+    }
+    h += t.html();
+  }
+  static constexpr const char* kProps[] = {"EA_N", "EIy_N_m2", "EIz_N_m2", "GJ_N_m2",
+                                           "mass_per_length_kg_m"};
+  if (m["sections"].size() > 0) {
+    h += "<h3>Sections</h3>\n";
+    Table t({"Section", "Group", "EA (N)", "EI<sub>y</sub> (N m\u00b2)",
+             "EI<sub>z</sub> (N m\u00b2)", "GJ (N m\u00b2)", "m (kg/m)"},
+            true);
+    for (std::size_t i = 0; i < m["sections"].size(); ++i) {
+      JsonView s = m["sections"].at(i);
+      std::vector<std::string> cells{esc(s["name"].text()), esc(s["group"].text())};
+      for (const char* p : kProps) cells.push_back(num_opt(s[p].number()));
+      t.row(cells, {false, false, true, true, true, true, true});
+    }
+    h += t.html();
+  }
+  // What each other case changes: total mass and every section property that differs.
+  if (r.is_study()) {
+    Table t({"Case", "Item", "Baseline", "Case", "Ratio"});
+    int rows = 0;
+    for (const auto& c : r.cases) {
+      if (c.name == base.name) continue;
+      JsonView cm = c.json["model"];
+      auto m0 = m["total_mass_kg"].number(), m1 = cm["total_mass_kg"].number();
+      if (m0 && m1 && *m0 != *m1) {
+        t.row({esc(c.label), "total mass (t)", num(*m0 / 1000), num(*m1 / 1000), num(*m1 / *m0)},
+              {false, false, true, true, true});
+        ++rows;
+      }
+      // One row per section group and property, so that a deck of twenty slab strips
+      // that all thicken reads as one change, with the range of values and ratios.
+      struct Change {
+        double a_min = 0, a_max = 0, b_min = 0, b_max = 0, r_min = 0, r_max = 0;
+        int sections = 0;
+      };
+      std::vector<std::pair<std::string, Change>> changes;  // key "group property", in order
+      std::vector<std::pair<std::string, std::vector<std::string>>> added;  // group, names
+      auto entry = [](auto& list, const std::string& key) -> auto& {
+        for (auto& e : list)
+          if (e.first == key) return e.second;
+        list.push_back({key, {}});
+        return list.back().second;
+      };
+      for (std::size_t i = 0; i < cm["sections"].size(); ++i) {
+        JsonView s = cm["sections"].at(i);
+        const std::string sname = s["name"].text();
+        const std::string group = s["group"].text().empty() ? sname : s["group"].text();
+        JsonView s0;
+        for (std::size_t k = 0; k < m["sections"].size(); ++k)
+          if (m["sections"].at(k)["name"].text() == sname) s0 = m["sections"].at(k);
+        if (!s0.exists()) {
+          entry(added, group).push_back(sname);
+          continue;
+        }
+        for (const char* p : kProps) {
+          auto a = s0[p].number(), b = s[p].number();
+          if (!a || !b || std::abs(*a - *b) <= 1e-9 * std::max(std::abs(*a), std::abs(*b)))
+            continue;
+          Change& ch = entry(changes, group + " " + p);
+          const double r = *a != 0 ? *b / *a : 0.0;
+          if (ch.sections == 0) {
+            ch = {*a, *a, *b, *b, r, r, 0};
+          } else {
+            ch.a_min = std::min(ch.a_min, *a), ch.a_max = std::max(ch.a_max, *a);
+            ch.b_min = std::min(ch.b_min, *b), ch.b_max = std::max(ch.b_max, *b);
+            ch.r_min = std::min(ch.r_min, r), ch.r_max = std::max(ch.r_max, r);
+          }
+          ++ch.sections;
+        }
+      }
+      auto range = [](double lo, double hi) {
+        return std::abs(hi - lo) <= 1e-6 * std::max(std::abs(lo), std::abs(hi))
+                   ? num(lo)
+                   : num(lo) + " \u2013 " + num(hi);
+      };
+      for (const auto& [group, names] : added) {
+        const std::string which =
+            names.size() == 1 ? names.front() : names.front() + " \u2026 " + names.back();
+        t.row({esc(c.label),
+               which == group ? esc(which) : fmt::format("{} ({})", esc(which), esc(group)),
+               "(absent)",
+               fmt::format("{} section{} added", names.size(), names.size() == 1 ? "" : "s"), ""});
+        ++rows;
+      }
+      for (const auto& [key, ch] : changes) {
+        t.row({esc(c.label),
+               esc(key) + (ch.sections > 1 ? fmt::format(" ({} sections)", ch.sections) : ""),
+               range(ch.a_min, ch.a_max), range(ch.b_min, ch.b_max), range(ch.r_min, ch.r_max)},
+              {false, false, true, true, true});
+        ++rows;
+      }
+    }
+    if (rows > 0) {
+      h += "<h3>What the other cases change</h3>\n";
+      h += t.html();
+    }
+  }
+  std::vector<std::string> assumptions;
+  for (const auto& c : r.cases)
+    for (const auto& a : c.json["model"]["assumptions"].strings())
+      if (std::find(assumptions.begin(), assumptions.end(), a) == assumptions.end())
+        assumptions.push_back(a);
+  if (!assumptions.empty()) {
+    h += "<h3>Modelling assumptions</h3><ul>";
+    for (const auto& a : assumptions) h += "<li>" + esc(a) + "</li>";
+    h += "</ul>\n";
+  }
+  // The time integration is part of the model a reader must know to trust the numbers.
+  Table t({"Case", "Representation", "\u0394t (s)", "Steps", "\u03b2", "\u03b3", "Modes"});
+  int rows = 0;
+  for (const auto& c : r.cases) {
+    JsonView in = c.json["integration"];
+    if (!in.exists()) continue;
+    t.row({esc(c.label), esc(in["representation"].text()), num_opt(in["dt_s"].number()),
+           esc(in["steps"].text()), num_opt(in["beta"].number()), num_opt(in["gamma"].number()),
+           esc(in["modes"].text())},
+          {false, false, true, true, true, true, true});
+    ++rows;
+  }
+  if (rows > 0) {
+    h += "<h3>Time integration (Newmark)</h3>\n";
+    h += t.html();
+  }
+  return h;
+}
+
+std::string section_vehicle(Results& r) {
+  const Case& base = r.is_study() ? *r.find_case(r.baseline) : r.cases.front();
+  JsonView v = base.json["vehicles"];
+  if (v.size() == 0) return "<p>The results list no vehicles.</p>\n";
+  Table t({"Vehicle", "Preset", "Mass (t)", "DOFs", "Speed (m/s)", "Speed (km/h)"});
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    JsonView e = v.at(i);
+    auto mass = e["mass_kg"].number();
+    auto speed = e["speed_m_s"].number();
+    t.row({esc(e["name"].text()), esc(e["preset"].text()), mass ? num(*mass / 1000) : std::string(),
+           esc(e["dof_count"].text()), num_opt(speed), speed ? num(*speed * 3.6) : std::string()},
+          {false, false, true, true, true, true});
+  }
+  return t.html();
+}
+
+namespace {
+
+/// ISO 8608 class bounds G_d(n0) in m^3 (lower, geometric mean, upper): as the writer
+/// recorded them ("class_gd_n0_m3"), else from the road module's table of ISO 8608 Table 1.
+std::optional<std::array<double, 3>> class_bounds(const JsonView& road) {
+  auto b = road["class_gd_n0_m3"].numbers();
+  if (b.size() == 3) return std::array<double, 3>{b[0], b[1], b[2]};
+  const std::string cls = road["class"].text();
+  if (cls.size() != 1 || !std::isalpha(static_cast<unsigned char>(cls[0]))) return std::nullopt;
+  const char c = static_cast<char>(std::toupper(static_cast<unsigned char>(cls[0])));
+  if (c < 'A' || c > 'H') return std::nullopt;
+  return std::array<double, 3>{road::iso8608_gd_n0(c, road::Level::kLower),
+                               road::iso8608_gd_n0(c, road::Level::kGeometricMean),
+                               road::iso8608_gd_n0(c, road::Level::kUpper)};
+}
+
+}  // namespace
+
+std::string section_road(Results& r) {
+  std::string h;
+  Table t({"Case", "Class", "Level", "G<sub>d</sub>(n<sub>0</sub>) (m\u00b3)",
+           "n<sub>1</sub> (1/m)", "n<sub>2</sub> (1/m)", "Harmonics", "Seed", "Amplitude"},
+          true);
+  int rows = 0;
+  for (const auto& c : r.cases) {
+    JsonView road = c.json["road"];
+    if (!road.exists()) continue;
+    const std::string conv = road["convention"].text();
+    t.row({esc(c.label), esc(road["class"].text()), esc(road["level"].text()),
+           num_opt(road["gd_n0_m3"].number()), num_opt(road["n1_per_m"].number()),
+           num_opt(road["n2_per_m"].number()), esc(road["harmonics"].text()),
+           esc(road["seed"].text()),
+           conv == "paper" ? "a<sub>k</sub>\u00b2 = 4 G<sub>d</sub> \u0394n (paper, Eq. 41)"
+           : conv == "iso" ? "a<sub>k</sub>\u00b2 = 2 G<sub>d</sub> \u0394n (ISO 8608)"
+                           : esc(conv)},
+          {false, false, false, true, true, true, true, true, false});
+    ++rows;
+  }
+  if (rows == 0) return "<p>The results carry no road description (smooth road).</p>\n";
+  h += t.html();
+
+  const Case& base = r.is_study() ? *r.find_case(r.baseline) : r.cases.front();
+  JsonView road = base.json["road"];
+  if (auto rel = road["profile_csv"].string()) {
+    if (auto p = r.inside(*rel, "road.profile_csv")) {
+      if (!fs::exists(*p)) {
+        r.note(fmt::format("{} is missing: no road profile plot", *rel));
+      } else {
+        CsvTable prof = read_csv(*p);
+        const auto* x = prof.column("station_m");
+        LinePlot plot;
+        plot.x_label = "station x (m)";
+        plot.y_label = "elevation r (mm)";
+        plot.height = 260;
+        int k = 0;
+        double sum2 = 0;
+        std::size_t count = 0;
+        for (const char* track : {"left_m", "right_m"}) {
+          const auto* y = prof.column(track);
+          if (!x || !y) continue;
+          LineSeries s;
+          s.label = std::string(track) == "left_m" ? "left wheel track" : "right wheel track";
+          s.x = *x;
+          for (double v : *y) {
+            s.y.push_back(v * 1000);
+            if (std::isfinite(v) && k == 0) {
+              sum2 += v * v;
+              ++count;
+            }
+          }
+          s.colour = k == 0 ? 1 : 2;
+          s.dash = k;
+          s.width = 1.0;
+          plot.series.push_back(std::move(s));
+          ++k;
+        }
+        if (plot.series.empty()) {
+          r.note(fmt::format("{} has no station_m/left_m/right_m columns", *rel));
+        } else {
+          std::string caption = fmt::format("Road profile of {} ({})", esc(base.label), esc(*rel));
+          auto g0 = road["gd_n0_m3"].number(), n1 = road["n1_per_m"].number(),
+               n2 = road["n2_per_m"].number();
+          // Summaries written before "waviness" was recorded used ISO 8608's w = 2.
+          const double w = road["waviness"].number().value_or(2.0);
+          if (count > 0 && g0 && n1 && n2 && *n1 > 0 && *n2 > *n1) {
+            // Variance of the one-sided PSD G_d(n0) (n/n0)^-w over [n1, n2] (ISO 8608, n0 =
+            // 0.1 /m): G_d(n0) n0^w (n2^(1-w) - n1^(1-w)) / (1 - w), or G_d(n0) n0 ln(n2/n1)
+            // for w = 1; doubled by the paper's amplitude (Eq. 41).
+            const double n0 = 0.1;
+            double var = std::abs(w - 1) < 1e-9
+                             ? *g0 * n0 * std::log(*n2 / *n1)
+                             : *g0 * std::pow(n0, w) *
+                                   (std::pow(*n2, 1 - w) - std::pow(*n1, 1 - w)) / (1 - w);
+            if (road["convention"].text() == "paper") var *= 2;
+            caption += fmt::format(
+                ". RMS of the left track {} mm; the PSD it was generated from (waviness w = {}) "
+                "implies {} mm",
+                num(std::sqrt(sum2 / static_cast<double>(count)) * 1000), num(w),
+                num(std::sqrt(var) * 1000));
+          }
+          h += figure("fig-road-profile", render_line_plot(plot), caption + ".");
+        }
+      }
+    }
+  }
+  if (auto rel = road["psd_csv"].string()) {
+    if (auto p = r.inside(*rel, "road.psd_csv")) {
+      if (!fs::exists(*p)) {
+        r.note(fmt::format("{} is missing: no road PSD plot", *rel));
+      } else {
+        CsvTable psd = read_csv(*p);
+        const auto* n = psd.column("n_per_m");
+        LinePlot plot;
+        plot.x_label = "spatial frequency n (cycles/m)";
+        plot.y_label = "displacement PSD (m\u00b3)";
+        plot.log_x = plot.log_y = true;
+        plot.height = 340;
+        if (n && psd.column("periodogram_m3"))
+          plot.series.push_back(
+              {"periodogram of the profile", *n, *psd.column("periodogram_m3"), 6, 0, 1.0});
+        if (n && psd.column("target_m3"))
+          plot.series.push_back({"target PSD", *n, *psd.column("target_m3"), 0, 0, 2.0});
+        const std::string cls = road["class"].text();
+        if (auto band = class_bounds(road); band && n && !n->empty()) {
+          double lo = 1e300, hi = 0;
+          for (double v : *n)
+            if (v > 0 && std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+          const char* names[] = {"lower bound", "geometric mean", "upper bound"};
+          for (int i = 0; i < 3; ++i) {
+            LineSeries s;
+            s.label = fmt::format("class {} {}", cls, names[i]);
+            for (int k = 0; k <= 40 && hi > lo; ++k) {
+              const double nn = lo * std::pow(hi / lo, k / 40.0);
+              s.x.push_back(nn);
+              s.y.push_back((*band)[static_cast<std::size_t>(i)] * std::pow(nn / 0.1, -2.0));
+            }
+            s.colour = i == 1 ? 2 : 3;
+            s.dash = i == 1 ? 1 : 2;
+            s.width = 1.6;
+            plot.series.push_back(std::move(s));
+          }
+        }
+        if (plot.series.empty()) {
+          r.note(fmt::format("{} has no n_per_m/periodogram_m3/target_m3 columns", *rel));
+        } else {
+          std::string caption = fmt::format(
+              "Displacement PSD of the road of {} on log-log axes: the target "
+              "G<sub>d</sub>(n<sub>0</sub>)(n/0.1)<sup>−w</sup> with w = {}{}, against the "
+              "ISO 8608 class band (the standard defines the classes with w = 2)",
+              esc(base.label), num(road["waviness"].number().value_or(2.0)),
+              road["waviness"].exists() ? ""
+                                        : " (not recorded in summary.json; ISO's value assumed)");
+          if (road["convention"].text() == "paper")
+            caption +=
+                "; with the paper's amplitude the periodogram sits a factor 2 above "
+                "the target";
+          h += figure("fig-road-psd", render_line_plot(plot), caption + ".");
+        }
+      }
+    }
+  }
+  return h;
+}
+
+std::string section_modal(Results& r) {
+  std::size_t modes = 0;
+  for (const auto& c : r.cases) modes = std::max(modes, c.json["modal"]["frequencies_hz"].size());
+  if (modes == 0) return "<p>The results carry no modal frequencies.</p>\n";
+  modes = std::min<std::size_t>(modes, 30);
+  const Case* base = r.is_study() ? r.find_case(r.baseline) : nullptr;
+  std::vector<std::string> head{"Mode"};
+  const Case& first = base ? *base : r.cases.front();
+  head.push_back(esc(first.label) + " (Hz)");
+  const bool has_dir = first.json["modal"]["dominant_direction"].size() > 0;
+  if (has_dir) head.push_back("Dominant direction");
+  for (const auto& c : r.cases)
+    if (&c != &first) head.push_back(esc(c.label) + (base ? " (Hz, change)" : " (Hz)"));
+  Table t(head, true);
+  auto f0 = first.json["modal"]["frequencies_hz"].numbers();
+  auto dirs = first.json["modal"]["dominant_direction"].strings();
+  for (std::size_t i = 0; i < modes; ++i) {
+    std::vector<std::string> row{fmt::format("{}", i + 1)};
+    std::vector<bool> numeric{true, true};
+    row.push_back(i < f0.size() ? fmt::format("{:.4f}", f0[i]) : "");
+    if (has_dir) {
+      row.push_back(i < dirs.size() ? esc(dirs[i]) : "");
+      numeric.push_back(false);
+    }
+    for (const auto& c : r.cases) {
+      if (&c == &first) continue;
+      auto f = c.json["modal"]["frequencies_hz"].numbers();
+      std::string cell;
+      if (i < f.size()) {
+        cell = fmt::format("{:.4f}", f[i]);
+        if (base && i < f0.size() && f0[i] > 0)
+          cell += " <span class=\"delta\">(" + signed1(100.0 * (f[i] / f0[i] - 1.0)) + "%)</span>";
+      }
+      row.push_back(cell);
+      numeric.push_back(true);
+    }
+    t.row(row, numeric);
+  }
+  std::string h;
+  if (base)
+    h += "<p>Frequencies are listed by mode number (ascending order in each case); the change "
+         "is against the same mode number of the baseline, so a reordering of modes shows as a "
+         "large change.</p>\n";
+  h += t.html();
+  std::vector<std::string> used;
+  for (const auto& c : r.cases)
+    if (auto u = c.json["modal"]["modes_used"].number())
+      used.push_back(fmt::format("{}: {:.0f}", esc(c.label), *u));
+  if (!used.empty()) {
+    h += "<p>Modes retained in the modal time integration: ";
+    for (std::size_t i = 0; i < used.size(); ++i) h += (i ? ", " : "") + used[i];
+    h += ".</p>\n";
+  }
+  return h;
+}
+
+}  // namespace vbi::report

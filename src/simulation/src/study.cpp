@@ -15,6 +15,7 @@
 #include "vbi/core/progress.h"
 #include "vbi/core/version.h"
 #include "vbi/fem/vtk.h"
+#include "vbi/simulation/comfort.h"
 #include "vbi/simulation/comparison.h"
 #include "vbi/simulation/outputs.h"
 
@@ -206,7 +207,15 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
             {"harmonics", rs.harmonics},
             {"seed", primary.seed},
             {"convention", rs.convention == road::AmplitudeConvention::kIso ? "iso" : "paper"},
-            {"track_coherence", rs.track_coherence}};
+            {"track_coherence", rs.track_coherence},
+            {"waviness", rs.waviness}};
+    // The ISO 8608 class limits, so that the report need not know the class table.
+    if (spec.road.class_name.size() == 1) {
+      const char cls = spec.road.class_name[0];
+      road["class_gd_n0_m3"] = {road::iso8608_gd_n0(cls, road::Level::kLower),
+                                road::iso8608_gd_n0(cls, road::Level::kGeometricMean),
+                                road::iso8608_gd_n0(cls, road::Level::kUpper)};
+    }
   } else {
     road = {{"class", "smooth"}};
   }
@@ -303,6 +312,14 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
       options.scene_display.empty() ? study.scene_file.string() : options.scene_display;
   summary["title"] = study.title;
   if (study.is_study) summary["baseline"] = study.baseline;
+  // The probe the study is judged at: the main-span centre when the bridge has one, else
+  // the first probe the scene names.
+  if (!outcomes.empty() && !outcomes.front().spec->bridge->probes.empty()) {
+    const auto& probes = outcomes.front().spec->bridge->probes;
+    summary["main_probe"] = probes.front().name;
+    for (const auto& p : probes)
+      if (p.name == "main-span-centre") summary["main_probe"] = p.name;
+  }
   json cases_json = json::array();
   const CaseOutcome* base = nullptr;
   for (const auto& c : outcomes)
@@ -337,6 +354,8 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
       if (!b.is_null()) spectrum[name] = b;
     }
     if (!spectrum.empty()) j["acceleration_spectrum"] = spectrum;
+    if (json cf = comfort::comfort_json(c.realisations.front().history); !cf.is_null())
+      j["comfort"] = cf;
     json road = j["road"];
     write_road_files(out, c, road);
     j["road"] = road;

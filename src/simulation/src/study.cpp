@@ -95,6 +95,19 @@ void write_road_files(const fs::path& dir, const CaseOutcome& c, json& road) {
   road["psd_csv"] = "road/" + spec.name + "-psd.csv";
 }
 
+// Where the vehicle's first tyre is along global X, every 0.25 s: lets the report put
+// span boundaries and the truck's position on its time axes.
+template <class Vehicle>
+json vehicle_track(const Vehicle& v, double end_s) {
+  std::vector<double> t, x;
+  for (int i = 0; i * 0.25 < end_s + 0.25; ++i) {
+    const double ti = std::min(i * 0.25, end_s);
+    t.push_back(ti);
+    x.push_back(v.tyre_x(0, ti));
+  }
+  return {{"t_s", t}, {"x_m", x}};
+}
+
 json case_json(const CaseOutcome& c, const StudySpec& study) {
   const auto& spec = *c.spec;
   const auto& prep = *c.prepared;
@@ -119,6 +132,8 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
                     {"deflection_static_min_m", number_or_null(m.deflection_static_min_m)},
                     {"daf", number_or_null(m.daf)}};
   }
+  for (const auto& p : spec.bridge->probes)
+    if (probes.contains(p.name)) probes[p.name]["x_m"] = p.x;
   j["probes"] = probes;
   json vehicles = json::array();
   for (std::size_t k = 0; k < primary.vehicles.size(); ++k) {
@@ -140,7 +155,8 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
          {"lane", vs.lane},
          {"body_vertical_acceleration_absmax_m_s2", v.body_vertical_acceleration_absmax_m_s2},
          {"contact_losses", v.contact_losses},
-         {"contact_loss_events", events}});
+         {"contact_loss_events", events},
+         {"track", vehicle_track(vi, prep.end_time_s())}});
   }
   j["vehicles"] = vehicles;
   if (c.realisations.size() > 1) {
@@ -193,6 +209,7 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
                                  bridge.model.springs.size()},
                 {"dofs", prep.system().reduced_size()},
                 {"total_mass_kg", fem::total_mass(bridge.model)},
+                {"deck_x_m", {bridge.deck.x_start, bridge.deck.x_end}},
                 {"figures", figures},
                 {"sections", sections},
                 {"assumptions", bridge.assumptions}};

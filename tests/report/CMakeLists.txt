@@ -4,3 +4,4 @@ vbi_add_test(test_report
   SOURCES test_pieces.cpp test_report.cpp test_chromium.cpp synthetic_results.cpp html_check.cpp
   DEPS vbi::report vbi::core PNG::PNG nlohmann_json::nlohmann_json fmt::fmt
   LABELS report)
+target_compile_definitions(test_report PRIVATE VBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -56,7 +56,7 @@ struct CaseSpec {
 /// Midspan history of a synthetic crossing: a quasi-static bowl plus a decaying
 /// oscillation at the first frequency; v and a by central differences.
 struct History {
-  std::vector<double> t, w, v, a, body_z, body_a, tyre[3];
+  std::vector<double> t, w, v, a, body_z, body_a, tyre[6];
 };
 
 History make_history(int rows, double factor, double stiff, double seed_phase) {
@@ -72,8 +72,8 @@ History make_history(int rows, double factor, double stiff, double seed_phase) {
     h.w.push_back(factor * (-0.0055 * s + 0.0009 * osc));
     h.body_z.push_back(-0.02 + 0.004 * std::sin(2 * std::numbers::pi * 2.1 * t));
     h.body_a.push_back(0.6 * factor * std::sin(2 * std::numbers::pi * 2.1 * t + seed_phase));
-    for (int k = 0; k < 3; ++k)
-      h.tyre[k].push_back(60e3 + 25e3 * std::sin(2 * std::numbers::pi * (1.3 + 0.4 * k) * t));
+    for (int k = 0; k < 6; ++k)
+      h.tyre[k].push_back(60e3 + 25e3 * std::sin(2 * std::numbers::pi * (1.3 + 0.2 * k) * t));
   }
   h.v.assign(h.w.size(), 0.0);
   h.a.assign(h.w.size(), 0.0);
@@ -84,6 +84,16 @@ History make_history(int rows, double factor, double stiff, double seed_phase) {
   // One sharp peak, narrower than a pixel column, that decimation must keep.
   h.a[static_cast<std::size_t>(rows * 0.4)] += 1.2 * factor;
   return h;
+}
+
+/// The first tyre's X every 0.25 s: from 40 m before the deck at 16.67 m/s.
+json vehicle_track(bool study) {
+  json t = json::array(), x = json::array();
+  for (int i = 0; i <= 60; ++i) {
+    t.push_back(0.25 * i);
+    x.push_back((study ? -40.0 : -5.0) + (study ? 33.3 : 3.0) * 0.25 * i);
+  }
+  return {{"t_s", t}, {"x_m", x}};
 }
 
 double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
@@ -140,13 +150,20 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
     // histories/CASE.csv: t_s, probe channels, vehicle channels and one extra column.
     {
       std::ofstream out(dir / "histories" / (c.name + ".csv"));
+      // The solver's column names: {vehicle}.body_*, {vehicle}.{tyre}.force_N with tyres
+      // named axleN-left/right (src/simulation/src/run_case.cpp).
+      static constexpr const char* kTyres[] = {"axle1-left",  "axle1-right", "axle2-left",
+                                               "axle2-right", "axle3-left",  "axle3-right"};
       out << "t_s," << probe << ".w_m," << probe << ".v_m_s," << probe
-          << ".a_m_s2,truck.body_z_m,truck.body_a_m_s2,truck.tyre1_force_N,"
-             "truck.tyre2_force_N,truck.tyre3_force_N,solver.iterations\n";
-      for (std::size_t i = 0; i < h.t.size(); ++i)
-        out << fmt::format("{:.6f},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{:.3f},{:.3f},{:.3f},3\n",
-                           h.t[i], h.w[i], h.v[i], h.a[i], h.body_z[i], h.body_a[i], h.tyre[0][i],
-                           h.tyre[1][i], h.tyre[2][i]);
+          << ".a_m_s2,truck.body_z_m,truck.body_a_m_s2";
+      for (const char* t : kTyres) out << ",truck." << t << ".force_N";
+      out << "\n";
+      for (std::size_t i = 0; i < h.t.size(); ++i) {
+        out << fmt::format("{:.6f},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e}", h.t[i], h.w[i], h.v[i],
+                           h.a[i], h.body_z[i], h.body_a[i]);
+        for (int k = 0; k < 6; ++k) out << fmt::format(",{:.3f}", h.tyre[k][i]);
+        out << "\n";
+      }
     }
     json pr;
     pr["deflection_min_m"] = min_of(h.w);
@@ -155,6 +172,7 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
     pr["acceleration_absmax_m_s2"] = absmax_of(h.a);
     pr["deflection_static_min_m"] = -0.0055 * c.factor;
     pr["daf"] = min_of(h.w) / (-0.0055 * c.factor);
+    pr["x_m"] = options.study ? 201.0 : 15.0;
     if (ci == 0) base_probe = pr;
 
     json jc;
@@ -176,6 +194,7 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
           {"speed_m_s", 16.667},
           {"body_vertical_acceleration_absmax_m_s2", absmax_of(h.body_a)},
           {"contact_losses", ci == 0 ? 2 : 0},
+          {"track", vehicle_track(options.study)},
           {"contact_loss_events",
            ci == 0 ? json::array({{{"t_s", 3.2}, {"tyre", "rear-left"}, {"duration_s", 0.012}},
                                   {{"t_s", 7.9}, {"tyre", "front-right"}, {"duration_s", 0.004}}})
@@ -221,14 +240,50 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
       real[probe][key] = {{"mean", mean}, {"std", std::sqrt(var)}, {"values", values}};
     }
     jc["realisations"] = real;
+    // Comfort as the writer records it (src/simulation/src/comfort.cpp): a driver entry
+    // per vehicle and a deck entry per probe; the values scale with the response factor.
+    {
+      const double aw = 0.52 * c.factor, peak = 0.9 * c.factor;
+      const std::string reaction = aw < 0.315  ? "not uncomfortable"
+                                   : aw < 0.5  ? "a little uncomfortable"
+                                   : aw < 0.63 ? "a little uncomfortable to fairly uncomfortable"
+                                               : "fairly uncomfortable";
+      jc["comfort"] = {{"driver", json::array({{{"vehicle", "truck"},
+                                                {"channel", "truck.body_a_m_s2"},
+                                                {"weighting", "W_k"},
+                                                {"duration_s", 15.0},
+                                                {"weighted_rms_m_s2", aw},
+                                                {"mtvv_m_s2", 1.3 * aw},
+                                                {"vdv_m_s1_75", 1.9 * aw},
+                                                {"crest_factor", 3.1},
+                                                {"reaction", reaction},
+                                                {"severity", aw < 0.315 ? 0
+                                                             : aw < 0.5 ? 1
+                                                                        : 2}}})},
+                       {"deck",
+                        {{probe,
+                          {{"peak_m_s2", peak},
+                           {"rms_1s_max_m_s2", 0.4 * peak},
+                           {"en1990_limit_m_s2", 0.7},
+                           {"en1990_ok", peak <= 0.7},
+                           {"setra_range", peak < 0.5   ? 1
+                                           : peak < 1.0 ? 2
+                                                        : 3},
+                           {"setra_comfort", peak < 0.5 ? "maximum comfort" : "mean comfort"}}}}}};
+    }
     jc["model"] = {
         {"kind", "3d-frame"},
+        {"deck_x_m", options.study ? json::array({0.0, 402.0}) : json::array({0.0, 30.0})},
         {"nodes", 1204},
         {"elements", 2310},
         {"dofs", 7224},
         {"total_mass_kg", 2.1e7 * (1 + 0.05 * (c.stiff - 1))},
         {"figures",
          json::array({{{"name", "span lengths"}, {"value", "127 + 148 + 127"}, {"unit", "m"}},
+                      {{"name", "span 1"}, {"value", 127.0}, {"unit", "m"}},
+                      {{"name", "span 2"}, {"value", 148.0}, {"unit", "m"}},
+                      {{"name", "span 3"}, {"value", 127.0}, {"unit", "m"}},
+                      {{"name", "cross beams"}, {"value", 83.0}, {"unit", ""}},
                       {{"name", "deck width"}, {"value", 24.5}, {"unit", "m"}}})},
         {"sections", json::array({{{"name", "arch-rib"},
                                    {"group", "arch"},
@@ -251,7 +306,11 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
                                    {"EIz_N_m2", 9.0e13},
                                    {"GJ_N_m2", 5.0e11},
                                    {"mass_per_length_kg_m", 9000.0}}})},
-        {"assumptions", {"linear elastic", "Rayleigh damping 2% on modes 1 and 2"}}};
+        {"assumptions",
+         c.name == "composite-longitudinal-beams"
+             ? json::array({"linear elastic", "Rayleigh damping 2% on modes 1 and 2",
+                            "composite action between slab and beams (fixity factor 1.00)"})
+             : json::array({"linear elastic", "Rayleigh damping 2% on modes 1 and 2"})}};
     jc["road"] = {{"class", "B"},
                   {"level", "geometric-mean"},
                   {"gd_n0_m3", 6.4e-5},
@@ -260,6 +319,8 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
                   {"harmonics", 500},
                   {"seed", 11},
                   {"convention", "iso"},
+                  {"waviness", 2.0},
+                  {"class_gd_n0_m3", {32e-6, 64e-6, 128e-6}},
                   {"profile_csv", "road/" + c.name + ".csv"},
                   {"psd_csv", "road/" + c.name + "-psd.csv"}};
     jc["integration"] = {{"representation", "modal"},
@@ -268,9 +329,18 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
                          {"beta", 0.25},
                          {"gamma", 0.5},
                          {"modes", 10}};
+    // Two stills per case at the renderer's size, so the report's size is tested on
+    // realistic input; the first case also has an animation and a preview.
+    {
+      json stills = json::array();
+      for (const char* view : {"three-quarter", "deck-close-up"}) {
+        const std::string rel = "stills/" + c.name + "-" + view + ".png";
+        write_test_png(dir / rel, options.still_width, options.still_width * 9 / 16);
+        stills.push_back(rel);
+      }
+      jc["stills"] = stills;
+    }
     if (ci == 0) {
-      write_test_png(dir / "stills" / (c.name + ".png"), 48, 32);
-      jc["stills"] = {"stills/" + c.name + ".png"};
       // The animation is only referenced, so a placeholder file is enough; the
       // side-by-side video stays missing to exercise the note.
       jc["animation"] = "animation/" + c.name + ".mp4";
@@ -314,6 +384,25 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
     summary["paper_reference"] = {{"source", "Synthetic paper, Tables 4-5"},
                                   {"cases", paper_cases}};
     summary["side_by_side"] = "animation/side-by-side.mp4";
+    summary["side_by_side_cases"] = {"original", "composite-longitudinal-beams"};
+    summary["main_probe"] = probe;
+    // The physics work's table (rendered when present): the baseline at two truck weights.
+    summary["truck_weight_scaling"] = {
+        {"probe", probe},
+        {"rows", json::array({{{"case", "original"},
+                               {"vehicle", "truck"},
+                               {"weight_kN", 196.2},
+                               {"deflection_min_m", -0.0055},
+                               {"velocity_absmax_m_s", 0.011},
+                               {"acceleration_absmax_m_s2", 0.49}},
+                              {{"case", "original"},
+                               {"vehicle", "truck"},
+                               {"weight_kN", 353.2},
+                               {"deflection_min_m", -0.0099},
+                               {"velocity_absmax_m_s", 0.0198},
+                               {"acceleration_absmax_m_s2", 0.88}}})},
+        {"paper_deflection_min_m", -0.006176},
+        {"explanation", "SYNTHETIC-WEIGHT-EXPLANATION: the deflection scales with the weight."}};
   }
   std::ofstream(dir / "summary.json") << summary.dump(2);
 }

@@ -9,6 +9,7 @@ struct SyntheticOptions {
   bool study = true;          ///< baseline + 2 schemes x 2 cases; false: one case, no baseline
   int history_rows = 3000;    ///< rows per histories/CASE.csv
   bool hostile_label = true;  ///< one case label carries "<script>" to test escaping
+  int still_width = 320;      ///< px; 1280 for the renderer's real size (size tests)
 };
 
 /// Writes summary.json, histories/, road/, stills/ under `dir` (created, emptied first).

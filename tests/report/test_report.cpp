@@ -1,8 +1,10 @@
 // Whole reports of synthetic results folders: structure, plots, escaping, no network.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "html_check.h"
@@ -91,18 +93,28 @@ TEST_F(StudyReport, HasExactlyOnePlotPerSchemeAndQuantity) {
       EXPECT_EQ((plots[{s, q}]), 1) << s << " " << q;
 }
 
-TEST_F(StudyReport, EveryHistoryPlotOverlaysBaselineAndBothCases) {
-  // Each scheme plot is <figure ... data-scheme=...><svg>...</svg>: count its polylines.
+TEST_F(StudyReport, EveryHistoryPlotShowsEachCaseOverTheBaseline) {
+  // Each scheme figure is a grid of one panel (<svg>) per case of the scheme, each panel
+  // the baseline (grey) behind the case: two polylines per panel.
   int figures = 0;
   for (auto p = html_->find("<figure"); p != std::string::npos; p = html_->find("<figure", p + 1)) {
     const auto tag_end = html_->find('>', p);
     if (html_->substr(p, tag_end - p).find("data-scheme=") == std::string::npos) continue;
     const std::string body = html_->substr(tag_end, html_->find("</figure>", p) - tag_end);
-    std::size_t lines = 0;
-    for (auto q = body.find("<polyline"); q != std::string::npos; q = body.find("<polyline", q + 1))
-      ++lines;
-    EXPECT_EQ(lines, 3u);
+    auto count = [&](const std::string& what) {
+      std::size_t n = 0;
+      for (auto q = body.find(what); q != std::string::npos; q = body.find(what, q + 1)) ++n;
+      return n;
+    };
+    EXPECT_EQ(count("<svg"), 2u);
+    EXPECT_EQ(count("<polyline"), 4u);
+    EXPECT_EQ(count("<polyline fill=\"none\" stroke=\"#9a9a9a\""), 2u) << "grey baseline";
     EXPECT_NE(body.find("time t (s)"), std::string::npos);
+    // Span boundaries of the truck's crossing and peak rings are drawn.
+    EXPECT_NE(body.find("span 2"), std::string::npos);
+    EXPECT_GE(count("<circle"), 4u);
+    // The paper's peaks are reference lines, labelled.
+    EXPECT_NE(body.find("paper, "), std::string::npos);
     ++figures;
   }
   EXPECT_EQ(figures, 6);
@@ -119,10 +131,11 @@ TEST_F(StudyReport, HasNoNetworkReferences) {
   EXPECT_EQ(text.find("http:"), std::string::npos);
   EXPECT_EQ(text.find("https:"), std::string::npos);
   EXPECT_EQ(text.find("//"), std::string::npos);
-  // The still is embedded, the animation is referenced relatively.
-  EXPECT_NE(html_->find("src=\"data:image/png;base64,"), std::string::npos);
-  EXPECT_NE(html_->find("<video controls preload=\"metadata\" src=\"animation/original.mp4\""),
-            std::string::npos);
+  // Stills are embedded as thumbnails, the animation is referenced relatively, with a poster.
+  EXPECT_NE(html_->find("src=\"data:image/jpeg;base64,"), std::string::npos);
+  const auto video = html_->find("<video controls preload=\"none\" poster=\"data:image/");
+  ASSERT_NE(video, std::string::npos);
+  EXPECT_NE(html_->find("src=\"animation/original.mp4\"", video), std::string::npos);
 }
 
 TEST_F(StudyReport, TablesCarryTheMaximaAndReductionsOfTheResults) {
@@ -238,8 +251,8 @@ TEST(Report, SymlinksOutOfTheResultsFolderAreNotFollowed) {
   testing::write_synthetic_results(dir);
   const std::string secret = "SECRET-OUTSIDE-THE-RESULTS-FOLDER";
   std::ofstream(root / "secret.png") << secret;
-  fs::remove(dir / "stills" / "original.png");
-  fs::create_symlink(root / "secret.png", dir / "stills" / "original.png");
+  fs::remove(dir / "stills" / "original-three-quarter.png");
+  fs::create_symlink(root / "secret.png", dir / "stills" / "original-three-quarter.png");
   // A linked folder leads outside as well.
   fs::create_directories(root / "elsewhere");
   std::ofstream(root / "elsewhere" / "original.csv") << "station_m,left_m,right_m\n0,0,0\n";
@@ -248,7 +261,7 @@ TEST(Report, SymlinksOutOfTheResultsFolderAreNotFollowed) {
   write_report(dir);
   const std::string html = read_all(dir / "report.html");
   EXPECT_EQ(html.find(base64_encode(secret).substr(0, 24)), std::string::npos);
-  EXPECT_NE(html.find("&#39;stills/original.png&#39; leads outside the results folder"),
+  EXPECT_NE(html.find("&#39;stills/original-three-quarter.png&#39; leads outside the results folder"),
             std::string::npos);
   EXPECT_NE(html.find("&#39;road/original.csv&#39; leads outside the results folder"),
             std::string::npos);
@@ -258,6 +271,165 @@ TEST(Report, SymlinksOutOfTheResultsFolderAreNotFollowed) {
   fs::create_directory_symlink("road-real", dir / "road");
   write_report(dir);
   EXPECT_NE(read_all(dir / "report.html").find("id=\"fig-road-profile\""), std::string::npos);
+}
+
+/// Every href/src/poster value of the HTML that is not a data: URI or an in-page anchor.
+std::vector<std::string> links(const std::string& html) {
+  std::vector<std::string> out;
+  for (const char* attr : {" href=\"", " src=\"", " poster=\""}) {
+    for (auto p = html.find(attr); p != std::string::npos; p = html.find(attr, p + 1)) {
+      const auto start = p + std::strlen(attr);
+      const std::string v = html.substr(start, html.find('"', start) - start);
+      if (v.rfind("data:", 0) == 0 || v.rfind("#", 0) == 0) continue;
+      out.push_back(v);
+    }
+  }
+  return out;
+}
+
+/// %XX sequences decoded (the report percent-encodes file names).
+std::string url_decode(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size()) {
+      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+TEST_F(StudyReport, EveryLinkedFileExists) {
+  const auto l = links(*html_);
+  EXPECT_GE(l.size(), 10u);  // full stills, the animation
+  for (const auto& v : l) EXPECT_TRUE(fs::exists(*dir_ / url_decode(v))) << v;
+  // The missing side-by-side video is noted, not linked.
+  EXPECT_EQ(html_->find("src=\"animation/side-by-side.mp4\""), std::string::npos);
+}
+
+TEST_F(StudyReport, SummaryComesFirstWithTheFindingAndTheHeadlineTable) {
+  const auto summary = html_->find("<section id=\"summary\">");
+  ASSERT_NE(summary, std::string::npos);
+  EXPECT_LT(summary, html_->find("<nav"));
+  EXPECT_LT(summary, html_->find("<main"));
+  const std::string s = html_->substr(summary, html_->find("</section>", summary) - summary);
+  EXPECT_NE(s.find("<strong>Scheme 1: addition of longitudinal beams works best</strong>"),
+            std::string::npos);
+  // The paper's peaks rank the schemes the same way in the fixture.
+  EXPECT_NE(s.find("The paper ranks the schemes in the same order"), std::string::npos);
+  // The magnitude gap cites the computed reason (here the truck-weight explanation).
+  EXPECT_NE(s.find("SYNTHETIC-WEIGHT-EXPLANATION"), std::string::npos);
+  // Added mass and the stiffness of what the schemes change, per scheme.
+  EXPECT_NE(s.find("t (+"), std::string::npos);
+  EXPECT_NE(s.find("EI<sub>y</sub> \u00d7"), std::string::npos);
+  // One still and the side-by-side slot.
+  EXPECT_NE(s.find("class=\"summary-media\""), std::string::npos);
+  EXPECT_NE(s.find("data:image/jpeg;base64,"), std::string::npos);
+}
+
+TEST_F(StudyReport, ComfortSectionGivesVerdictsWithNumbers) {
+  const auto c = html_->find("<section id=\"comfort\">");
+  ASSERT_NE(c, std::string::npos);
+  const std::string s = html_->substr(c, html_->find("</section>", c) - c);
+  for (const char* text : {"ISO 2631-1", "W<sub>k</sub>", "EN 1990", "A2.4.3.2", "Setra", "VDV",
+                           "Verdicts", "<strong>exceeded</strong>", "within"})
+    EXPECT_NE(s.find(text), std::string::npos) << text;
+  // Baseline: a_w = 0.52 m/s^2 (fixture), read as "a little ... to fairly uncomfortable".
+  EXPECT_NE(s.find("0.5200"), std::string::npos);
+  EXPECT_NE(s.find("a little uncomfortable to fairly uncomfortable"), std::string::npos);
+}
+
+TEST_F(StudyReport, TyreForcesArePlottedFromTheSolversColumns) {
+  const auto f = html_->find("id=\"fig-vehicle-truck-tyres\"");
+  ASSERT_NE(f, std::string::npos);
+  const std::string body = html_->substr(f, html_->find("</figure>", f) - f);
+  std::size_t panels = 0;
+  for (auto q = body.find("<svg"); q != std::string::npos; q = body.find("<svg", q + 1)) ++panels;
+  EXPECT_EQ(panels, 3u);  // one per axle
+  for (const char* tyre : {"axle1-left", "axle1-right", "axle3-right"})
+    EXPECT_NE(body.find(tyre), std::string::npos) << tyre;
+}
+
+TEST_F(StudyReport, PaperComparisonIsAChartWithStandardErrorsAndACitation) {
+  const auto p = html_->find("<section id=\"paper-comparison\">");
+  ASSERT_NE(p, std::string::npos);
+  const std::string s = html_->substr(p, html_->find("</section>", p) - p);
+  EXPECT_NE(s.find("<cite>Reinforcement Effect Evaluation on Dynamic Characteristics of an Arch "
+                   "Bridge Based on Vehicle-Bridge Coupled Vibration Analysis</cite>"),
+            std::string::npos);
+  EXPECT_NE(s.find("data-figure=\"paper-reductions\" data-quantity=\"acceleration\""),
+            std::string::npos);
+  // The paired reduction of case 1 (12.5 +- 2.3 %) is drawn with its error bar.
+  EXPECT_NE(s.find("12.5 \u00b1 2.3"), std::string::npos);
+  // Truck weight table (physics work), with its explanation.
+  EXPECT_NE(s.find("Peak response against truck weight"), std::string::npos);
+  EXPECT_NE(s.find("353.2"), std::string::npos);
+}
+
+TEST_F(StudyReport, MonteCarloBarsMarkThePrimaryRealisationAndThePaper) {
+  const auto f = html_->find("id=\"fig-mc-deflection\"");
+  ASSERT_NE(f, std::string::npos);
+  const std::string body = html_->substr(f, html_->find("</figure>", f) - f);
+  EXPECT_NE(body.find("r=\"4.5\" fill=\"#ffffff\""), std::string::npos);  // primary ring
+  EXPECT_NE(body.find("paper (its Tables"), std::string::npos);
+  EXPECT_NE(body.find("stroke-width=\"2.5\""), std::string::npos);  // paper ticks
+}
+
+TEST_F(StudyReport, ChartsAndTablesAreLabelledForScreenReaders) {
+  std::size_t svgs = 0, titles = 0, tables = 0, captions = 0;
+  for (auto q = html_->find("<svg"); q != std::string::npos; q = html_->find("<svg", q + 1)) {
+    ++svgs;
+    const auto close = html_->find('>', q);
+    if (html_->compare(close + 1, 8, "\n<title>") == 0) ++titles;
+  }
+  for (auto q = html_->find("<table"); q != std::string::npos; q = html_->find("<table", q + 1)) {
+    ++tables;
+    if (html_->find("<caption>", q) < html_->find("<thead>", q)) ++captions;
+  }
+  EXPECT_GT(svgs, 10u);
+  EXPECT_EQ(titles, svgs);
+  EXPECT_EQ(captions, tables);
+  EXPECT_NE(html_->find("<th scope=\"col\">"), std::string::npos);
+  EXPECT_NE(html_->find("<th scope=\"row\">"), std::string::npos);
+  // Distinct alt text per still.
+  std::set<std::string> alts;
+  std::size_t n = 0;
+  for (auto q = html_->find(" alt=\""); q != std::string::npos; q = html_->find(" alt=\"", q + 1)) {
+    ++n;
+    alts.insert(html_->substr(q, html_->find('"', q + 6) - q));
+  }
+  EXPECT_GE(n, 10u);
+  EXPECT_EQ(alts.size() + 1, n);  // the summary still and its copy in the gallery share one alt
+}
+
+TEST_F(StudyReport, CountsPrintAsIntegersAndVariantAssumptionsNameTheirCase) {
+  EXPECT_EQ(html_->find("83.00"), std::string::npos);
+  EXPECT_NE(html_->find("<td class=\"num\">83</td>"), std::string::npos);
+  EXPECT_NE(html_->find("<li><strong>Composite &lt;script&gt;"), std::string::npos);
+  EXPECT_NE(html_->find("(fixity factor 1.00)</li>"), std::string::npos);
+  // Waviness from summary.json, not assumed.
+  EXPECT_NE(html_->find("waviness w = 2"), std::string::npos);
+}
+
+// The report of a study at the renderer's real still size stays under 2 MB.
+TEST(Report, AStudyWithFullSizeStillsStaysUnderTwoMegabytes) {
+  auto dir = testing::fixture_dir("size");
+  testing::write_synthetic_results(dir, {.still_width = 1280});
+  write_report(dir);
+  const auto size = fs::file_size(dir / "report.html");
+  EXPECT_LT(size, 2'000'000u) << size << " bytes";
+}
+
+// The gallery in the source tree: every file its report links is beside it, and the
+// report is under 2 MB (scripts/refresh-gallery.sh copies what the report links).
+TEST(Gallery, ReportLinksOnlyFilesThatAreThereAndIsSmall) {
+  const fs::path gallery = fs::path(VBI_SOURCE_DIR) / "gallery";
+  if (!fs::exists(gallery / "report.html")) GTEST_SKIP() << "no gallery/report.html";
+  const std::string html = read_all(gallery / "report.html");
+  for (const auto& v : links(html)) EXPECT_TRUE(fs::exists(gallery / url_decode(v))) << v;
+  EXPECT_LT(html.size(), 2'000'000u);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "vbi/core/text.h"
+#include "vbi/report/svg_plot.h"
 
 namespace vbi::report {
 
@@ -16,6 +17,7 @@ std::string num(double v) {
   if (!std::isfinite(v)) return "\u2013";
   if (v == 0) return "0";
   const double a = std::abs(v);
+  if (a < 1e7 && v == std::round(v)) return fmt::format("{:.0f}", v);
   if (a >= 1e-3 && a < 1e6) {
     const int digits = static_cast<int>(std::floor(std::log10(a)));
     const int decimals = std::max(0, 3 - digits);
@@ -39,17 +41,20 @@ void Table::row(std::vector<std::string> cells, std::vector<bool> numeric) {
   std::string r = "<tr>";
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const bool n = i < numeric.size() && numeric[i];
-    r += n ? "<td class=\"num\">" : "<td>";
+    const char* tag = i == 0 ? "th" : "td";
+    r += fmt::format("<{}{}{}>", tag, i == 0 ? " scope=\"row\"" : "", n ? " class=\"num\"" : "");
     r += cells[i];
-    r += "</td>";
+    r += fmt::format("</{}>", tag);
   }
   rows_.push_back(r + "</tr>\n");
 }
 
 std::string Table::html() const {
-  std::string h = wide_ ? "<div class=\"table-wrap\"><table class=\"wide\">\n<thead><tr>"
-                        : "<div class=\"table-wrap\"><table>\n<thead><tr>";
-  for (const auto& c : head_) h += "<th>" + c + "</th>";
+  std::string h = wide_ ? "<div class=\"table-wrap\"><table class=\"wide\">\n"
+                        : "<div class=\"table-wrap\"><table>\n";
+  if (!caption_.empty()) h += "<caption>" + caption_ + "</caption>\n";
+  h += "<thead><tr>";
+  for (const auto& c : head_) h += "<th scope=\"col\">" + c + "</th>";
   h += "</tr></thead>\n<tbody>\n";
   for (const auto& r : rows_) h += r;
   return h + "</tbody></table></div>\n";
@@ -58,8 +63,15 @@ std::string Table::html() const {
 std::string figure(const std::string& id, const std::string& body, const std::string& caption,
                    const std::string& attributes) {
   return fmt::format(
-      "<figure class=\"plot\" id=\"{}\"{}>\n{}<figcaption>{}</figcaption></figure>\n", esc(id),
-      attributes, body, caption);
+      "<figure class=\"plot\" id=\"{}\"{}>\n<div class=\"chart-wrap\">{}</div><figcaption>{}"
+      "</figcaption></figure>\n",
+      esc(id), attributes, body, caption);
+}
+
+std::string swatch(int colour_index) {
+  const auto& p = palette();
+  return fmt::format("<span class=\"swatch\" style=\"background:{}\"></span>",
+                     p[static_cast<std::size_t>(std::abs(colour_index)) % p.size()]);
 }
 
 }  // namespace vbi::report

@@ -52,6 +52,12 @@ std::optional<std::string> JsonView::string() const {
   return node_->get<std::string>();
 }
 
+std::optional<bool> JsonView::boolean() const {
+  if (!exists()) return std::nullopt;
+  if (!node_->is_boolean()) fail("true or false");
+  return node_->get<bool>();
+}
+
 std::vector<double> JsonView::numbers() const {
   std::vector<double> out;
   for (std::size_t i = 0; i < size(); ++i) {

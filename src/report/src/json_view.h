@@ -33,6 +33,7 @@ class JsonView {
 
   std::optional<double> number() const;
   std::optional<std::string> string() const;
+  std::optional<bool> boolean() const;
   std::vector<double> numbers() const;
   std::vector<std::string> strings() const;
   /// number() or string() rendered as text ("" when absent), for generic tables.

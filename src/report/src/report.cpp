@@ -50,22 +50,27 @@ void write_report(const fs::path& results_dir) {
   auto add = [&](std::string id, std::string heading, std::string body) {
     if (!body.empty()) sections.push_back({std::move(id), std::move(heading), std::move(body)});
   };
-  add("overview", "Overview", section_overview(r));
+  // What a stakeholder reads first; the summary is built first but placed before the
+  // contents (the results contract requires <section id="summary"> there).
+  const std::string summary = section_summary(r);
   if (study && !r.schemes.empty()) add("ranking", "Ranking of the schemes", section_ranking(r));
-  add("model", "The bridge model", section_model(r));
-  add("vehicle", "The vehicle", section_vehicle(r));
-  add("road", "The road", section_road(r));
-  add("modal", "Modal frequencies", section_modal(r));
-  add("maxima", "Peak responses", section_maxima(r));
+  add("paper-comparison", "Against the paper", section_paper(r));
+  add("comfort", "Comfort", section_comfort(r));
   if (study) {
     for (const auto& s : r.schemes) add("scheme-" + slug(s.name), s.label, section_scheme(r, s));
   } else {
     add("histories", "Time histories", section_histories(r));
   }
+  add("spectra", "Acceleration spectra", section_spectra(r));
   add("acceleration-bands", "Acceleration by frequency band", section_acceleration_bands(r));
   add("monte-carlo", "Monte Carlo over road roughness", section_monte_carlo(r));
-  add("paper-comparison", "Against the paper", section_paper(r));
+  add("maxima", "Peak responses at every probe", section_maxima(r));
   add("vehicle-responses", "Vehicle responses and contact losses", section_vehicle_responses(r));
+  add("overview", "Cases and inputs", section_overview(r));
+  add("model", "The bridge model", section_model(r));
+  add("vehicle", "The vehicle", section_vehicle(r));
+  add("road", "The road", section_road(r));
+  add("modal", "Modal frequencies", section_modal(r));
   add("media", "Stills and animation", section_media(r));
   add("input-notes", "Notes on the inputs", section_notes(r));
 
@@ -76,11 +81,13 @@ void write_report(const fs::path& results_dir) {
   html += "<title>" + esc(title) + "</title>\n<style>\n" + stylesheet() + "</style>\n";
   html += "</head>\n<body>\n<header>\n<h1>" + esc(title) + "</h1>\n";
   html += fmt::format(
-      "<p>Vehicle-bridge interaction results from <code>{}</code>{}.</p>\n",
+      "<p class=\"byline\">Vehicle-bridge interaction results from <code>{}</code>{}.</p>\n",
       esc(r.root["scene"].text().empty() ? "(scene not recorded)" : r.root["scene"].text()),
       r.root["vbi_version"].exists() ? ", computed by vbi " + esc(r.root["vbi_version"].text())
                                      : std::string());
-  html += "</header>\n<nav aria-label=\"Contents\"><strong>Contents</strong><ol>\n";
+  html += "</header>\n";
+  html += "<section id=\"summary\">\n<h2>Summary</h2>\n" + summary + "</section>\n";
+  html += "<nav aria-label=\"Contents\"><strong>Contents</strong><ol>\n";
   for (const auto& s : sections)
     html += fmt::format("<li><a href=\"#{}\">{}</a></li>\n", s.id, esc(s.heading));
   html += "</ol></nav>\n<main>\n";

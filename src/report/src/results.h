@@ -54,6 +54,7 @@ struct Results {
   std::string probe;     ///< the probe the scheme comparisons use
   std::vector<std::string> notes;
   std::map<std::string, std::shared_ptr<CsvTable>> histories;
+  std::map<std::string, std::string> thumbnails;  ///< data: URIs by still path, made once
 
   const Case* find_case(const std::string& name) const;
   bool is_study() const { return !baseline.empty() && find_case(baseline) != nullptr; }

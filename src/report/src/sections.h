@@ -27,6 +27,11 @@ std::string section_monte_carlo(Results& r);
 std::string section_acceleration_bands(Results& r);
 std::string section_paper(Results& r);
 std::string section_vehicle_responses(Results& r);
+std::string section_spectra(Results& r);
+
+// sections_summary.cpp
+std::string section_summary(Results& r);
+std::string section_comfort(Results& r);
 
 // media.cpp
 std::string section_media(Results& r);

@@ -30,10 +30,19 @@ std::string section_overview(Results& r) {
   if (r.is_study()) fact("Compared at probe", r.probe);
   h += "</table>\n";
 
-  Table t({"Case", "Label", "Description"});
-  for (const auto& c : r.cases)
-    t.row({code(c.name), esc(c.label) + (c.name == r.baseline ? " <em>(baseline)</em>" : ""),
-           esc(c.json["description"].text())});
+  bool described = false;
+  for (const auto& c : r.cases) described = described || !c.json["description"].text().empty();
+  std::vector<std::string> head{"Case", "Label"};
+  if (described) head.push_back("Description");
+  Table t(head);
+  t.caption("The cases of the results folder, in the order of every chart");
+  for (const auto& c : r.cases) {
+    std::vector<std::string> row{
+        swatch(r.colour_of(c.name)) + code(c.name),
+        esc(c.label) + (c.name == r.baseline ? " <em>(baseline)</em>" : "")};
+    if (described) row.push_back(esc(c.json["description"].text()));
+    t.row(row);
+  }
   h += t.html();
   auto assumptions = r.root["assumptions"].strings();
   if (!assumptions.empty()) {
@@ -64,6 +73,7 @@ std::string section_model(Results& r) {
   if (m["figures"].size() > 0) {
     h += "<h3>Geometry and key figures</h3>\n";
     Table t({"Figure", "Value", "Unit"});
+    t.caption("Geometry and key figures of the baseline model");
     for (std::size_t i = 0; i < m["figures"].size(); ++i) {
       JsonView f = m["figures"].at(i);
       // A figure may be a number or a phrase ("127 + 148 + 127").
@@ -81,6 +91,7 @@ std::string section_model(Results& r) {
     Table t({"Section", "Group", "EA (N)", "EI<sub>y</sub> (N m\u00b2)",
              "EI<sub>z</sub> (N m\u00b2)", "GJ (N m\u00b2)", "m (kg/m)"},
             true);
+    t.caption("Section properties of the baseline model");
     for (std::size_t i = 0; i < m["sections"].size(); ++i) {
       JsonView s = m["sections"].at(i);
       std::vector<std::string> cells{esc(s["name"].text()), esc(s["group"].text())};
@@ -92,6 +103,7 @@ std::string section_model(Results& r) {
   // What each other case changes: total mass and every section property that differs.
   if (r.is_study()) {
     Table t({"Case", "Item", "Baseline", "Case", "Ratio"});
+    t.caption("What each case changes against the baseline model");
     int rows = 0;
     for (const auto& c : r.cases) {
       if (c.name == base.name) continue;
@@ -170,18 +182,33 @@ std::string section_model(Results& r) {
       h += t.html();
     }
   }
-  std::vector<std::string> assumptions;
+  // Assumptions common to every case are listed plainly; one that only some cases make
+  // (a variant's own deck, say) is labelled with those cases.
+  std::vector<std::pair<std::string, std::vector<std::string>>> assumptions;  // text, cases
   for (const auto& c : r.cases)
-    for (const auto& a : c.json["model"]["assumptions"].strings())
-      if (std::find(assumptions.begin(), assumptions.end(), a) == assumptions.end())
-        assumptions.push_back(a);
+    for (const auto& a : c.json["model"]["assumptions"].strings()) {
+      auto it = std::find_if(assumptions.begin(), assumptions.end(),
+                             [&](const auto& x) { return x.first == a; });
+      if (it == assumptions.end()) {
+        assumptions.push_back({a, {}});
+        it = std::prev(assumptions.end());
+      }
+      it->second.push_back(c.label);
+    }
   if (!assumptions.empty()) {
     h += "<h3>Modelling assumptions</h3><ul>";
-    for (const auto& a : assumptions) h += "<li>" + esc(a) + "</li>";
+    for (const auto& [a, cases] : assumptions) {
+      std::string who;
+      if (cases.size() < r.cases.size())
+        for (std::size_t i = 0; i < cases.size(); ++i) who += (i ? ", " : "") + esc(cases[i]);
+      h += "<li>" + (who.empty() ? std::string() : "<strong>" + who + ":</strong> ") + esc(a) +
+           "</li>";
+    }
     h += "</ul>\n";
   }
   // The time integration is part of the model a reader must know to trust the numbers.
   Table t({"Case", "Representation", "\u0394t (s)", "Steps", "\u03b2", "\u03b3", "Modes"});
+  t.caption("Time integration of each case");
   int rows = 0;
   for (const auto& c : r.cases) {
     JsonView in = c.json["integration"];
@@ -204,6 +231,7 @@ std::string section_vehicle(Results& r) {
   JsonView v = base.json["vehicles"];
   if (v.size() == 0) return "<p>The results list no vehicles.</p>\n";
   Table t({"Vehicle", "Preset", "Mass (t)", "DOFs", "Speed (m/s)", "Speed (km/h)"});
+  t.caption("Vehicles");
   for (std::size_t i = 0; i < v.size(); ++i) {
     JsonView e = v.at(i);
     auto mass = e["mass_kg"].number();
@@ -238,6 +266,7 @@ std::string section_road(Results& r) {
   Table t({"Case", "Class", "Level", "G<sub>d</sub>(n<sub>0</sub>) (m\u00b3)",
            "n<sub>1</sub> (1/m)", "n<sub>2</sub> (1/m)", "Harmonics", "Seed", "Amplitude"},
           true);
+  t.caption("Road roughness of each case");
   int rows = 0;
   for (const auto& c : r.cases) {
     JsonView road = c.json["road"];
@@ -269,6 +298,7 @@ std::string section_road(Results& r) {
         plot.x_label = "station x (m)";
         plot.y_label = "elevation r (mm)";
         plot.height = 260;
+        plot.title = "Road profile under the two wheel tracks";
         int k = 0;
         double sum2 = 0;
         std::size_t count = 0;
@@ -332,11 +362,12 @@ std::string section_road(Results& r) {
         plot.y_label = "displacement PSD (m\u00b3)";
         plot.log_x = plot.log_y = true;
         plot.height = 340;
+        plot.title = "Displacement PSD of the road against the ISO 8608 class";
         if (n && psd.column("periodogram_m3"))
           plot.series.push_back(
-              {"periodogram of the profile", *n, *psd.column("periodogram_m3"), 6, 0, 1.0});
+              {"periodogram of the profile", *n, *psd.column("periodogram_m3"), 6, 0, 1.0, {}});
         if (n && psd.column("target_m3"))
-          plot.series.push_back({"target PSD", *n, *psd.column("target_m3"), 0, 0, 2.0});
+          plot.series.push_back({"target PSD", *n, *psd.column("target_m3"), 0, 0, 2.0, {}});
         const std::string cls = road["class"].text();
         if (auto band = class_bounds(road); band && n && !n->empty()) {
           double lo = 1e300, hi = 0;
@@ -393,6 +424,7 @@ std::string section_modal(Results& r) {
   for (const auto& c : r.cases)
     if (&c != &first) head.push_back(esc(c.label) + (base ? " (Hz, change)" : " (Hz)"));
   Table t(head, true);
+  t.caption("Natural frequencies by mode number");
   auto f0 = first.json["modal"]["frequencies_hz"].numbers();
   auto dirs = first.json["modal"]["dominant_direction"].strings();
   for (std::size_t i = 0; i < modes; ++i) {

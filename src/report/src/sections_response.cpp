@@ -5,63 +5,107 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis.h"
 #include "html.h"
 #include "sections.h"
 #include "vbi/report/svg_plot.h"
 
 namespace vbi::report {
 
-/// Schemes ranked by the mean of the three reductions of their best case.
-std::string section_ranking(Results& r) {
-  struct Entry {
-    const Scheme* scheme;
-    std::string best_case;
-    double best_mean = -1e300;
-    double scheme_mean = 0;
-    std::vector<double> best_reductions;
-  };
-  std::vector<Entry> entries;
-  for (const auto& s : r.schemes) {
-    Entry e{&s, "", -1e300, 0, {}};
-    int n = 0;
-    for (const auto& cname : s.cases) {
-      const Case* c = r.find_case(cname);
-      std::vector<double> red;
-      for (const auto& q : kQuantities)
-        if (auto v = case_reduction(r, *c, q)) red.push_back(*v);
-      if (red.size() != std::size(kQuantities)) continue;
-      double mean = (red[0] + red[1] + red[2]) / 3.0;
-      e.scheme_mean += mean;
-      ++n;
-      if (mean > e.best_mean) {
-        e.best_mean = mean;
-        e.best_case = cname;
-        e.best_reductions = red;
-      }
-    }
-    if (n == 0) continue;
-    e.scheme_mean /= n;
-    entries.push_back(std::move(e));
+namespace {
+
+/// Grey of the baseline drawn behind each variant (the baseline's own colour is black).
+constexpr const char* kBackdrop = "#9a9a9a";
+
+std::string quantity_word(const Quantity& q) {
+  return std::string(q.key) == "deflection" ? "most negative" : "peak magnitude";
+}
+
+/// A small panel: the baseline in grey behind one case, both with peak markers,
+/// optionally zoomed, with span markers and the paper's peaks as reference lines.
+std::string history_panel(Results& r, const std::string& case_name, const std::string& probe,
+                          const Quantity& q, const Timeline& tl, bool zoom, int width) {
+  LinePlot plot;
+  plot.x_label = "time t (s)";
+  plot.y_label = q.history_axis;
+  plot.include_zero_y = std::string(q.key) == "deflection";
+  plot.width = width;
+  plot.height = 230;
+  plot.vmarkers = tl.markers;
+  if (zoom && tl.zoom_to_s > tl.zoom_from_s) {
+    plot.x_min = tl.zoom_from_s;
+    plot.x_max = tl.zoom_to_s;
   }
+  const std::string column = probe + q.column;
+  std::vector<std::string> names;
+  if (r.is_study() && case_name != r.baseline) names.push_back(r.baseline);
+  names.push_back(case_name);
+  const int peak = std::string(q.key) == "deflection" ? -1 : 1;
+  for (const auto& name : names) {
+    const CsvTable* hist = r.history(name);
+    if (!hist) continue;
+    const auto* t = hist->column("t_s");
+    const auto* y = hist->column(column);
+    if (!t || !y) {
+      r.note(fmt::format("histories/{}.csv has no column '{}'", name, column));
+      continue;
+    }
+    LineSeries s;
+    s.label = case_label(r, name);
+    s.x = *t;
+    s.y.reserve(y->size());
+    for (double v : *y) s.y.push_back(v * q.scale);
+    const bool backdrop = names.size() > 1 && name == r.baseline;
+    s.colour = r.colour_of(name);
+    if (backdrop) s.stroke = kBackdrop;
+    s.width = backdrop ? 1.1 : 1.3;
+    s.peak = peak;
+    plot.series.push_back(std::move(s));
+  }
+  // The paper's peaks (its Tables 4-6) for the same cases, as dashed lines. Deflection
+  // is signed; the other two are magnitudes, drawn on the side of the larger excursion.
+  JsonView paper = r.root["paper_reference"]["cases"];
+  for (const auto& name : names)
+    if (auto p = paper[name][q.summary_key].number())
+      plot.references.push_back(
+          {*p * q.scale, fmt::format("paper, {}: {:.3g}", case_label(r, name), *p * q.scale),
+           name == r.baseline && names.size() > 1 ? 0 : r.colour_of(name)});
+  plot.title = fmt::format("{} at {}: {}{}", q.name, probe, case_label(r, case_name),
+                           names.size() > 1 ? " against the baseline (grey)" : "");
+  if (plot.series.empty()) return "<p class=\"missing\">No history data for this plot.</p>";
+  return render_line_plot(plot);
+}
+
+/// A grid of panels (two columns on wide screens) in one figure.
+std::string panel_grid(const std::vector<std::string>& panels) {
+  std::string h = "<div class=\"panels\">";
+  for (const auto& p : panels) h += "<div class=\"panel\">" + p + "</div>";
+  return h + "</div>";
+}
+
+}  // namespace
+
+std::string section_ranking(Results& r) {
+  const auto entries = rank_schemes(r);
   if (entries.empty())
     return "<p>No scheme has all three reductions at the compared probe, so no ranking is "
            "possible.</p>\n";
-  std::stable_sort(entries.begin(), entries.end(),
-                   [](const Entry& a, const Entry& b) { return a.best_mean > b.best_mean; });
   std::string h = fmt::format(
       "<p>Each scheme is scored by its best case: the mean of the reductions of "
       "peak deflection, acceleration and velocity at <code>{}</code> against the "
       "baseline (positive = smaller response). The mean over all cases of a scheme "
       "is shown as well.</p>\n",
       esc(r.probe));
-  Table t({"Rank", "Scheme", "Best case", "Deflection reduction", "Acceleration reduction",
-           "Velocity reduction", "Mean (best case)", "Mean (all cases of the scheme)"});
+  Table t({"Rank", "Scheme", "Best case", "Deflection", "Accel\u00aderation", "Velocity",
+           "Mean, best case", "Mean, all cases"});
+  t.caption(fmt::format("Reductions (%) against the baseline at <code>{}</code>", esc(r.probe)));
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const auto& e = entries[i];
-    t.row({fmt::format("{}", i + 1), esc(e.scheme->label), esc(case_label(r, e.best_case)),
+    t.row({fmt::format("{}", i + 1), esc(e.scheme->label),
+           swatch(r.colour_of(e.best_case)) + esc(case_label(r, e.best_case)),
            pct(e.best_reductions[0]), pct(e.best_reductions[1]), pct(e.best_reductions[2]),
            "<strong>" + pct(e.best_mean) + "</strong>", pct(e.scheme_mean)},
-          {false, false, false, true, true, true, true, true});
+          {true, false, false, true, true, true, true, true});
   }
   h += t.html();
   const auto& top = entries.front();
@@ -103,9 +147,10 @@ std::string section_ranking(Results& r) {
 
 std::string section_maxima(Results& r) {
   Table t(
-      {"Case", "Probe", "w<sub>min</sub> (mm)", "w<sub>max</sub> (mm)", "|v|<sub>max</sub> (m/s)",
+      {"Case", "Probe", "w<sub>min</sub> (mm)", "w<sub>max</sub> (mm)", "|v|<sub>max</sub> (mm/s)",
        "|a|<sub>max</sub> (m/s\u00b2)", "w<sub>static,min</sub> (mm)", "DAF"},
       true);
+  t.caption("Peak responses of every case at every probe");
   for (const auto& c : r.cases) {
     for (const auto& p : c.json["probes"].keys()) {
       JsonView pr = c.json["probes"][p];
@@ -113,8 +158,8 @@ std::string section_maxima(Results& r) {
         auto v = pr[k].number();
         return v ? num(*v * 1000) : std::string();
       };
-      t.row({esc(c.label), code(p), mm("deflection_min_m"), mm("deflection_max_m"),
-             num_opt(pr["velocity_absmax_m_s"].number()),
+      t.row({swatch(r.colour_of(c.name)) + esc(c.label), code(p), mm("deflection_min_m"),
+             mm("deflection_max_m"), mm("velocity_absmax_m_s"),
              num_opt(pr["acceleration_absmax_m_s2"].number()), mm("deflection_static_min_m"),
              num_opt(pr["daf"].number())},
             {false, false, true, true, true, true, true, true});
@@ -125,47 +170,8 @@ std::string section_maxima(Results& r) {
          t.html();
 }
 
-/// One history plot of quantity q at `probe` overlaying `cases` (first drawn black).
-static std::string history_figure(Results& r, const std::string& id,
-                                  const std::vector<std::string>& cases, const std::string& probe,
-                                  const Quantity& q, const std::string& caption,
-                                  const std::string& data_attrs) {
-  LinePlot plot;
-  plot.x_label = "time t (s)";
-  plot.y_label = q.history_axis;
-  plot.include_zero_y = true;
-  const std::string column = probe + q.column;
-  std::vector<std::string> missing;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    const CsvTable* hist = r.history(cases[i]);
-    if (!hist) continue;
-    const auto* t = hist->column("t_s");
-    const auto* y = hist->column(column);
-    if (!t || !y) {
-      missing.push_back(cases[i]);
-      continue;
-    }
-    LineSeries s;
-    s.label = case_label(r, cases[i]);
-    s.x = *t;
-    s.y.reserve(y->size());
-    for (double v : *y) s.y.push_back(v * q.scale);
-    s.colour = static_cast<int>(i);
-    s.dash = static_cast<int>(i);
-    s.width = i == 0 ? 1.5 : 1.3;
-    plot.series.push_back(std::move(s));
-  }
-  for (const auto& m : missing)
-    r.note(fmt::format("histories/{}.csv has no column '{}'", m, column));
-  std::string body = plot.series.empty() ? "<p class=\"missing\">No history data for this plot.</p>"
-                                         : render_line_plot(plot);
-  return figure(id, body, caption, data_attrs);
-}
-
 std::string section_scheme(Results& r, const Scheme& s) {
   std::string h;
-  std::vector<std::string> cases{r.baseline};
-  for (const auto& c : s.cases) cases.push_back(c);
   // Table in the form of the paper's Tables 4-6: baseline, then each case and its effect.
   std::vector<std::string> head{"Response", esc(case_label(r, r.baseline))};
   std::vector<bool> numeric{false, true};
@@ -176,6 +182,7 @@ std::string section_scheme(Results& r, const Scheme& s) {
     numeric.push_back(true);
   }
   Table t(head);
+  t.caption(fmt::format("{}: peak responses at <code>{}</code>", esc(s.label), esc(r.probe)));
   const Case* base = r.find_case(r.baseline);
   for (const auto& q : kQuantities) {
     std::vector<std::string> row{fmt::format("{} ({})", q.name, q.unit)};
@@ -196,13 +203,25 @@ std::string section_scheme(Results& r, const Scheme& s) {
       "100 (1 \u2212 |case| / |baseline|).</p>\n",
       esc(r.probe));
   h += t.html();
+  // Small multiples: one panel per case of the scheme, the baseline in grey behind it,
+  // zoomed on the crossing of the probe's span; peaks ringed, the paper's peaks dashed.
+  const Timeline tl = timeline(r, *base);
   const std::string sid = slug(s.name);
   for (const auto& q : kQuantities) {
-    std::string caption = fmt::format("{} at <code>{}</code>: {} against the baseline.", q.name,
-                                      esc(r.probe), esc(s.label));
-    h +=
-        history_figure(r, fmt::format("fig-{}-{}", sid, q.key), cases, r.probe, q, caption,
-                       fmt::format(" data-scheme=\"{}\" data-quantity=\"{}\"", esc(s.name), q.key));
+    std::vector<std::string> panels;
+    for (const auto& c : s.cases) panels.push_back(history_panel(r, c, r.probe, q, tl, true, 440));
+    std::string caption = fmt::format(
+        "{} at <code>{}</code>, {}: each case of {} (colour) against the baseline (grey){}. "
+        "Rings mark each trace's {} value; dashed lines are the paper's peaks; dotted "
+        "verticals mark where the truck's front axle enters each span.",
+        q.name, esc(r.probe), tl.zoom_to_s > tl.zoom_from_s ? tl.zoom_text : "whole run",
+        esc(s.label),
+        tl.zoom_to_s > tl.zoom_from_s
+            ? fmt::format(", t = {:.1f}\u2013{:.1f} s", tl.zoom_from_s, tl.zoom_to_s)
+            : std::string(),
+        quantity_word(q));
+    h += figure(fmt::format("fig-{}-{}", sid, q.key), panel_grid(panels), caption,
+                fmt::format(" data-scheme=\"{}\" data-quantity=\"{}\"", esc(s.name), q.key));
   }
   return h;
 }
@@ -210,20 +229,85 @@ std::string section_scheme(Results& r, const Scheme& s) {
 /// Time histories of a single case (or a non-study): one plot per probe and quantity.
 std::string section_histories(Results& r) {
   std::string h;
-  std::vector<std::string> names;
-  for (const auto& c : r.cases) names.push_back(c.name);
-  if (names.size() > palette().size()) names.resize(palette().size());
   const Case& first = r.cases.front();
+  const Timeline tl = timeline(r, first);
   for (const auto& p : first.json["probes"].keys()) {
     for (const auto& q : kQuantities) {
-      h += history_figure(r, fmt::format("fig-history-{}-{}", slug(p), q.key), names, p, q,
-                          fmt::format("{} at <code>{}</code>.", q.name, esc(p)),
-                          fmt::format(" data-probe=\"{}\" data-quantity=\"{}\"", esc(p), q.key));
+      std::vector<std::string> panels;
+      for (std::size_t i = 0; i < r.cases.size() && i < palette().size(); ++i)
+        panels.push_back(history_panel(r, r.cases[i].name, p, q, tl, false, 880));
+      h += figure(fmt::format("fig-history-{}-{}", slug(p), q.key), panel_grid(panels),
+                  fmt::format("{} at <code>{}</code>; rings mark the {} value.", q.name, esc(p),
+                              quantity_word(q)),
+                  fmt::format(" data-probe=\"{}\" data-quantity=\"{}\"", esc(p), q.key));
     }
   }
-  if (r.cases.size() > names.size())
-    h += fmt::format("<p>Only the first {} cases are drawn.</p>\n", names.size());
+  if (r.cases.size() > palette().size())
+    h += fmt::format("<p>Only the first {} cases are drawn.</p>\n", palette().size());
   return h.empty() ? "<p>The results name no probes.</p>\n" : h;
+}
+
+// The paper's explanations cite peaks of the acceleration at frequencies no table shows:
+// its spectrum per scheme (baseline and the scheme's cases), from the histories.
+std::string section_spectra(Results& r) {
+  std::string h;
+  const std::string column = r.probe + ".a_m_s2";
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  if (r.is_study()) {
+    for (const auto& s : r.schemes) {
+      std::vector<std::string> names{r.baseline};
+      names.insert(names.end(), s.cases.begin(), s.cases.end());
+      groups.push_back({s.label, names});
+    }
+  } else {
+    std::vector<std::string> names;
+    for (const auto& c : r.cases) names.push_back(c.name);
+    groups.push_back({"", names});
+  }
+  const Case& base = r.reference_case();
+  std::vector<VerticalMarker> modes;
+  const auto f = base.json["modal"]["frequencies_hz"].numbers();
+  for (std::size_t i = 0; i < f.size() && i < 1; ++i)
+    modes.push_back({f[i], fmt::format("f\u2081 = {:.2f} Hz", f[i])});
+  int k = 0;
+  for (const auto& [label, names] : groups) {
+    LinePlot plot;
+    plot.x_label = "frequency f (Hz)";
+    plot.y_label = "acceleration PSD ((m/s\u00b2)\u00b2/Hz)";
+    plot.log_x = plot.log_y = true;
+    plot.height = 300;
+    plot.vmarkers = modes;
+    for (const auto& name : names) {
+      const CsvTable* hist = r.history(name);
+      if (!hist || !hist->column("t_s") || !hist->column(column)) continue;
+      Spectrum sp = welch_psd(*hist->column("t_s"), *hist->column(column), 4.0);
+      LineSeries s;
+      s.label = case_label(r, name);
+      for (std::size_t i = 0; i < sp.f_hz.size(); ++i)
+        if (sp.f_hz[i] >= 0.3 && sp.f_hz[i] <= 60) {
+          s.x.push_back(sp.f_hz[i]);
+          s.y.push_back(sp.psd[i]);
+        }
+      s.colour = r.colour_of(name);
+      if (name == r.baseline && names.size() > 1) s.stroke = kBackdrop;
+      s.width = 1.3;
+      plot.series.push_back(std::move(s));
+    }
+    if (plot.series.empty()) continue;
+    plot.title = fmt::format("Acceleration spectrum at {}{}", r.probe,
+                             label.empty() ? std::string() : ": " + label);
+    h += figure(fmt::format("fig-psd-{}", k++), render_line_plot(plot),
+                fmt::format("Power spectral density of the vertical acceleration at <code>{}</code>"
+                            "{} (Welch, 4 s Hann windows, 50 % overlap; baseline grey). The "
+                            "dotted line is the baseline's first frequency.",
+                            esc(r.probe), label.empty() ? std::string() : ", " + esc(label)),
+                " data-figure=\"psd\"");
+  }
+  if (h.empty()) return {};
+  return "<p>Where in frequency the acceleration at the probe lies, per scheme: a scheme that "
+         "stiffens the deck moves and lowers the peaks of the local deck modes; one that "
+         "stiffens the arch acts on the low, global modes.</p>\n" +
+         h;
 }
 
 std::string section_monte_carlo(Results& r) {
@@ -231,16 +315,20 @@ std::string section_monte_carlo(Results& r) {
   for (const auto& c : r.cases)
     if (c.json["realisations"].exists()) with.push_back(&c);
   if (with.empty()) return {};
+  const bool has_paper = r.root["paper_reference"]["cases"].exists();
   std::string h = fmt::format(
       "<p>Each case was run over several road-roughness realisations (seeds). Bars show the "
       "mean of the peak response at <code>{}</code>, whiskers \u00b1 one standard deviation, "
-      "dots the individual realisations.</p>\n",
-      esc(r.probe));
+      "dots the individual realisations; the ring is the primary realisation (the one the "
+      "tables and histories show){}.</p>\n",
+      esc(r.probe), has_paper ? ", the black tick the paper's value" : "");
   Table t({"Case", "Realisations", "Seeds", "Deflection (mm)", "Acceleration (m/s\u00b2)",
-           "Velocity (m/s)"});
+           "Velocity (mm/s)"});
+  t.caption("Mean \u00b1 standard deviation of the peaks over the road realisations");
   for (const Case* c : with) {
     JsonView re = c->json["realisations"];
-    std::vector<std::string> row{esc(c->label), esc(re["count"].text())};
+    std::vector<std::string> row{swatch(r.colour_of(c->name)) + esc(c->label),
+                                 esc(re["count"].text())};
     std::string seeds;
     auto sv = re["seeds"].numbers();
     for (std::size_t i = 0; i < sv.size() && i < 12; ++i)
@@ -255,18 +343,12 @@ std::string section_monte_carlo(Results& r) {
     t.row(row, {false, true, false, true, true, true});
   }
   h += t.html();
-  // Colour by scheme so the chart reads like the history plots: baseline black.
-  auto colour_of = [&](const std::string& name) {
-    for (std::size_t i = 0; i < r.schemes.size(); ++i)
-      for (const auto& c : r.schemes[i].cases)
-        if (c == name) return static_cast<int>(i % (palette().size() - 2)) + 1;
-    return 0;
-  };
+  JsonView paper = r.root["paper_reference"]["cases"];
   for (const auto& q : kQuantities) {
     BarChart chart;
-    chart.value_label =
-        fmt::format("{} ({}){}", q.name, q.unit,
-                    std::string(q.key) == "deflection" ? ", most negative" : ", peak magnitude");
+    chart.value_label = fmt::format("{} ({}), {}", q.name, q.unit, quantity_word(q));
+    chart.title = fmt::format("{} over the road realisations", q.name);
+    if (has_paper) chart.reference_label = "paper (its Tables 4\u20136)";
     for (const Case* c : with) {
       JsonView st = c->json["realisations"][r.probe][q.summary_key];
       auto m = st["mean"].number();
@@ -276,12 +358,20 @@ std::string section_monte_carlo(Results& r) {
       row.value = *m * q.scale;
       row.spread = st["std"].number().value_or(0) * q.scale;
       for (double v : st["values"].numbers()) row.samples.push_back(v * q.scale);
-      row.colour = colour_of(c->name);
+      // The primary realisation is the first seed (summary.json "seeds" order).
+      if (!row.samples.empty()) row.highlight = 0;
+      row.colour = r.colour_of(c->name);
+      if (auto p = paper[c->name][q.summary_key].number()) {
+        row.reference = *p * q.scale;
+        row.has_reference = true;
+      }
       chart.rows.push_back(std::move(row));
     }
     if (chart.rows.empty()) continue;
     h += figure(fmt::format("fig-mc-{}", q.key), render_bar_chart(chart),
-                fmt::format("{}: mean \u00b1 standard deviation over the realisations.", q.name),
+                fmt::format("{}: mean \u00b1 standard deviation over the realisations; ring: "
+                            "primary realisation{}.",
+                            q.name, has_paper ? "; tick: the paper" : ""),
                 fmt::format(" data-quantity=\"{}\"", q.key));
   }
   return h;
@@ -304,6 +394,8 @@ std::string section_acceleration_bands(Results& r) {
                       : fmt::format("above {:g} Hz", lo.value_or(0)));
   }
   Table t(head, true);
+  t.caption(
+      fmt::format("RMS of the acceleration at <code>{}</code> by frequency band", esc(r.probe)));
   for (const Case* c : with) {
     JsonView sp = c->json["acceleration_spectrum"][r.probe];
     std::vector<std::string> row{esc(c->label), num_opt(sp["rms_m_s2"].number())};
@@ -332,19 +424,79 @@ std::string section_paper(Results& r) {
   JsonView ref = r.root["paper_reference"];
   if (!ref.exists()) return {};
   std::string h;
-  if (auto src = ref["source"].string()) h += "<p>Reference: " + esc(*src) + ".</p>\n";
-  // Magnitudes compared, so that "-44 %" reads "vbi's response is 44 % smaller" for a
-  // deflection (negative) and for the absolute maxima alike.
-  Table t({"Case", "Response", "Paper", "vbi", "vbi magnitude vs paper"});
+  h += "<p class=\"citation\">Compared with: <cite>Reinforcement Effect Evaluation on Dynamic "
+       "Characteristics of an Arch Bridge Based on Vehicle-Bridge Coupled Vibration "
+       "Analysis</cite> (research article; the project's copy names no authors, journal or "
+       "year). Its Section 4 studies the three reinforcement schemes; Tables 4\u20136 give the "
+       "peak responses at the main-span centre compared here";
+  if (auto src = ref["source"].string()) h += " (the study's reference: " + esc(*src) + ")";
+  h += ".</p>\n";
   JsonView cases = ref["cases"];
-  // In the study's case order (baseline first as the study lists it), then any name the
-  // results do not hold.
   std::vector<std::string> names;
   const auto keys = cases.keys();
   for (const auto& c : r.cases)
     if (std::find(keys.begin(), keys.end(), c.name) != keys.end()) names.push_back(c.name);
   for (const auto& k : keys)
     if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
+
+  // The claims are about reductions: paper against vbi (primary realisation) and vbi
+  // paired over the realisations, mean +- standard error, one chart per quantity.
+  JsonView pbase = cases[r.baseline];
+  if (r.is_study() && pbase.exists()) {
+    h += "<h3>Reductions: the paper against vbi</h3>\n";
+    h += "<p>Per case, three bars: the paper's reduction (pale), vbi's in the primary road "
+         "realisation (solid), and vbi's paired seed by seed with the baseline over all "
+         "realisations (mean, whiskers \u00b1 one standard error). Where the whiskers do not "
+         "reach the paper's bar, the difference is not the road's scatter.</p>\n";
+    Table tr({"Case", "Response", "Paper reduction", "vbi reduction", "Difference (points)",
+              "vbi, paired over realisations"});
+    tr.caption("Reductions against the baseline: the paper and vbi");
+    for (const auto& q : kQuantities) {
+      BarChart chart;
+      chart.value_label = fmt::format("reduction of the peak {} against the baseline (%)", q.key);
+      chart.title = fmt::format("{} reduction: paper and vbi", q.name);
+      for (const auto& name : names) {
+        if (name == r.baseline) continue;
+        const Case* c = r.find_case(name);
+        auto pr = paper_reduction(r, name, q);
+        if (!pr || !c) continue;
+        auto vr = case_reduction(r, *c, q);
+        JsonView pq = c->json["reduction_vs_baseline_realisations_percent"][r.probe][q.key];
+        auto m = pq["mean"].number(), se = pq["stderr"].number();
+        const int colour = r.colour_of(name);
+        chart.rows.push_back({"paper", *pr, 0, {}, colour, 0.22, -1, 0, false, c->label});
+        if (vr) chart.rows.push_back({"vbi", *vr, 0, {}, colour, 0.8, -1, 0, false, c->label});
+        if (m && se)
+          chart.rows.push_back({fmt::format("vbi, {} roads", pq["count"].text()),
+                                *m,
+                                *se,
+                                {},
+                                colour,
+                                0.5,
+                                -1,
+                                0,
+                                false,
+                                c->label});
+        tr.row({swatch(colour) + esc(c->label), q.name, pct(*pr), vr ? pct(*vr) : "",
+                vr ? signed1(*vr - *pr) : "",
+                m && se ? fmt::format("{:.1f} \u00b1 {:.1f}%", *m, *se) : std::string()},
+               {false, false, true, true, true, true});
+      }
+      if (chart.rows.empty()) continue;
+      h += figure(fmt::format("fig-paper-{}", q.key), render_bar_chart(chart),
+                  fmt::format("{} reduction per case: paper (pale), vbi primary realisation "
+                              "(solid), vbi paired over the realisations (\u00b1 standard "
+                              "error).",
+                              q.name),
+                  fmt::format(" data-figure=\"paper-reductions\" data-quantity=\"{}\"", q.key));
+    }
+    if (tr.rows() > 0) h += tr.html();
+  }
+
+  // Magnitudes compared, so that "-44 %" reads "vbi's response is 44 % smaller" for a
+  // deflection (negative) and for the absolute maxima alike.
+  Table t({"Case", "Response", "Paper", "vbi", "vbi magnitude vs paper"});
+  t.caption("Peak responses at the main-span centre: the paper's Tables 4\u20136 and vbi");
   for (const auto& name : names) {
     const Case* c = r.find_case(name);
     for (const auto& q : kQuantities) {
@@ -354,52 +506,45 @@ std::string section_paper(Results& r) {
       if (c) v = probe_value(*c, r.probe, q.summary_key);
       std::string diff;
       if (v && *p != 0) diff = signed1(100.0 * (std::abs(*v) / std::abs(*p) - 1.0)) + "%";
-      t.row({esc(c ? c->label : name), fmt::format("{} ({})", q.name, q.unit), num(*p * q.scale),
-             v ? num(*v * q.scale) : "", diff},
+      t.row({(c ? swatch(r.colour_of(name)) : std::string()) + esc(c ? c->label : name),
+             fmt::format("{} ({})", q.name, q.unit), num(*p * q.scale), v ? num(*v * q.scale) : "",
+             diff},
             {false, false, true, true, true});
     }
   }
-  h += t.html();
+  h += "<h3>Peak values</h3>\n" + t.html();
+
+  // Peak response against truck weight (written by the physics work when present).
+  JsonView tw = r.root["truck_weight_scaling"];
+  if (tw["rows"].size() > 0) {
+    Table tt({"Case", "Vehicle", "Weight (kN)", "w<sub>min</sub> (mm)", "|v|<sub>max</sub> (mm/s)",
+              "|a|<sub>max</sub> (m/s\u00b2)"});
+    tt.caption(fmt::format("Peak response against truck weight at <code>{}</code>",
+                           esc(tw["probe"].string().value_or(r.probe))));
+    for (std::size_t i = 0; i < tw["rows"].size(); ++i) {
+      JsonView row = tw["rows"].at(i);
+      const std::string cname = row["case"].text();
+      auto mm = [](std::optional<double> v) { return v ? num(*v * 1000) : std::string(); };
+      tt.row({(r.find_case(cname) ? swatch(r.colour_of(cname)) : std::string()) +
+                  esc(case_label(r, cname)),
+              esc(row["vehicle"].text()), num_opt(row["weight_kN"].number()),
+              mm(row["deflection_min_m"].number()), mm(row["velocity_absmax_m_s"].number()),
+              num_opt(row["acceleration_absmax_m_s2"].number())},
+             {false, false, true, true, true, true});
+    }
+    h += "<h3 id=\"truck-weight\">Peak response against truck weight</h3>\n" + tt.html();
+    std::string text;
+    if (auto pd = tw["paper_deflection_min_m"].number())
+      text += fmt::format("The paper's deflection is {} mm. ", num(*pd * 1000));
+    text += esc(tw["explanation"].text());
+    if (!text.empty()) h += "<p>" + text + "</p>\n";
+  }
+
   JsonView why = ref["explanations"];
   if (why.size() > 0) {
     h += "<h3>Why vbi differs</h3>\n<ul>\n";
     for (std::size_t i = 0; i < why.size(); ++i) h += "<li>" + esc(why.at(i).text()) + "</li>\n";
     h += "</ul>\n";
-  }
-  // The paper's claims are about reductions, so compare those as well.
-  JsonView pbase = cases[r.baseline];
-  if (r.is_study() && pbase.exists()) {
-    Table tr({"Case", "Response", "Paper reduction", "vbi reduction", "Difference (points)",
-              "vbi, paired over realisations"});
-    int rows = 0;
-    for (const auto& name : names) {
-      if (name == r.baseline) continue;
-      const Case* c = r.find_case(name);
-      for (const auto& q : kQuantities) {
-        auto pr = reduction(cases[name][q.summary_key].number(), pbase[q.summary_key].number());
-        std::optional<double> vr;
-        if (c) vr = case_reduction(r, *c, q);
-        if (!pr) continue;
-        std::string paired;
-        if (c) {
-          JsonView pq = c->json["reduction_vs_baseline_realisations_percent"][r.probe][q.key];
-          auto m = pq["mean"].number(), se = pq["stderr"].number();
-          if (m && se) paired = fmt::format("{:.1f} \u00b1 {:.1f}%", *m, *se);
-        }
-        tr.row({esc(c ? c->label : name), q.name, pct(*pr), vr ? pct(*vr) : "",
-                vr ? signed1(*vr - *pr) : "", paired},
-               {false, false, true, true, true, true});
-        ++rows;
-      }
-    }
-    if (rows > 0) {
-      h += "<h3>Reductions against the baseline</h3>\n";
-      h += "<p>The vbi reduction is that of the primary road realisation, as in the paper's "
-           "tables. The last column pairs every realisation with the baseline's realisation of "
-           "the same seed: mean \u00b1 standard error of those reductions. A difference smaller "
-           "than about twice the standard error cannot be told from the road's scatter.</p>\n";
-      h += tr.html();
-    }
   }
   return h;
 }
@@ -409,7 +554,10 @@ std::string section_vehicle_responses(Results& r) {
   Table t({"Case", "Vehicle", "|a<sub>body</sub>|<sub>max</sub> (m/s\u00b2)", "Contact losses",
            "Loss events (t s, tyre, duration s)"},
           true);
-  int rows = 0;
+  t.caption("Body acceleration peaks and contact losses");
+  BarChart body;
+  body.value_label = "peak vertical body acceleration |a| (m/s\u00b2)";
+  body.title = "Peak body acceleration per case";
   for (const auto& c : r.cases) {
     JsonView vs = c.json["vehicles"];
     for (std::size_t i = 0; i < vs.size(); ++i) {
@@ -422,65 +570,82 @@ std::string section_vehicle_responses(Results& r) {
                               esc(e["tyre"].text()), num_opt(e["duration_s"].number()));
       }
       if (ev.size() > 8) events += fmt::format("; \u2026 ({} in all)", ev.size());
-      t.row({esc(c.label), esc(v["name"].text()),
+      t.row({swatch(r.colour_of(c.name)) + esc(c.label), esc(v["name"].text()),
              num_opt(v["body_vertical_acceleration_absmax_m_s2"].number()),
              esc(v["contact_losses"].text()), events},
             {false, false, true, true, false});
-      ++rows;
+      if (auto a = v["body_vertical_acceleration_absmax_m_s2"].number())
+        body.rows.push_back({vs.size() > 1 ? c.label + ", " + v["name"].text() : c.label,
+                             *a,
+                             0,
+                             {},
+                             r.colour_of(c.name),
+                             0.55,
+                             -1,
+                             0,
+                             false,
+                             {}});
     }
   }
-  if (rows == 0) return {};
+  if (t.rows() == 0) return {};
   h += t.html();
-  // Histories of the vehicle: body acceleration of every case, tyre forces of the first case.
-  const Case& base = r.is_study() ? *r.find_case(r.baseline) : r.cases.front();
+  if (!body.rows.empty())
+    h += figure("fig-vehicle-body-peaks", render_bar_chart(body),
+                "Peak vertical acceleration of the vehicle body at its centre of mass, per case "
+                "(the weighted comfort values are in the comfort section).");
+  // Tyre forces of the baseline, one panel per axle: the solver writes
+  // "{vehicle}.{tyre}.force_N" with tyres such as "axle1-left".
+  const Case& base = r.reference_case();
+  const CsvTable* hist = r.history(base.name);
   JsonView vs = base.json["vehicles"];
-  for (std::size_t i = 0; i < vs.size(); ++i) {
+  const Timeline tl = timeline(r, base);
+  for (std::size_t i = 0; hist && hist->column("t_s") && i < vs.size(); ++i) {
     const std::string vname = vs.at(i)["name"].text();
-    std::vector<std::string> names{base.name};
-    for (const auto& c : r.cases)
-      if (c.name != base.name && names.size() < palette().size()) names.push_back(c.name);
-    LinePlot acc;
-    acc.x_label = "time t (s)";
-    acc.y_label = "body acceleration (m/s\u00b2)";
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      const CsvTable* hist = r.history(names[k]);
-      if (!hist || !hist->column("t_s") || !hist->column(vname + ".body_a_m_s2")) continue;
-      acc.series.push_back({case_label(r, names[k]), *hist->column("t_s"),
-                            *hist->column(vname + ".body_a_m_s2"), static_cast<int>(k),
-                            static_cast<int>(k), k == 0 ? 1.5 : 1.2});
-    }
-    if (!acc.series.empty())
-      h += figure(fmt::format("fig-vehicle-{}-acceleration", slug(vname)), render_line_plot(acc),
-                  fmt::format("Vertical acceleration of the body of <code>{}</code> at its "
-                              "centre of mass.",
-                              esc(vname)));
-    const CsvTable* hist = r.history(base.name);
-    if (!hist || !hist->column("t_s")) continue;
-    LinePlot force;
-    force.x_label = "time t (s)";
-    force.y_label = "tyre force (kN, compression +)";
-    const std::string prefix = vname + ".";
-    for (std::size_t k = 0; k < hist->header.size() && force.series.size() < palette().size();
-         ++k) {
+    const std::string prefix = vname + ".", suffix = ".force_N";
+    std::vector<std::pair<std::string, LinePlot>> axles;  // axle name -> its panel
+    for (std::size_t k = 0; k < hist->header.size(); ++k) {
       const std::string& col = hist->header[k];
-      if (col.rfind(prefix, 0) != 0 || col.find("tyre") == std::string::npos || col.size() < 2 ||
-          col.substr(col.size() - 2) != "_N")
+      if (col.size() <= prefix.size() + suffix.size() || col.rfind(prefix, 0) != 0 ||
+          col.compare(col.size() - suffix.size(), suffix.size(), suffix) != 0)
         continue;
+      const std::string tyre =
+          col.substr(prefix.size(), col.size() - prefix.size() - suffix.size());
+      const std::string axle = tyre.substr(0, tyre.find('-'));
+      auto it =
+          std::find_if(axles.begin(), axles.end(), [&](const auto& a) { return a.first == axle; });
+      if (it == axles.end()) {
+        LinePlot p;
+        p.x_label = "time t (s)";
+        p.y_label = "tyre force (kN, compression +)";
+        p.include_zero_y = true;
+        p.width = 440;
+        p.height = 220;
+        p.vmarkers = tl.markers;
+        p.title = fmt::format("Tyre forces of {}, {}", vname, axle);
+        axles.push_back({axle, p});
+        it = std::prev(axles.end());
+      }
       LineSeries s;
-      s.label = col.substr(prefix.size(), col.size() - prefix.size() - 2);
-      std::replace(s.label.begin(), s.label.end(), '_', ' ');
+      s.label = tyre;
       s.x = *hist->column("t_s");
       for (double v : hist->columns[k]) s.y.push_back(v / 1000);
-      s.colour = static_cast<int>(force.series.size());
+      s.colour = static_cast<int>(it->second.series.size()) + 1;
+      s.dash = static_cast<int>(it->second.series.size());
       s.width = 1.0;
-      force.series.push_back(std::move(s));
+      it->second.series.push_back(std::move(s));
     }
-    force.include_zero_y = true;
-    if (!force.series.empty())
-      h += figure(fmt::format("fig-vehicle-{}-tyres", slug(vname)), render_line_plot(force),
-                  fmt::format("Tyre forces of <code>{}</code> in {}; a force reaching zero "
-                              "is a contact loss.",
-                              esc(vname), esc(base.label)));
+    if (axles.empty()) {
+      r.note(fmt::format("histories/{}.csv has no {}*{} columns: no tyre-force plot", base.name,
+                         prefix, suffix));
+      continue;
+    }
+    std::vector<std::string> panels;
+    for (const auto& [axle, plot] : axles) panels.push_back(render_line_plot(plot));
+    h += figure(fmt::format("fig-vehicle-{}-tyres", slug(vname)), panel_grid(panels),
+                fmt::format("Tyre forces of <code>{}</code> in {}, one panel per axle; a force "
+                            "reaching zero is a contact loss.",
+                            esc(vname), esc(base.label)),
+                " data-figure=\"tyre-forces\"");
   }
   return h;
 }

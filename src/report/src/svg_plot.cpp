@@ -120,10 +120,12 @@ std::string render_line_plot(const LinePlot& plot) {
   // Transform to axis units (log10 for log axes), dropping points a log axis cannot show.
   std::vector<Polyline> data;
   Range xr, yr;
+  const bool zoom = plot.x_max > plot.x_min;
   for (const auto& s : plot.series) {
     Polyline p;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       double x = s.x[i], y = s.y[i];
+      if (zoom && (x < plot.x_min || x > plot.x_max)) continue;
       if (plot.log_x) x = x > 0 ? std::log10(x) : std::numeric_limits<double>::quiet_NaN();
       if (plot.log_y) y = y > 0 ? std::log10(y) : std::numeric_limits<double>::quiet_NaN();
       if (!std::isfinite(x) || !std::isfinite(y)) continue;
@@ -133,6 +135,11 @@ std::string render_line_plot(const LinePlot& plot) {
       yr.add(y);
     }
     data.push_back(std::move(p));
+  }
+  for (const auto& r : plot.references) yr.add(plot.log_y ? std::log10(r.y) : r.y);
+  if (zoom && !plot.log_x) {
+    xr.add(plot.x_min);
+    xr.add(plot.x_max);
   }
   Axis ax, ay;
   ax.build(xr, plot.log_x, false);
@@ -166,6 +173,10 @@ std::string render_line_plot(const LinePlot& plot) {
     double x = left;
     int row = 0;
     for (const auto& s : plot.series) {
+      if (!s.in_legend) {
+        legend_pos.emplace_back(-1, -1);
+        continue;
+      }
       const double w = 30 + text_width(s.label) + 18;
       if (x + w > width - right && x > left) {
         x = left;
@@ -188,6 +199,7 @@ std::string render_line_plot(const LinePlot& plot) {
       "<svg class=\"chart\" viewBox=\"0 0 {} {}\" width=\"{}\" height=\"{}\" role=\"img\" "
       "font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"{}\">\n",
       width, num(height), width, num(height), kFont);
+  if (!plot.title.empty()) svg += "<title>" + html_escape(plot.title) + "</title>\n";
   svg += fmt::format(
       "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"#ffffff\" stroke=\"none\"/>\n",
       num(left), num(top), num(pw), num(ph));
@@ -230,8 +242,52 @@ std::string render_line_plot(const LinePlot& plot) {
     svg += fmt::format(
         "<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" stroke-linejoin=\"round\"{} "
         "points=\"{}\"/>\n",
-        colour(s.colour), s.width,
+        s.stroke.empty() ? colour(s.colour) : s.stroke, s.width,
         *dash ? fmt::format(" stroke-dasharray=\"{}\"", dash) : std::string(), points);
+  }
+
+  // Span boundaries and other vertical markers, under the labels.
+  for (const auto& m : plot.vmarkers) {
+    const double mx = plot.log_x ? (m.x > 0 ? std::log10(m.x) : ax.lo - 1) : m.x;
+    if (mx < ax.lo || mx > ax.hi) continue;
+    svg += fmt::format(
+        "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#777777\" "
+        "stroke-width=\"1\" stroke-dasharray=\"3 3\"/>",
+        num(px(mx)), num(top), num(top + ph));
+    if (!m.label.empty())
+      svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555555\">{}</text>\n",
+                         num(px(mx) + 3), num(top + 11), html_escape(m.label));
+  }
+  // Reference values (a paper's peaks): dashed horizontal lines labelled at the right.
+  for (const auto& rline : plot.references) {
+    const double ry = plot.log_y ? std::log10(rline.y) : rline.y;
+    if (ry < ay.lo || ry > ay.hi) continue;
+    svg += fmt::format(
+        "<line x1=\"{0}\" y1=\"{2}\" x2=\"{1}\" y2=\"{2}\" stroke=\"{3}\" "
+        "stroke-width=\"1.2\" stroke-dasharray=\"6 3\"/><text x=\"{1}\" y=\"{4}\" "
+        "text-anchor=\"end\" font-size=\"10\" fill=\"{3}\">{5}</text>\n",
+        num(left), num(left + pw), num(py(ry)), colour(rline.colour), num(py(ry) - 3),
+        html_escape(rline.label));
+  }
+  // Peak markers: a ring at the sample that decides the series' peak, with its value.
+  for (std::size_t i = 0; i < plot.series.size(); ++i) {
+    const auto& s = plot.series[i];
+    if (s.peak == 0 || data[i].y.empty()) continue;
+    std::size_t k = 0;
+    for (std::size_t j = 1; j < data[i].y.size(); ++j) {
+      const bool better = s.peak < 0 ? data[i].y[j] < data[i].y[k]
+                                     : std::abs(data[i].y[j]) > std::abs(data[i].y[k]);
+      if (better) k = j;
+    }
+    const double vx = px(data[i].x[k]), vy = py(data[i].y[k]);
+    const double shown = plot.log_y ? std::pow(10.0, data[i].y[k]) : data[i].y[k];
+    svg += fmt::format(
+        "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"none\" stroke=\"{}\" "
+        "stroke-width=\"1.8\"/><text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"{}\" "
+        "font-weight=\"bold\">{:.3g}</text>\n",
+        num(vx), num(vy), s.stroke.empty() ? colour(s.colour) : s.stroke, num(vx + 6),
+        num(vy + (data[i].y[k] < 0 ? 14 : -6)), s.stroke.empty() ? colour(s.colour) : s.stroke,
+        shown);
   }
 
   // Frame, ticks and labels.
@@ -264,13 +320,15 @@ std::string render_line_plot(const LinePlot& plot) {
   // Legend above the plot area, so it never hides data.
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const auto& s = plot.series[i];
+    if (!s.in_legend) continue;
     const double x = legend_pos[i].first;
     const double y = 10 + legend_pos[i].second * 18 + 8;
     const char* dash = dash_pattern(s.dash);
     svg += fmt::format(
         "<g class=\"legend-item\"><line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" "
         "stroke-width=\"{}\"{}/><text x=\"{}\" y=\"{}\" fill=\"#222222\">{}</text></g>\n",
-        num(x), num(y), num(x + 24), num(y), colour(s.colour), std::max(2.0, s.width),
+        num(x), num(y), num(x + 24), num(y), s.stroke.empty() ? colour(s.colour) : s.stroke,
+        std::max(2.0, s.width),
         *dash ? fmt::format(" stroke-dasharray=\"{}\"", dash) : std::string(), num(x + 30),
         num(y + 4), html_escape(s.label));
   }
@@ -285,6 +343,7 @@ std::string render_bar_chart(const BarChart& chart) {
     r.add(row.value - row.spread);
     r.add(row.value + row.spread);
     for (double s : row.samples) r.add(s);
+    if (row.has_reference) r.add(row.reference);
   }
   LinearAxis a = nice_axis(r.lo, r.hi, 6);
   double label_w = 0;
@@ -296,13 +355,28 @@ std::string render_bar_chart(const BarChart& chart) {
     label_w = std::max(label_w, text_width(l));
     labels.push_back(std::move(l));
   }
+  // Rows are laid out top to bottom; a group heading takes a row of its own.
+  const double row_h = 24, head_h = 20;
+  bool any_reference = false;
+  for (const auto& row : chart.rows) any_reference = any_reference || row.has_reference;
+  const double top = any_reference && !chart.reference_label.empty() ? 28 : 10;
+  std::vector<double> yc(chart.rows.size());
+  std::vector<bool> heading(chart.rows.size(), false);
+  double y = top;
+  for (std::size_t i = 0; i < chart.rows.size(); ++i) {
+    if (!chart.rows[i].group.empty() &&
+        (i == 0 || chart.rows[i].group != chart.rows[i - 1].group)) {
+      heading[i] = true;
+      y += head_h;
+    }
+    yc[i] = y + row_h / 2;
+    y += row_h;
+  }
   const double width = chart.width;
   const double left = label_w + 16;
   const double right = 150;
-  const double top = 10;
-  const double row_h = 26;
   const double bottom = 46;
-  const double ph = std::max<double>(1, chart.rows.size()) * row_h;
+  const double ph = std::max(y - top, row_h);
   const double height = top + ph + bottom;
   const double pw = width - left - right;
   auto px = [&](double v) { return left + (v - a.lo) / (a.hi - a.lo) * pw; };
@@ -311,39 +385,62 @@ std::string render_bar_chart(const BarChart& chart) {
       "<svg class=\"chart\" viewBox=\"0 0 {} {}\" width=\"{}\" height=\"{}\" role=\"img\" "
       "font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"{}\">\n",
       width, num(height), width, num(height), kFont);
+  if (!chart.title.empty()) svg += "<title>" + html_escape(chart.title) + "</title>\n";
   svg += "<g stroke=\"#c8c8c8\" stroke-width=\"0.8\">";
   for (double t : a.ticks)
     svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\"/>", num(px(t)), num(top),
                        num(top + ph));
   svg += "</g>\n";
+  if (any_reference && !chart.reference_label.empty())
+    svg += fmt::format(
+        "<g><line x1=\"{0}\" y1=\"8\" x2=\"{0}\" y2=\"22\" stroke=\"#222222\" "
+        "stroke-width=\"2.5\"/>"
+        "<text x=\"{1}\" y=\"19\" fill=\"#222222\">{2}</text></g>\n",
+        num(left + 4), num(left + 12), html_escape(chart.reference_label));
   for (std::size_t i = 0; i < chart.rows.size(); ++i) {
     const auto& row = chart.rows[i];
-    const double yc = top + (i + 0.5) * row_h;
+    const double c = yc[i];
+    if (heading[i])
+      svg +=
+          fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\" fill=\"#222222\">{}</text>\n",
+                      num(8), num(c - row_h / 2 - 5), html_escape(row.group));
     const double x0 = px(0), x1 = px(row.value);
     svg += fmt::format(
-        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" fill-opacity=\"0.55\" "
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" fill-opacity=\"{}\" "
         "stroke=\"{}\"/>",
-        num(std::min(x0, x1)), num(yc - 8), num(std::abs(x1 - x0)), 16, colour(row.colour),
-        colour(row.colour));
+        num(std::min(x0, x1)), num(c - 8), num(std::abs(x1 - x0)), 16, colour(row.colour),
+        row.opacity, colour(row.colour));
     if (row.spread > 0) {
       const double e0 = px(row.value - row.spread), e1 = px(row.value + row.spread);
       svg += fmt::format(
           "<g stroke=\"#222222\" stroke-width=\"1.4\"><line x1=\"{0}\" y1=\"{2}\" x2=\"{1}\" "
           "y2=\"{2}\"/><line x1=\"{0}\" y1=\"{3}\" x2=\"{0}\" y2=\"{4}\"/><line x1=\"{1}\" "
           "y1=\"{3}\" x2=\"{1}\" y2=\"{4}\"/></g>",
-          num(e0), num(e1), num(yc), num(yc - 6), num(yc + 6));
+          num(e0), num(e1), num(c), num(c - 6), num(c + 6));
     }
-    for (double s : row.samples)
+    for (std::size_t k = 0; k < row.samples.size(); ++k) {
+      const bool hl = static_cast<int>(k) == row.highlight;
+      svg +=
+          hl ? fmt::format(
+                   "<circle cx=\"{}\" cy=\"{}\" r=\"4.5\" fill=\"#ffffff\" stroke=\"#222222\" "
+                   "stroke-width=\"1.8\"/>",
+                   num(px(row.samples[k])), num(c))
+             : fmt::format(
+                   "<circle cx=\"{}\" cy=\"{}\" r=\"2.2\" fill=\"#222222\" fill-opacity=\"0.6\"/>",
+                   num(px(row.samples[k])), num(c));
+    }
+    if (row.has_reference)
       svg += fmt::format(
-          "<circle cx=\"{}\" cy=\"{}\" r=\"2.2\" fill=\"#222222\" fill-opacity=\"0.6\"/>",
-          num(px(s)), num(yc));
+          "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#222222\" "
+          "stroke-width=\"2.5\"/>",
+          num(px(row.reference)), num(c - 11), num(c + 11));
     svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"#222222\">{}</text>",
-                       num(left - 8), num(yc + 4), html_escape(labels[i]));
+                       num(left - 8), num(c + 4), html_escape(labels[i]));
     const std::string value = row.spread > 0
                                   ? fmt::format("{:.4g} \u00b1 {:.2g}", row.value, row.spread)
                                   : fmt::format("{:.4g}", row.value);
     svg += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#222222\">{}</text>\n", num(left + pw + 8),
-                       num(yc + 4), html_escape(value));
+                       num(c + 4), html_escape(value));
   }
   svg += fmt::format(
       "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333333\"/>\n",

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates gallery/: runs the built-in arch study (numbers, frames, animation,
-# report) into a scratch folder and keeps the pieces worth looking at: the report,
-# two stills of the original bridge, the preview animation, and the side-by-side
-# animation when it is small. Fails if the gallery would exceed 10 MB.
+# report) into a scratch folder and keeps the report, summary.json and every file the
+# report links (stills, animations, previews), so that no link of gallery/report.html
+# is broken (tests/report: Gallery.ReportLinksOnlyFilesThatAreThereAndIsSmall checks it).
+# Fails if the gallery would exceed 10 MB or the report 2 MB.
 # Usage: bash scripts/refresh-gallery.sh [--realisations N]
 #        bash scripts/refresh-gallery.sh --from DIR   (reuse a finished `vbi run` of the default study)
 set -euo pipefail
@@ -18,16 +19,24 @@ else
   cmake --build --preset release -j "$(nproc)" --target vbi
   ./build/release/src/cli/vbi run --out "$work/out" "$@"
 fi
-rm -rf gallery.new && mkdir -p gallery.new/stills gallery.new/animation
+[ -f "$work/out/report.html" ] || { echo "refresh-gallery: no report.html in the results" >&2; exit 1; }
+rm -rf gallery.new && mkdir -p gallery.new
 cp "$work/out/report.html" gallery.new/report.html
 cp "$work/out/summary.json" gallery.new/summary.json
-for f in original-three-quarter original-deck-close-up composite-longitudinal-beams-three-quarter; do
-  [ -f "$work/out/stills/$f.png" ] && cp "$work/out/stills/$f.png" gallery.new/stills/
-done
-cp "$work/out"/animation/*.webp gallery.new/animation/ 2>/dev/null || true
-[ -f "$work/out/animation/original.mp4" ] && cp "$work/out/animation/original.mp4" gallery.new/animation/
-if [ -f "$work/out/animation/side-by-side.mp4" ] && [ "$(stat -c %s "$work/out/animation/side-by-side.mp4")" -lt 4000000 ]; then
-  cp "$work/out/animation/side-by-side.mp4" gallery.new/animation/
+# Every relative href/src/poster of the report (data: URIs and #anchors excluded),
+# percent-decoded, copied with its folders. Paths are confined to the results folder.
+grep -oE '(href|src|poster)="[^"#][^"]*"' "$work/out/report.html" | sed -E 's/^[a-z]+="//; s/"$//' |
+  grep -v '^data:' | sort -u | while IFS= read -r link; do
+    rel="$(printf '%b' "${link//%/\\x}")"
+    case "$rel" in /* | *..*) echo "refresh-gallery: skipping unsafe link $rel" >&2; continue ;; esac
+    [ -f "$work/out/$rel" ] || { echo "refresh-gallery: the report links $rel, which is missing" >&2; exit 1; }
+    mkdir -p "gallery.new/$(dirname "$rel")"
+    cp "$work/out/$rel" "gallery.new/$rel"
+  done
+report_size=$(stat -c %s gallery.new/report.html)
+if [ "$report_size" -gt 2000000 ]; then
+  echo "refresh-gallery: report.html is $report_size bytes (> 2 MB); not replaced" >&2
+  exit 1
 fi
 size=$(du -sb gallery.new | cut -f1)
 if [ "$size" -gt 10000000 ]; then
@@ -35,4 +44,4 @@ if [ "$size" -gt 10000000 ]; then
   exit 1
 fi
 rm -rf gallery && mv gallery.new gallery
-echo "refresh-gallery: gallery/ refreshed ($size bytes)"
+echo "refresh-gallery: gallery/ refreshed ($size bytes, report $report_size bytes)"

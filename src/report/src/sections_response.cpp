@@ -78,7 +78,7 @@ std::string history_panel(Results& r, const std::string& case_name, const std::s
 
 /// A grid of panels (two columns on wide screens) in one figure.
 std::string panel_grid(const std::vector<std::string>& panels) {
-  std::string h = "<div class=\"panels\">";
+  std::string h = panels.size() == 1 ? "<div class=\"panels one\">" : "<div class=\"panels\">";
   for (const auto& p : panels) h += "<div class=\"panel\">" + p + "</div>";
   return h + "</div>";
 }

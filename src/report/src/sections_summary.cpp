@@ -179,7 +179,10 @@ std::string section_comfort(Results& r) {
   std::string h;
   bool any = false;
   for (const auto& c : r.cases) any = any || c.json["comfort"].exists();
-  h += "<p>The paper's reason for the study is discomfort on the deck. Two audiences: the "
+  if (r.root["paper_reference"].exists())
+    h += "<p>The paper's reason for the study is discomfort: the deck vibrates enough to make "
+         "drivers and pedestrians uncomfortable.</p>\n";
+  h += "<p>Two audiences: the "
        "<strong>driver</strong>, judged by ISO 2631-1:1997 (whole-body vibration): the vertical "
        "body acceleration weighted with W<sub>k</sub> (Annex A), its RMS a<sub>w</sub>, the "
        "maximum 1 s running RMS (MTVV) and the vibration dose value VDV, with a<sub>w</sub> "

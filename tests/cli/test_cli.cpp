@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -326,6 +327,82 @@ TEST(CliRun, SprungMassWritesTheContractFiles) {
   // Files are written atomically: no temporary file may survive a successful run.
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_FALSE(contains(e.path().filename().string(), ".tmp")) << e.path();
+}
+
+// ---------------------------------------------------------------------------
+// Nothing written or deleted outside --out (issue 17, item 1)
+
+// The test scene with rendering on at a tiny size, so frames and an animation are made.
+std::vector<std::string> rendering_scene_lines() {
+  auto lines = valid_scene_lines();
+  replace_line(lines, "enabled = false", "width_px = 32\nheight_px = 18\nfps = 2\nmsaa = 1");
+  return lines;
+}
+
+std::size_t files_in(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.is_regular_file() ? 1 : 0;
+  return n;
+}
+
+TEST(CliSafety, AbsoluteSceneNameIsBadInputAndLeavesThatFolderAlone) {
+  TempDir dir;
+  const fs::path victim = dir.path() / "victim";
+  fs::create_directories(victim);
+  std::ofstream(victim / "keep.txt") << "precious\n";
+  auto lines = rendering_scene_lines();
+  lines.insert(lines.begin(), "name = \"" + victim.string() + "\"");
+  fs::path scene = dir.write("n.toml", joined(lines));
+
+  Result v = run_vbi({"validate", scene.string()});
+  EXPECT_EQ(v.exit_code, 2) << v.out << v.err;
+  EXPECT_TRUE(contains(v.err, scene.string() + ":1:8: name: ")) << v.err;
+
+  Result r = run_vbi({"run", scene.string(), "--out", (dir.path() / "out").string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(victim / "keep.txt"));
+  EXPECT_EQ(files_in(victim), 1u);
+}
+
+TEST(CliSafety, StudyCaseNamedDotDotIsBadInputAndCannotEmptyOut) {
+  TempDir dir;
+  auto lines = rendering_scene_lines();
+  lines.push_back("[[cases]]");
+  lines.push_back("name = \"..\"");
+  const std::string text = joined(lines);
+  fs::path scene = dir.write("study.toml", text);
+  const int line = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+
+  Result v = run_vbi({"validate", scene.string()});
+  EXPECT_EQ(v.exit_code, 2) << v.out << v.err;
+  EXPECT_TRUE(contains(v.err, scene.string() + ":" + std::to_string(line) + ":8: cases[0].name: "))
+      << v.err;
+
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "mine.txt") << "not vbi's\n";
+  for (int run = 0; run < 2; ++run) {
+    Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--quiet"});
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_TRUE(fs::exists(out / "mine.txt")) << "run " << run;
+  }
+}
+
+TEST(CliSafety, RerunRemovesOnlyVbisOwnFrames) {
+  TempDir dir;
+  auto lines = rendering_scene_lines();
+  lines.insert(lines.begin(), "name = \"frames-test\"");
+  fs::path scene = dir.write("f.toml", joined(lines));
+  const fs::path out = dir.path() / "out";
+  const fs::path frames = out / "frames" / "frames-test";
+  fs::create_directories(frames);
+  std::ofstream(frames / "notes.txt") << "mine\n";
+  std::ofstream(frames / "frame_99999.png") << "stale\n";
+  Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--no-report", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(frames / "notes.txt"));
+  EXPECT_FALSE(fs::exists(frames / "frame_99999.png"));
+  EXPECT_TRUE(fs::exists(frames / "frame_00000.png"));
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 #include <memory>
 
 #include "commands.h"
+#include "vbi/core/error.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_paths.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
 
@@ -29,6 +31,12 @@ int run(const RunArgs& args) {
     log::info("no scene given: running the built-in arch bridge reinforcement study ({})",
               scene.string());
   auto study = simulation::load_study(scene);
+  // The reader rejects unusable names; this backstop keeps a reader bug from writing
+  // outside --out.
+  for (const auto& c : study.cases)
+    if (auto why = path_component_problem(c.name); !why.empty())
+      throw Error(
+          fmt::format("internal error: case name \"{}\" passed the reader: {}", c.name, why));
   simulation::StudyOptions options;
   options.render = args.render;
   options.report = args.report;

@@ -2,10 +2,13 @@
 // colour range serve every case, so cases can be compared picture to picture.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "vbi/core/atomic_file.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_paths.h"
 #include "vbi/core/progress.h"
 #include "vbi/render/animation.h"
 #include "vbi/render/image.h"
@@ -86,6 +89,19 @@ render::RenderSettings settings_for(const RenderSpec& r, const std::string& came
   return s;
 }
 
+// What vbi itself puts in a frames folder: frame_NNNNN.png and, from a killed run, the
+// hidden temporaries of those (see temp_name_for). Nothing else there is ever deleted.
+bool is_frame_file(const std::string& name) {
+  auto frame = [](std::string_view s) {
+    if (s.size() != 15 || s.substr(0, 6) != "frame_" || s.substr(11) != ".png") return false;
+    return std::all_of(s.begin() + 6, s.begin() + 11, [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (frame(name)) return true;
+  // ".frame_NNNNN.tmpPID-K.png"
+  return name.size() > 16 && name.rfind(".frame_", 0) == 0 && name.find(".tmp", 12) == 12 &&
+         name.size() >= 4 && name.substr(name.size() - 4) == ".png";
+}
+
 std::size_t frame_count(const CaseOutcome& c) {
   const auto& frames = c.realisations.front().frames;
   const auto& r = c.spec->render;
@@ -146,7 +162,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
       render::Renderer r(spec.bridge->model, spec.bridge->deck,
                          settings_for(spec.render, camera, colour_range), amplification);
       fs::path rel = fs::path("stills") / fmt::format("{}-{}.png", spec.name, camera);
-      render::write_png(out / rel, r.render(frame_state(*c, frames[si])));
+      render::write_png(path_inside(out, rel), r.render(frame_state(*c, frames[si])));
       stills.push_back(rel.string());
     }
     if (cj) (*cj)["stills"] = stills;
@@ -155,8 +171,8 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     render::Renderer r(spec.bridge->model, spec.bridge->deck,
                        settings_for(spec.render, spec.render.camera, colour_range), amplification);
     const std::size_t n = frame_count(*c);
-    fs::remove_all(out / "frames" /
-                   spec.name);  // a shorter rerun must not leave stale frames behind
+    // A shorter rerun must not leave stale frames behind; only vbi's own files go.
+    remove_outputs_in(out, fs::path("frames") / spec.name, is_frame_file);
     for (std::size_t i = 0; i < n; ++i) {
       render::write_png(render::frame_path(out, spec.name, static_cast<int>(i)),
                         r.render(frame_state(*c, frames[i])));
@@ -166,8 +182,9 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     fs::path mp4 = fs::path("animation") / (spec.name + ".mp4");
     fs::path preview = want_preview ? fs::path("animation") / (spec.name + ".webp") : fs::path();
     fs::create_directories(out / "animation");
-    auto anim = render::assemble_animation(out / "frames" / spec.name, spec.render.fps, out / mp4,
-                                           preview.empty() ? fs::path() : out / preview);
+    auto anim = render::assemble_animation(
+        path_inside(out, fs::path("frames") / spec.name), spec.render.fps, path_inside(out, mp4),
+        preview.empty() ? fs::path() : path_inside(out, preview));
     if (cj) {
       (*cj)["frames"] = {{"folder", (fs::path("frames") / spec.name).string()},
                          {"count", n},
@@ -195,7 +212,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     render::Renderer right(partner->spec->bridge->model, partner->spec->bridge->deck,
                            settings_for(half, rs.camera, colour_range), amplification);
     const std::size_t n = std::min(frame_count(*baseline), frame_count(*partner));
-    fs::remove_all(out / "frames" / "side-by-side");
+    remove_outputs_in(out, fs::path("frames") / "side-by-side", is_frame_file);
     const auto& fa = baseline->realisations.front().frames;
     const auto& fb = partner->realisations.front().frames;
     std::size_t j = 0;

@@ -10,6 +10,7 @@
 #include "vbi/bridges/simple_beam.h"
 #include "vbi/core/data_paths.h"
 #include "vbi/core/error.h"
+#include "vbi/core/output_paths.h"
 #include "vbi/simulation/bridge_input.h"
 #include "vbi/simulation/road_input.h"
 #include "vbi/simulation/vehicle_input.h"
@@ -21,6 +22,16 @@ using scene::Range;
 using scene::Table;
 
 namespace {
+
+// A name as it can be shown in a one-line message: control bytes as \xNN.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    out += (c < 0x20 || c == 0x7f) ? fmt::format("\\x{:02x}", c) : std::string(1, ch);
+  }
+  return out;
+}
 
 // ---------------------------------------------------------------------------
 // Bridges: a registry from `type` to its reader, so new generators plug in here.
@@ -84,7 +95,8 @@ std::vector<bridges::ProbePoint> read_probes(const Table& root) {
   for (const Table& t : root.tables("probes")) {
     bridges::ProbePoint p;
     p.name = t.string("name");
-    if (p.name.empty()) t.fail("name", "expected a non-empty probe name");
+    if (auto why = csv_header_problem(p.name); !why.empty())
+      t.fail("name", fmt::format("probe name \"{}\": {}", printable(p.name), why));
     if (!names.insert(p.name).second)
       t.fail("name", fmt::format("probe \"{}\" is defined twice", p.name));
     p.x = t.number("x_m", Range{});
@@ -121,6 +133,8 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
         "expected a vehicle preset name (scenes/vehicles/NAME.toml) or a [vehicles.model] table");
   }
   v.name = t.string("name", v.model.name.empty() ? fmt::format("vehicle-{}", index) : v.model.name);
+  if (auto why = csv_header_problem(v.name); !why.empty())
+    t.fail("name", fmt::format("vehicle name \"{}\": {}", printable(v.name), why));
   bool has_kmh = t.has("speed_km_h"), has_ms = t.has("speed_m_s");
   if (has_kmh == has_ms)
     t.fail(has_kmh ? "speed_m_s" : "speed_km_h", "give exactly one of speed_km_h and speed_m_s");
@@ -272,13 +286,27 @@ CaseSpec read_case(const Table& root, const std::string& name) {
 
 namespace {
 
+// Case names become file and folder names under --out (histories/NAME.csv, frames/NAME/...).
 std::string check_case_name(const Table& t, const std::string& key) {
   std::string n = t.string(key);
   bool ok = !n.empty() && std::all_of(n.begin(), n.end(), [](char ch) {
     return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.';
   });
   if (!ok)
-    t.fail(key, fmt::format("expected a name of letters, digits, '-', '_' or '.', got \"{}\"", n));
+    t.fail(key, fmt::format("expected a name of letters, digits, '-', '_' or '.', got \"{}\"",
+                            printable(n)));
+  if (auto why = path_component_problem(n); !why.empty())
+    t.fail(key, fmt::format("\"{}\": {}", n, why));
+  return n;
+}
+
+// The single scene's case name: given as `name`, or the file's stem.
+std::string check_scene_name(const Table& root, const fs::path& path) {
+  const bool given = root.has("name");
+  std::string n = root.string("name", path.stem().string());
+  if (auto why = path_component_problem(n); !why.empty())
+    root.fail("name", fmt::format("{}\"{}\" names the output files: {}",
+                                  given ? "" : "the scene file's name ", printable(n), why));
   return n;
 }
 
@@ -292,7 +320,7 @@ StudySpec load_study(const fs::path& path) {
   if (!root.has("cases")) {
     s.is_study = false;
     s.title = root.string("title", path.stem().string());
-    std::string name = root.string("name", path.stem().string());
+    std::string name = check_scene_name(root, path);
     s.cases.push_back(read_case(root, name));
     root.finish();
     return s;
@@ -310,6 +338,14 @@ StudySpec load_study(const fs::path& path) {
   for (const Table& e : entries) {
     std::string name = check_case_name(e, "name");
     if (!names.insert(name).second) e.fail("name", fmt::format("case \"{}\" appears twice", name));
+    // frames/side-by-side and animation/side-by-side.mp4 belong to the paired animation.
+    if (name == "side-by-side")
+      e.fail("name", "\"side-by-side\" is reserved for the paired animation's files");
+    // road/NAME-psd.csv of one case must not be road/NAME.csv of another.
+    for (const auto& other : names)
+      if (other + "-psd" == name || name + "-psd" == other)
+        e.fail("name", fmt::format("cases \"{}\" and \"{}\" would both write road/{}.csv", other,
+                                   name, name.size() > other.size() ? name : other));
     Table base = root;
     if (e.has("scene")) {
       fs::path scene_path = e.file_path("scene");

@@ -8,6 +8,7 @@
 
 #include "vbi/core/data_paths.h"
 #include "vbi/core/error.h"
+#include "vbi/core/output_paths.h"
 
 namespace vbi::simulation {
 
@@ -153,6 +154,8 @@ vehicle::VehicleModel read_model(const Table& table) {
     const Table& t = tyre_tables[i];
     vehicle::Tyre ty;
     ty.name = t.string("name", fmt::format("tyres[{}]", i));
+    // Tyre names head the history CSV's force columns.
+    if (auto why = csv_header_problem(ty.name); !why.empty()) t.fail("name", why);
     ty.position = read_point(t, "position_m", 2);
     ty.radius = t.number("radius_m", Range{0.0, 5.0, true, false, "m"}, 0.5);
     ty.width = t.number("width_m", Range{0.0, 5.0, true, false, "m"}, 0.3);

@@ -4,6 +4,9 @@
 // accessors, then read_case for a small simple beam.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 
 #include "vbi/core/error.h"
@@ -55,6 +58,79 @@ TEST(SceneFuzzRegression, CaseWithAHugeIntegerLengthIsRead) {
       "I_m4 = 2.9\nmass_per_length_kg_m = 2303.0\nelements = 4\n"
       "[[vehicles]]\npreset = \"sprung-mass\"\nspeed_km_h = 100.0\n";
   EXPECT_EQ(read_like_the_fuzzer(scene), "");
+}
+
+// Debian's toml++ 3.3.0 recursed once per dotted-key segment and overflowed the stack on
+// 80 KB of `a.a.a...` (exit 139). Depth is measured before the text reaches it.
+std::string repeated(const std::string& unit, int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) s += unit;
+  return s;
+}
+
+void expect_too_deep(const std::string& text, const std::string& where) {
+  std::string e = read_like_the_fuzzer(text);
+  EXPECT_NE(e.find(where), std::string::npos) << e.substr(0, 200);
+  EXPECT_NE(e.find("nest deeper than 64 levels"), std::string::npos) << e.substr(0, 200);
+}
+
+TEST(SceneFuzzRegression, DeepDottedKeyIsAnInputErrorNotACrash) {
+  // python3 -c "print('a'+'.a'*39999+' = 1')": the 64th dot is at column 128.
+  expect_too_deep("a" + repeated(".a", 39999) + " = 1\n", "fuzz.toml:1:128: ");
+  expect_too_deep("[" + repeated("a.", 40000) + "a]\nx = 1\n", "fuzz.toml:1:");
+  expect_too_deep("x = {" + repeated("a.", 40000) + "a = 1}\n", "fuzz.toml:1:");
+  // Dotted keys under a deep header add up.
+  expect_too_deep("[" + repeated("a.", 40) + "a]\n" + repeated("b.", 30) + "b = 1\n",
+                  "fuzz.toml:2:");
+}
+
+TEST(SceneFuzzRegression, DeepArraysAndInlineTablesAreInputErrors) {
+  expect_too_deep("a = " + repeated("[", 100000) + "\n", "fuzz.toml:1:");
+  expect_too_deep("a = " + repeated("{b = ", 20000) + "1" + repeated("}", 20000) + "\n",
+                  "fuzz.toml:1:");
+  // Across lines inside an array.
+  expect_too_deep("a = [\n" + repeated("[\n", 100) + "1" + repeated("]", 101) + "\n", "fuzz.toml:");
+}
+
+TEST(SceneFuzzRegression, DepthCountsOnlyStructureNotStringsOrComments) {
+  // Brackets, braces and dots inside strings and comments are text, not nesting.
+  const std::string text = "s = \"" + repeated("[{.", 1000) + "\"\nt = '''\n" +
+                           repeated("[[", 1000) + "'''\n# " + repeated("[.", 1000) + "\n" + "\"" +
+                           repeated("q.", 100) + "\".b = 1\n" + "a" + repeated(".a", 55) +
+                           " = [[1], {x = [2]}]\n";
+  auto doc = Document::parse(text, "ok.toml");
+  EXPECT_TRUE(doc->root().has("s"));
+  EXPECT_TRUE(doc->root().has("a"));
+}
+
+TEST(SceneFuzzRegression, OversizedSceneIsAnInputError) {
+  std::string text = "# " + std::string(16u << 20, 'x') + "\n";
+  std::string e = read_like_the_fuzzer(text);
+  EXPECT_NE(e.find("at most 16 MiB"), std::string::npos) << e.substr(0, 200);
+}
+
+TEST(SceneFuzzRegression, ExtendsChainIsBoundedAsAWhole) {
+  // 9 MiB + 9 MiB: each file alone is allowed, together they are not.
+  const std::string pad = "# " + std::string(9u << 20, 'x') + "\n";
+  std::map<std::string, std::string> files{{"/m/a.toml", "extends = \"b.toml\"\n" + pad},
+                                           {"/m/b.toml", pad + "x = 1\n"}};
+  FileSource source = [&](const std::filesystem::path& p,
+                          std::size_t max_bytes) -> std::optional<std::string> {
+    auto it = files.find(p.lexically_normal().string());
+    if (it == files.end()) return std::nullopt;
+    return it->second.substr(0, max_bytes + 1);
+  };
+  try {
+    Document::load("/m/a.toml", source);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    // Reported where the base is named.
+    EXPECT_NE(std::string(e.what()).find("/m/a.toml:1:11: extends: "), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 16 MiB"), std::string::npos) << e.what();
+  }
+  files["/m/b.toml"] = "x = 1\n";
+  EXPECT_EQ(Document::load("/m/a.toml", source)->root().number("x", Range{}), 1.0);
 }
 
 }  // namespace

@@ -5,10 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <set>
-#include <sstream>
 
+#include "prescan.h"
 #include "vbi/core/text.h"
 
 namespace vbi::scene {
@@ -96,6 +97,7 @@ SourceLocation location_of(const toml::source_region& r, const std::string& fall
 }
 
 std::unique_ptr<toml::table> parse_text(std::string_view text, const std::string& name) {
+  prescan(text, name);
   try {
     return std::make_unique<toml::table>(toml::parse(text, name));
   } catch (const toml::parse_error& e) {
@@ -104,21 +106,20 @@ std::unique_ptr<toml::table> parse_text(std::string_view text, const std::string
   }
 }
 
-std::string read_file(const fs::path& path, const SourceLocation& referenced_from,
-                      const std::string& key) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    SourceLocation where = referenced_from;
-    if (where.file.empty()) where.file = path.string();
+std::string read_file(const FileSource& source, const fs::path& path, std::size_t max_bytes,
+                      const SourceLocation& referenced_from, const std::string& key) {
+  std::optional<std::string> text = source(path, max_bytes);
+  SourceLocation where = referenced_from;
+  if (where.file.empty()) where.file = path.string();
+  if (!text)
     throw InputError(where, key,
                      fmt::format("cannot read scene file {}: no such file", path.string()));
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (!in && !in.eof())
-    throw InputError(SourceLocation{path.string()}, "", "cannot read scene file");
-  return buffer.str();
+  if (text->size() > max_bytes)
+    throw InputError(where, key,
+                     fmt::format("scene file {} is too large: a scene and its `extends` bases "
+                                 "hold at most {} MiB together",
+                                 path.string(), kMaxSceneBytes >> 20));
+  return std::move(*text);
 }
 
 // Files are shown as given on the command line (relative stays relative).
@@ -139,15 +140,38 @@ std::shared_ptr<Document> Document::parse(std::string_view text, const std::stri
   return doc;
 }
 
-std::shared_ptr<Document> Document::load(const fs::path& path) {
+FileSource disk_files() {
+  return [](const fs::path& path, std::size_t max_bytes) -> std::optional<std::string> {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return std::nullopt;
+    // Only as much as may be used: a 300 MB base is refused, not read.
+    const auto size = fs::file_size(path, ec);
+    const std::size_t want =
+        ec ? max_bytes + 1
+           : static_cast<std::size_t>(std::min<std::uintmax_t>(size, max_bytes + 1));
+    std::ifstream in(path, std::ios::binary);
+    std::string text(want, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    if (in.bad() || !in.is_open())
+      throw InputError(SourceLocation{path.string()}, "", "cannot read scene file");
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    return text;
+  };
+}
+
+std::shared_ptr<Document> Document::load(const fs::path& path) { return load(path, disk_files()); }
+
+std::shared_ptr<Document> Document::load(const fs::path& path, const FileSource& source) {
   std::shared_ptr<Document> doc(new Document());
+  std::size_t budget = kMaxSceneBytes;  // what the rest of the chain may still hold
   doc->path_ = path;
   std::vector<fs::path> chain;  // canonical paths, to detect cycles
   fs::path current = path;
   SourceLocation referenced_from;
   std::string referencing_key;
   for (;;) {
-    std::string text = read_file(current, referenced_from, referencing_key);
+    std::string text = read_file(source, current, budget, referenced_from, referencing_key);
+    budget -= text.size();
     std::error_code ec;
     fs::path canonical = fs::weakly_canonical(current, ec);
     if (std::find(chain.begin(), chain.end(), canonical) != chain.end()) {

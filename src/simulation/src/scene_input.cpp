@@ -312,8 +312,10 @@ std::string check_scene_name(const Table& root, const fs::path& path) {
 
 }  // namespace
 
-StudySpec load_study(const fs::path& path) {
-  auto doc = scene::Document::load(path);
+StudySpec load_study(const fs::path& path) { return load_study(path, scene::disk_files()); }
+
+StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
+  auto doc = scene::Document::load(path, source);
   Table root = doc->root();
   StudySpec s;
   s.scene_file = path;
@@ -352,7 +354,7 @@ StudySpec load_study(const fs::path& path) {
       auto& d = docs[scene_path];
       if (!d) {
         try {
-          d = scene::Document::load(scene_path);
+          d = scene::Document::load(scene_path, source);
         } catch (const InputError& err) {
           if (err.where().file == scene_path.string() && err.where().line == 0)
             e.fail("scene", err.detail());

@@ -4,6 +4,7 @@
 // remembers which keys were asked for, so finish() can reject the rest with a
 // "did you mean" hint. Every error names file:line:column and the key path.
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -101,12 +102,24 @@ class Table {
   std::shared_ptr<std::vector<std::string>> asked_;
 };
 
+/// Where scene files are read from: the disk, or a map in memory (tests, the fuzzer).
+/// Returns the text of `path`, at most `max_bytes` + 1 bytes of it (so an oversized file
+/// is seen without reading it all), or nullopt when there is no such file.
+using FileSource = std::function<std::optional<std::string>(const std::filesystem::path& path,
+                                                            std::size_t max_bytes)>;
+
+/// Reads regular files from the disk; throws InputError when one cannot be read.
+FileSource disk_files();
+
 /// A parsed scene file with its `extends` chain merged in.
 class Document : public std::enable_shared_from_this<Document> {
  public:
   /// Reads `path`; throws InputError for a missing file, malformed TOML (with its
   /// line and column), an `extends` cycle or a missing base.
+  /// A scene and its bases together may hold at most 16 MiB.
   static std::shared_ptr<Document> load(const std::filesystem::path& path);
+  static std::shared_ptr<Document> load(const std::filesystem::path& path,
+                                        const FileSource& source);
   /// Parses text (for tests and the fuzzer); `name` stands in for the file name.
   static std::shared_ptr<Document> parse(std::string_view text, const std::string& name);
   ~Document();

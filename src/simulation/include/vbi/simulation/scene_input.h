@@ -9,6 +9,9 @@ namespace vbi::simulation {
 
 /// Reads and checks SCENE; throws vbi::InputError (file:line:col: key: what was expected).
 StudySpec load_study(const std::filesystem::path& scene);
+/// The same, reading the scene, its bases and its cases' scenes from `source` (vehicle
+/// presets still come from the data root).
+StudySpec load_study(const std::filesystem::path& scene, const scene::FileSource& source);
 
 /// One case from a scene document (used by load_study and by tests).
 CaseSpec read_case(const scene::Table& root, const std::string& name);

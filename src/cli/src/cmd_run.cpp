@@ -5,6 +5,8 @@
 
 #include "commands.h"
 #include "vbi/core/log.h"
+#include "vbi/media/render_outputs.h"
+#include "vbi/simulation/outputs.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
 
@@ -31,13 +33,18 @@ int run(const RunArgs& args) {
   auto study = simulation::load_study(scene);
   simulation::StudyOptions options;
   options.render = args.render;
-  options.report = args.report;
+  // The report embeds the stills, so it is built after the frames when they are drawn.
+  options.report = args.report && !args.render;
   options.realisations_override = args.realisations;
   options.representation_override = args.representation;
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
-  simulation::run_study(study, args.out, options);
+  auto outcomes = simulation::run_study(study, args.out, options);
+  if (args.render) {
+    media::render_outputs(args.out, study, outcomes);
+    if (args.report) simulation::build_report(args.out);
+  }
   log::info("results written to {}", args.out.string());
   return 0;
 }

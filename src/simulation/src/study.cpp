@@ -375,7 +375,8 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
   log::verbose("timing, all cases: {}", format_times(total));
   print_summary_table(summary);
 
-  if (options.render) render_outputs(out, study, outcomes, summary);
+  // Frames and animations are drawn by the caller (vbi::media::render_outputs), which then
+  // builds the report itself so that it embeds the stills.
   if (options.report) build_report(out);
   return outcomes;
 }

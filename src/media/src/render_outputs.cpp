@@ -1,19 +1,28 @@
 // Frames, stills and animations of a finished study. One amplification and one
 // colour range serve every case, so cases can be compared picture to picture.
+#include "vbi/media/render_outputs.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "vbi/core/atomic_file.h"
+#include "vbi/core/error.h"
 #include "vbi/core/log.h"
 #include "vbi/core/progress.h"
 #include "vbi/render/animation.h"
 #include "vbi/render/image.h"
 #include "vbi/render/png.h"
 #include "vbi/render/renderer.h"
-#include "vbi/simulation/outputs.h"
 
-namespace vbi::simulation {
+namespace vbi::media {
+
+using simulation::CaseOutcome;
+using simulation::FrameRecord;
+using simulation::RenderSpec;
+using simulation::StudySpec;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -96,7 +105,13 @@ std::size_t frame_count(const CaseOutcome& c) {
 }  // namespace
 
 void render_outputs(const fs::path& out, const StudySpec& study,
-                    const std::vector<CaseOutcome>& outcomes, json& summary) {
+                    const std::vector<CaseOutcome>& outcomes) {
+  json summary;
+  {
+    std::ifstream in(out / "summary.json");
+    if (!in) throw Error(fmt::format("{}: cannot read", (out / "summary.json").string()));
+    summary = json::parse(in);
+  }
   std::vector<const CaseOutcome*> cases;
   for (const auto& c : outcomes)
     if (c.spec->render.enabled && !c.realisations.empty() && !c.realisations.front().frames.empty())
@@ -219,4 +234,4 @@ void render_outputs(const fs::path& out, const StudySpec& study,
   write_file_atomic(out / "summary.json", summary.dump(2) + "\n");
 }
 
-}  // namespace vbi::simulation
+}  // namespace vbi::media

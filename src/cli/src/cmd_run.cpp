@@ -21,6 +21,7 @@ struct RunArgs {
   bool report = true;
   int realisations = 0;
   std::string representation;
+  int jobs = 0;  ///< 0: every core
 };
 
 int run(const RunArgs& args) {
@@ -34,6 +35,7 @@ int run(const RunArgs& args) {
   options.report = args.report;
   options.realisations_override = args.realisations;
   options.representation_override = args.representation;
+  options.jobs = args.jobs;
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
@@ -61,6 +63,10 @@ Command add_run_command(CLI::App& parent) {
   cmd->add_option("--representation", args->representation,
                   "bridge representation (overrides the scene)")
       ->check(CLI::IsMember({"modal", "full"}));
+  cmd->add_option("-j,--jobs", args->jobs,
+                  "worker threads for cases and realisations (default: every core); the "
+                  "results are the same for any count")
+      ->check(CLI::Range(1, 1024));
   return {cmd, [args] { return run(*args); }};
 }
 

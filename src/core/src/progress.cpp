@@ -20,11 +20,15 @@ Progress::Progress(std::string label, double total)
 Progress::~Progress() { finish(); }
 
 void Progress::update(double done) {
-  if (!enabled_ || finished_) return;
+  if (!enabled_) return;
+  std::unique_lock lock(mutex_, std::try_to_lock);
+  if (!lock.owns_lock() || finished_) return;
   auto now = std::chrono::steady_clock::now();
   if (now - last_ < std::chrono::milliseconds(200)) return;
   last_ = now;
-  double frac = std::clamp(done / total_, 0.0, 1.0);
+  // Totals from different workers can arrive slightly out of order: never step back.
+  shown_ = std::max(shown_, done);
+  double frac = std::clamp(shown_ / total_, 0.0, 1.0);
   double elapsed = std::chrono::duration<double>(now - start_).count();
   double eta = frac > 1e-6 ? elapsed * (1.0 - frac) / frac : 0.0;
   fmt::print(stderr, "\r\033[K{}: {:5.1f}%  elapsed {:.0f} s  eta {:.0f} s", label_, 100.0 * frac,
@@ -33,7 +37,9 @@ void Progress::update(double done) {
 }
 
 void Progress::finish() {
-  if (!enabled_ || finished_) return;
+  if (!enabled_) return;
+  std::lock_guard lock(mutex_);
+  if (finished_) return;
   finished_ = true;
   fmt::print(stderr, "\r\033[K");
   std::fflush(stderr);

@@ -1,18 +1,24 @@
 #include "vbi/simulation/study.h"
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <exception>
+#include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <unsupported/Eigen/FFT>
 
 #include "vbi/core/atomic_file.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
 #include "vbi/core/progress.h"
+#include "vbi/core/threads.h"
 #include "vbi/core/version.h"
 #include "vbi/fem/vtk.h"
 #include "vbi/simulation/comparison.h"
@@ -239,17 +245,99 @@ std::string format_times(const PhaseTimes& t) {
                      t.integration, t.output);
 }
 
+// Runs body(i) for every i in [0, n) on the arena's workers. Each task writes only its own
+// slots, so the results do not depend on the order tasks finish in. A failure is rethrown
+// after the others have stopped: the one with the lowest index, so that which error is
+// reported does not depend on the thread count either (tasks above a failed index are
+// skipped; those below it still run, as they would have in order).
+template <class Body>
+void for_each_task(tbb::task_arena& arena, std::size_t n, Body&& body) {
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> first_failed{n};
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            if (i > first_failed.load()) continue;
+            try {
+              body(i);
+            } catch (...) {
+              errors[i] = std::current_exception();
+              std::size_t seen = first_failed.load();
+              while (i < seen && !first_failed.compare_exchange_weak(seen, i)) {
+              }
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+// One integration task: realisation `k` of case `c`.
+struct RunTask {
+  std::size_t c = 0;
+  int k = 0;
+};
+
+// The case's files and its summary.json entry (everything but the study-wide parts).
+json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* base,
+                 const StudySpec& study) {
+  json j = case_json(c, study);
+  if (study.is_study && base != nullptr && &c != base) {
+    json red = json::object(), red_paired = json::object();
+    for (const auto& [name, m] : c.realisations.front().probes) {
+      auto it = base->realisations.front().probes.find(name);
+      if (it == base->realisations.front().probes.end()) continue;
+      const auto& b = it->second;
+      red[name] = {
+          {"deflection", comparison::reduction(m.deflection_min_m, b.deflection_min_m)},
+          {"velocity", comparison::reduction(m.velocity_absmax_m_s, b.velocity_absmax_m_s)},
+          {"acceleration",
+           comparison::reduction(m.acceleration_absmax_m_s2, b.acceleration_absmax_m_s2)}};
+      json paired = comparison::paired_reductions(c, *base, name);
+      if (!paired.is_null()) red_paired[name] = paired;
+    }
+    j["reduction_vs_baseline_percent"] = red;
+    // Beyond the contract: the same reductions seed by seed, so that a difference can be
+    // told from the scatter between road realisations.
+    if (!red_paired.empty()) j["reduction_vs_baseline_realisations_percent"] = red_paired;
+  }
+  json spectrum = json::object();
+  for (const auto& [name, m] : c.realisations.front().probes) {
+    json b = comparison::bands_json(
+        comparison::acceleration_bands(c.realisations.front().history, name));
+    if (!b.is_null()) spectrum[name] = b;
+  }
+  if (!spectrum.empty()) j["acceleration_spectrum"] = spectrum;
+  json road = j["road"];
+  write_road_files(out, c, road);
+  j["road"] = road;
+  write_file_atomic(out / "histories" / (c.spec->name + ".csv"),
+                    write_history_csv(c.realisations.front().history));
+  return j;
+}
+
 }  // namespace
 
-std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
-                                   const StudyOptions& options) {
-  std::vector<CaseOutcome> outcomes;
+StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOptions& options) {
+  StudyResult result;
+  auto& outcomes = result.outcomes;
   fs::create_directories(out);
-  // Prepare every case first (modal analysis) so the progress line can count steps.
-  long total_steps = 0;
-  std::vector<PhaseTimes> times(study.cases.size());
-  PhaseTimes total;
-  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+  const int jobs = resolve_jobs(options.jobs);
+  // vbi's threads are the cases and realisations; BLAS stays on one thread inside them (and
+  // so the answers do not depend on --jobs; see vbi/core/threads.h).
+  use_single_threaded_blas();
+  tbb::task_arena arena(jobs);
+  log::verbose("{} worker thread{}", jobs, jobs == 1 ? "" : "s");
+
+  const std::size_t n_cases = study.cases.size();
+  outcomes.resize(n_cases);
+  std::vector<PhaseTimes> times(n_cases);
+  PhaseTimes wall;
+  for (std::size_t i = 0; i < n_cases; ++i) {
     auto s = std::make_shared<CaseSpec>(study.cases[i]);
     if (options.realisations_override > 0)
       s->monte_carlo.realisations = options.realisations_override;
@@ -257,101 +345,118 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
       s->analysis.representation = Representation::kModal;
     if (options.representation_override == "full")
       s->analysis.representation = Representation::kFull;
-    CaseOutcome c;
-    c.spec = s;
-    log::verbose("{}: assembling and analysing the bridge", s->name);
-    const auto t_modal = Clock::now();
-    c.prepared = std::make_unique<PreparedCase>(*s);
-    times[i].modal = seconds_since(t_modal);
+    outcomes[i].spec = s;
+  }
+
+  // Modal analysis of every case, cases in parallel; done first so that the progress line
+  // can count steps.
+  const auto t_modal = Clock::now();
+  {
+    Progress progress("analysing", static_cast<double>(n_cases));
+    std::atomic<long> prepared{0};
+    for_each_task(arena, n_cases, [&](std::size_t i) {
+      auto& c = outcomes[i];
+      const auto& s = *c.spec;
+      log::verbose("{}: assembling and analysing the bridge", s.name);
+      const auto t_case = Clock::now();
+      c.prepared = std::make_unique<PreparedCase>(s);
+      times[i].modal = seconds_since(t_case);
+      progress.update(static_cast<double>(++prepared));
+    });
+  }
+  wall.modal = seconds_since(t_modal);
+
+  long total_steps = 0;
+  std::vector<RunTask> tasks;
+  int most_realisations = 0;
+  for (std::size_t i = 0; i < n_cases; ++i) {
+    const auto& c = outcomes[i];
+    const auto& s = *c.spec;
     log::verbose("{}: {} DOFs, {} modes retained (up to {:.2f} Hz), dt = {:.4g} s, {} steps",
-                 s->name, c.prepared->system().reduced_size(), c.prepared->modes_used(),
+                 s.name, c.prepared->system().reduced_size(), c.prepared->modes_used(),
                  c.prepared->modes().frequency_hz[c.prepared->modes_used() - 1], c.prepared->dt_s(),
                  c.prepared->steps());
-    total_steps += c.prepared->steps() * std::max(1, s->monte_carlo.realisations);
-    outcomes.push_back(std::move(c));
+    const int n = std::max(1, s.monte_carlo.realisations);
+    total_steps += c.prepared->steps() * n;
+    most_realisations = std::max(most_realisations, n);
+    outcomes[i].realisations.resize(static_cast<std::size_t>(n));
   }
-  Progress progress("solving", static_cast<double>(total_steps));
-  long done = 0;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    auto& c = outcomes[i];
-    const auto& s = *c.spec;
-    int n = std::max(1, s.monte_carlo.realisations);
-    unsigned seed0 = s.monte_carlo.first_seed.value_or(c.prepared->base_seed());
-    for (int k = 0; k < n; ++k) {
+  // Realisation-major order: the primaries (histories, frames) first, and neighbouring tasks
+  // belong to different cases.
+  for (int k = 0; k < most_realisations; ++k)
+    for (std::size_t i = 0; i < n_cases; ++i)
+      if (k < static_cast<int>(outcomes[i].realisations.size())) tasks.push_back({i, k});
+
+  // Until run_realisation takes a const PreparedCase (the bridge prepared once, scratch per
+  // run), two realisations of one case must not share its bridge at the same time.
+  std::vector<std::mutex> case_locks(n_cases);
+  std::vector<double> task_seconds(tasks.size());
+  const auto t_integration = Clock::now();
+  {
+    Progress progress("solving", static_cast<double>(total_steps));
+    std::atomic<long> done{0};
+    for_each_task(arena, tasks.size(), [&](std::size_t t) {
+      const auto [i, k] = tasks[t];
+      auto& c = outcomes[i];
+      const auto& s = *c.spec;
+      const unsigned seed0 = s.monte_carlo.first_seed.value_or(c.prepared->base_seed());
       RunOptions ro;
       ro.record_history = k == 0;
       ro.frame_rate = (k == 0 && options.render && s.render.enabled) ? s.render.fps : 0.0;
-      long base = done;
-      ro.on_step = [&, base](long step) {
-        if (step % 256 == 0) progress.update(static_cast<double>(base + step));
+      long reported = 0;  // steps of this task already added to `done`
+      ro.on_step = [&](long step) {
+        if (step % 256 != 0 || step <= reported) return;
+        const long add = step - reported;
+        reported = step;
+        progress.update(static_cast<double>(done.fetch_add(add) + add));
       };
+      std::lock_guard lock(case_locks[i]);
       const auto t_run = Clock::now();
-      c.realisations.push_back(run_realisation(*c.prepared, seed0 + static_cast<unsigned>(k), ro));
-      times[i].integration += seconds_since(t_run);
-      done += c.prepared->steps();
-      if (c.realisations.back().unsettled_contact_steps > 0)
-        log::warn("{}: the contact state did not settle in {} steps", s.name,
-                  c.realisations.back().unsettled_contact_steps);
-    }
+      c.realisations[static_cast<std::size_t>(k)] =
+          run_realisation(*c.prepared, seed0 + static_cast<unsigned>(k), ro);
+      task_seconds[t] = seconds_since(t_run);
+      done.fetch_add(c.prepared->steps() - reported);
+    });
   }
-  progress.finish();
+  wall.integration = seconds_since(t_integration);
+  for (std::size_t t = 0; t < tasks.size(); ++t) times[tasks[t].c].integration += task_seconds[t];
+  for (const auto& c : outcomes)
+    for (const auto& r : c.realisations)
+      if (r.unsettled_contact_steps > 0)
+        log::warn("{}: the contact state did not settle in {} steps", c.spec->name,
+                  r.unsettled_contact_steps);
 
   const auto t_output = Clock::now();
-  json summary;
+  json& summary = result.summary;
   summary["vbi_version"] = kVersion;
   summary["scene"] =
       options.scene_display.empty() ? study.scene_file.string() : options.scene_display;
   summary["title"] = study.title;
   if (study.is_study) summary["baseline"] = study.baseline;
-  json cases_json = json::array();
   const CaseOutcome* base = nullptr;
   for (const auto& c : outcomes)
     if (c.spec->name == study.baseline) base = &c;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    const auto& c = outcomes[i];
+  // Every case's files in parallel; its summary entry goes into its own slot.
+  std::vector<json> case_entries(n_cases);
+  for_each_task(arena, n_cases, [&](std::size_t i) {
     const auto t_case = Clock::now();
-    json j = case_json(c, study);
-    if (study.is_study && base != nullptr && &c != base) {
-      json red = json::object(), red_paired = json::object();
-      for (const auto& [name, m] : c.realisations.front().probes) {
-        auto it = base->realisations.front().probes.find(name);
-        if (it == base->realisations.front().probes.end()) continue;
-        const auto& b = it->second;
-        red[name] = {
-            {"deflection", comparison::reduction(m.deflection_min_m, b.deflection_min_m)},
-            {"velocity", comparison::reduction(m.velocity_absmax_m_s, b.velocity_absmax_m_s)},
-            {"acceleration",
-             comparison::reduction(m.acceleration_absmax_m_s2, b.acceleration_absmax_m_s2)}};
-        json paired = comparison::paired_reductions(c, *base, name);
-        if (!paired.is_null()) red_paired[name] = paired;
-      }
-      j["reduction_vs_baseline_percent"] = red;
-      // Beyond the contract: the same reductions seed by seed, so that a difference can be
-      // told from the scatter between road realisations.
-      if (!red_paired.empty()) j["reduction_vs_baseline_realisations_percent"] = red_paired;
-    }
-    json spectrum = json::object();
-    for (const auto& [name, m] : c.realisations.front().probes) {
-      json b = comparison::bands_json(
-          comparison::acceleration_bands(c.realisations.front().history, name));
-      if (!b.is_null()) spectrum[name] = b;
-    }
-    if (!spectrum.empty()) j["acceleration_spectrum"] = spectrum;
-    json road = j["road"];
-    write_road_files(out, c, road);
-    j["road"] = road;
-    write_file_atomic(out / "histories" / (c.spec->name + ".csv"),
-                      write_history_csv(c.realisations.front().history));
+    case_entries[i] = case_output(out, outcomes[i], base, study);
     times[i].output = seconds_since(t_case);
+  });
+  json cases_json = json::array();
+  PhaseTimes total;
+  for (std::size_t i = 0; i < n_cases; ++i) {
+    json& j = case_entries[i];
     j["timing_s"] = {{"modal", times[i].modal},
                      {"integration", times[i].integration},
                      {"output", times[i].output}};
-    log::verbose("{}: {}", c.spec->name, format_times(times[i]));
+    log::verbose("{}: {}", outcomes[i].spec->name, format_times(times[i]));
     total.modal += times[i].modal;
     total.integration += times[i].integration;
-    cases_json.push_back(j);
+    total.output += times[i].output;
+    cases_json.push_back(std::move(j));
   }
-  summary["cases"] = cases_json;
+  summary["cases"] = std::move(cases_json);
   if (!study.schemes.empty()) {
     json schemes = json::array();
     for (const auto& s : study.schemes)
@@ -371,13 +476,14 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
   }
   if (!study.assumptions.empty()) summary["assumptions"] = study.assumptions;
   write_file_atomic(out / "summary.json", summary.dump(2) + "\n");
-  total.output = seconds_since(t_output);  // the per-case files and summary.json
-  log::verbose("timing, all cases: {}", format_times(total));
+  wall.output = seconds_since(t_output);  // the per-case files and summary.json
+  log::verbose("timing, all cases (sum over cases): {}", format_times(total));
+  log::verbose("phase wall time ({} thread{}): {}", jobs, jobs == 1 ? "" : "s", format_times(wall));
   print_summary_table(summary);
 
   if (options.render) render_outputs(out, study, outcomes, summary);
   if (options.report) build_report(out);
-  return outcomes;
+  return result;
 }
 
 void run_modal(const StudySpec& study, const fs::path& out, int vtk_modes) {

@@ -4,6 +4,7 @@
 // frames, animation and report when asked for.
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ struct StudyOptions {
   int realisations_override = 0;        ///< > 0 replaces every case's Monte Carlo count
   std::string representation_override;  ///< "modal" / "full" / "" (as in the scene)
   std::string scene_display;            ///< how the scene path is written into summary.json
+  int jobs = 0;  ///< worker threads for cases and realisations; 0 = every core (results do not
+                 ///< depend on it)
 };
 
 struct CaseOutcome {
@@ -26,9 +29,14 @@ struct CaseOutcome {
   std::vector<RealisationResult> realisations;  ///< [0] is the primary (histories, frames)
 };
 
+struct StudyResult {
+  std::vector<CaseOutcome> outcomes;  ///< in the study's case order
+  nlohmann::json summary;             ///< as written to DIR/summary.json
+};
+
 /// Solves every case and writes DIR. Returns the outcomes for callers that render or test.
-std::vector<CaseOutcome> run_study(const StudySpec& study, const std::filesystem::path& out_dir,
-                                   const StudyOptions& options);
+StudyResult run_study(const StudySpec& study, const std::filesystem::path& out_dir,
+                      const StudyOptions& options);
 
 /// Modal analysis of every case: prints the table, writes DIR/modes.json and VTK mode shapes.
 void run_modal(const StudySpec& study, const std::filesystem::path& out_dir, int vtk_modes = 10);

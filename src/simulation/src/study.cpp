@@ -21,6 +21,7 @@
 #include "vbi/core/threads.h"
 #include "vbi/core/version.h"
 #include "vbi/fem/vtk.h"
+#include "vbi/simulation/comfort.h"
 #include "vbi/simulation/comparison.h"
 #include "vbi/simulation/outputs.h"
 
@@ -100,6 +101,19 @@ void write_road_files(const fs::path& dir, const CaseOutcome& c, json& road) {
   road["psd_csv"] = "road/" + spec.name + "-psd.csv";
 }
 
+// Where the vehicle's first tyre is along global X, every 0.25 s: lets the report put
+// span boundaries and the truck's position on its time axes.
+template <class Vehicle>
+json vehicle_track(const Vehicle& v, double end_s) {
+  std::vector<double> t, x;
+  for (int i = 0; i * 0.25 < end_s + 0.25; ++i) {
+    const double ti = std::min(i * 0.25, end_s);
+    t.push_back(ti);
+    x.push_back(v.tyre_x(0, ti));
+  }
+  return {{"t_s", t}, {"x_m", x}};
+}
+
 json case_json(const CaseOutcome& c, const StudySpec& study) {
   const auto& spec = *c.spec;
   const auto& prep = *c.prepared;
@@ -124,6 +138,8 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
                     {"deflection_static_min_m", number_or_null(m.deflection_static_min_m)},
                     {"daf", number_or_null(m.daf)}};
   }
+  for (const auto& p : spec.bridge->probes)
+    if (probes.contains(p.name)) probes[p.name]["x_m"] = p.x;
   j["probes"] = probes;
   json vehicles = json::array();
   for (std::size_t k = 0; k < primary.vehicles.size(); ++k) {
@@ -145,7 +161,8 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
          {"lane", vs.lane},
          {"body_vertical_acceleration_absmax_m_s2", v.body_vertical_acceleration_absmax_m_s2},
          {"contact_losses", v.contact_losses},
-         {"contact_loss_events", events}});
+         {"contact_loss_events", events},
+         {"track", vehicle_track(vi, prep.end_time_s())}});
   }
   j["vehicles"] = vehicles;
   if (c.realisations.size() > 1) {
@@ -198,6 +215,7 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
                                  bridge.model.springs.size()},
                 {"dofs", prep.system().reduced_size()},
                 {"total_mass_kg", fem::total_mass(bridge.model)},
+                {"deck_x_m", {bridge.deck.x_start, bridge.deck.x_end}},
                 {"figures", figures},
                 {"sections", sections},
                 {"assumptions", bridge.assumptions}};
@@ -212,7 +230,15 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
             {"harmonics", rs.harmonics},
             {"seed", primary.seed},
             {"convention", rs.convention == road::AmplitudeConvention::kIso ? "iso" : "paper"},
-            {"track_coherence", rs.track_coherence}};
+            {"track_coherence", rs.track_coherence},
+            {"waviness", rs.waviness}};
+    // The ISO 8608 class limits, so that the report need not know the class table.
+    if (spec.road.class_name.size() == 1) {
+      const char cls = spec.road.class_name[0];
+      road["class_gd_n0_m3"] = {road::iso8608_gd_n0(cls, road::Level::kLower),
+                                road::iso8608_gd_n0(cls, road::Level::kGeometricMean),
+                                road::iso8608_gd_n0(cls, road::Level::kUpper)};
+    }
   } else {
     road = {{"class", "smooth"}};
   }
@@ -312,6 +338,8 @@ json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* b
     if (!b.is_null()) spectrum[name] = b;
   }
   if (!spectrum.empty()) j["acceleration_spectrum"] = spectrum;
+  if (json cf = comfort::comfort_json(c.realisations.front().history); !cf.is_null())
+    j["comfort"] = cf;
   json road = j["road"];
   write_road_files(out, c, road);
   j["road"] = road;
@@ -433,6 +461,14 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
       options.scene_display.empty() ? study.scene_file.string() : options.scene_display;
   summary["title"] = study.title;
   if (study.is_study) summary["baseline"] = study.baseline;
+  // The probe the study is judged at: the main-span centre when the bridge has one, else
+  // the first probe the scene names.
+  if (!outcomes.empty() && !outcomes.front().spec->bridge->probes.empty()) {
+    const auto& probes = outcomes.front().spec->bridge->probes;
+    summary["main_probe"] = probes.front().name;
+    for (const auto& p : probes)
+      if (p.name == "main-span-centre") summary["main_probe"] = p.name;
+  }
   const CaseOutcome* base = nullptr;
   for (const auto& c : outcomes)
     if (c.spec->name == study.baseline) base = &c;

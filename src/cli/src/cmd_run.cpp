@@ -50,9 +50,9 @@ int run(const RunArgs& args) {
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
-  auto outcomes = simulation::run_study(study, args.out, options);
+  auto result = simulation::run_study(study, args.out, options);
   if (args.render) {
-    media::render_outputs(args.out, study, outcomes);
+    media::render_outputs(args.out, study, result.outcomes);
     if (args.report) simulation::build_report(args.out);
   }
   log::info("results written to {}", args.out.string());

@@ -4,7 +4,11 @@
 #include <memory>
 
 #include "commands.h"
+#include "vbi/core/error.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_paths.h"
+#include "vbi/media/render_outputs.h"
+#include "vbi/simulation/outputs.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
 
@@ -21,6 +25,7 @@ struct RunArgs {
   bool report = true;
   int realisations = 0;
   std::string representation;
+  int jobs = 0;  ///< 0: every core
 };
 
 int run(const RunArgs& args) {
@@ -29,15 +34,27 @@ int run(const RunArgs& args) {
     log::info("no scene given: running the built-in arch bridge reinforcement study ({})",
               scene.string());
   auto study = simulation::load_study(scene);
+  // The reader rejects unusable names; this backstop keeps a reader bug from writing
+  // outside --out.
+  for (const auto& c : study.cases)
+    if (auto why = path_component_problem(c.name); !why.empty())
+      throw Error(
+          fmt::format("internal error: case name \"{}\" passed the reader: {}", c.name, why));
   simulation::StudyOptions options;
   options.render = args.render;
-  options.report = args.report;
+  // The report embeds the stills, so it is built after the frames when they are drawn.
+  options.report = args.report && !args.render;
   options.realisations_override = args.realisations;
   options.representation_override = args.representation;
+  options.jobs = args.jobs;
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
-  simulation::run_study(study, args.out, options);
+  auto result = simulation::run_study(study, args.out, options);
+  if (args.render) {
+    media::render_outputs(args.out, study, result.outcomes);
+    if (args.report) simulation::build_report(args.out);
+  }
   log::info("results written to {}", args.out.string());
   return 0;
 }
@@ -61,6 +78,10 @@ Command add_run_command(CLI::App& parent) {
   cmd->add_option("--representation", args->representation,
                   "bridge representation (overrides the scene)")
       ->check(CLI::IsMember({"modal", "full"}));
+  cmd->add_option("-j,--jobs", args->jobs,
+                  "worker threads for cases and realisations (default: every core); the "
+                  "results are the same for any count")
+      ->check(CLI::Range(1, 1024));
   return {cmd, [args] { return run(*args); }};
 }
 

@@ -107,7 +107,7 @@ double absmax_of(const std::vector<double>& v) {
 
 void write_synthetic_results(const fs::path& dir, const SyntheticOptions& options) {
   fs::remove_all(dir);
-  for (const char* sub : {"histories", "road", "stills", "animation"})
+  for (const char* sub : {"histories", "road", "stills", "animation", "deck-modes"})
     fs::create_directories(dir / sub);
 
   std::vector<CaseSpec> cases;
@@ -185,6 +185,24 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
       dirs.push_back(m % 3 == 0 ? "lateral" : m % 3 == 1 ? "vertical" : "torsional");
     }
     jc["modal"] = {{"frequencies_hz", freqs}, {"dominant_direction", dirs}, {"modes_used", 10}};
+    // Deck shapes of six modes, sin(k pi x / L); in "deck-35cm" modes 2 and 3 swap places,
+    // so the MAC pairing must match the baseline's mode 2 with that case's mode 3.
+    {
+      const double length = options.study ? 402.0 : 30.0;
+      std::ofstream m(dir / "deck-modes" / (c.name + ".csv"));
+      m << "x_m,mode_1,mode_2,mode_3,mode_4,mode_5,mode_6\n";
+      for (int i = 0; i <= 100; ++i) {
+        const double x = length * i / 100.0;
+        m << fmt::format("{:.3f}", x);
+        for (int k = 1; k <= 6; ++k) {
+          const int shape = c.name == "deck-35cm" && (k == 2 || k == 3) ? 5 - k : k;
+          m << fmt::format(",{:.6e}", 0.01 * std::sin(shape * std::numbers::pi * x / length));
+        }
+        m << "\n";
+      }
+      jc["modal"]["deck_shapes_csv"] = "deck-modes/" + c.name + ".csv";
+      jc["modal"]["deck_shapes_y_m"] = -1.875;
+    }
     jc["probes"][probe] = pr;
     jc["vehicles"] = json::array(
         {{{"name", "truck"},

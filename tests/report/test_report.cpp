@@ -261,8 +261,9 @@ TEST(Report, SymlinksOutOfTheResultsFolderAreNotFollowed) {
   write_report(dir);
   const std::string html = read_all(dir / "report.html");
   EXPECT_EQ(html.find(base64_encode(secret).substr(0, 24)), std::string::npos);
-  EXPECT_NE(html.find("&#39;stills/original-three-quarter.png&#39; leads outside the results folder"),
-            std::string::npos);
+  EXPECT_NE(
+      html.find("&#39;stills/original-three-quarter.png&#39; leads outside the results folder"),
+      std::string::npos);
   EXPECT_NE(html.find("&#39;road/original.csv&#39; leads outside the results folder"),
             std::string::npos);
   EXPECT_EQ(html.find("id=\"fig-road-profile\""), std::string::npos);
@@ -411,6 +412,22 @@ TEST_F(StudyReport, CountsPrintAsIntegersAndVariantAssumptionsNameTheirCase) {
   EXPECT_NE(html_->find("(fixity factor 1.00)</li>"), std::string::npos);
   // Waviness from summary.json, not assumed.
   EXPECT_NE(html_->find("waviness w = 2"), std::string::npos);
+}
+
+TEST_F(StudyReport, ModeShapesArePairedByMac) {
+  const auto m = html_->find("<section id=\"mode-shapes\">");
+  ASSERT_NE(m, std::string::npos);
+  const std::string s = html_->substr(m, html_->find("</section>", m) - m);
+  // One panel per baseline mode (six in the fixture), and the table pairs the baseline's
+  // mode 2 with deck-35cm's mode 3 (their shapes swap places) with MAC 1.
+  std::size_t panels = 0;
+  for (auto q = s.find("<svg"); q != std::string::npos; q = s.find("<svg", q + 1)) ++panels;
+  EXPECT_EQ(panels, 6u);
+  const auto row2 = s.find("<th scope=\"row\">2 (");
+  ASSERT_NE(row2, std::string::npos);
+  const std::string row = s.substr(row2, s.find("</tr>", row2) - row2);
+  EXPECT_NE(row.find("<td>3: "), std::string::npos) << row;
+  EXPECT_NE(row.find("MAC 1.00"), std::string::npos);
 }
 
 // The report of a study at the renderer's real still size stays under 2 MB.

@@ -71,6 +71,7 @@ void write_report(const fs::path& results_dir) {
   add("vehicle", "The vehicle", section_vehicle(r));
   add("road", "The road", section_road(r));
   add("modal", "Modal frequencies", section_modal(r));
+  add("mode-shapes", "Mode shapes", section_mode_shapes(r));
   add("media", "Stills and animation", section_media(r));
   add("input-notes", "Notes on the inputs", section_notes(r));
 

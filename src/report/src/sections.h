@@ -17,6 +17,7 @@ std::string section_model(Results& r);
 std::string section_vehicle(Results& r);
 std::string section_road(Results& r);
 std::string section_modal(Results& r);
+std::string section_mode_shapes(Results& r);
 
 // sections_response.cpp
 std::string section_ranking(Results& r);

@@ -468,3 +468,175 @@ std::string section_modal(Results& r) {
 }
 
 }  // namespace vbi::report
+
+namespace vbi::report {
+
+namespace {
+
+struct DeckShapes {
+  std::vector<double> x;
+  std::vector<std::vector<double>> modes;  // modes[k][i]
+};
+
+std::optional<DeckShapes> deck_shapes(Results& r, const Case& c) {
+  auto rel = c.json["modal"]["deck_shapes_csv"].string();
+  if (!rel) return std::nullopt;
+  auto p = r.inside(*rel, "modal.deck_shapes_csv");
+  if (!p) return std::nullopt;
+  if (!fs::exists(*p)) {
+    r.note(fmt::format("{} is missing: no mode shapes for case '{}'", *rel, c.name));
+    return std::nullopt;
+  }
+  CsvTable t = read_csv(*p);
+  const auto* x = t.column("x_m");
+  if (!x) return std::nullopt;
+  DeckShapes s;
+  s.x = *x;
+  for (int k = 1;; ++k) {
+    const auto* m = t.column(fmt::format("mode_{}", k));
+    if (!m) break;
+    s.modes.push_back(*m);
+  }
+  return s;
+}
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) s += a[i] * b[i];
+  return s;
+}
+
+/// Modal assurance criterion of two sampled shapes (Allemang & Brown 1982):
+/// (a.b)^2 / ((a.a)(b.b)), 1 for the same shape up to scale.
+double mac(const std::vector<double>& a, const std::vector<double>& b) {
+  const double aa = dot(a, a), bb = dot(b, b);
+  return aa > 0 && bb > 0 ? dot(a, b) * dot(a, b) / (aa * bb) : 0.0;
+}
+
+}  // namespace
+
+std::string section_mode_shapes(Results& r) {
+  const Case& base = r.reference_case();
+  auto b = deck_shapes(r, base);
+  if (!b || b->modes.empty()) return {};
+  const auto f0 = base.json["modal"]["frequencies_hz"].numbers();
+  const auto dirs = base.json["modal"]["dominant_direction"].strings();
+  // Pair each baseline mode with the mode of each case whose deck shape matches best.
+  struct Pair {
+    int mode = -1;
+    double mac = 0;
+  };
+  std::vector<const Case*> others;
+  std::vector<DeckShapes> shapes;
+  for (const auto& c : r.cases) {
+    if (&c == &base) continue;
+    if (auto s = deck_shapes(r, c); s && !s->modes.empty()) {
+      others.push_back(&c);
+      shapes.push_back(std::move(*s));
+    }
+  }
+  const std::size_t n = std::min<std::size_t>(b->modes.size(), 8);
+  std::vector<std::vector<Pair>> pairs(n, std::vector<Pair>(others.size()));
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t c = 0; c < others.size(); ++c)
+      for (std::size_t m = 0; m < shapes[c].modes.size(); ++m) {
+        const double v = mac(b->modes[k], shapes[c].modes[m]);
+        if (v > pairs[k][c].mac) pairs[k][c] = {static_cast<int>(m), v};
+      }
+  std::string h = fmt::format(
+      "<p>Vertical deck shapes of the lowest modes of {} along the first vehicle's lane "
+      "(y = {} m), each scaled to its largest amplitude. Modes of the other cases are paired "
+      "with the baseline's by the modal assurance criterion of these deck shapes, MAC = "
+      "(\u03c6<sub>a</sub>\u00b7\u03c6<sub>b</sub>)\u00b2 / "
+      "((\u03c6<sub>a</sub>\u00b7\u03c6<sub>a</sub>)(\u03c6<sub>b</sub>\u00b7\u03c6<sub>b</sub>)) "
+      "(Allemang &amp; Brown 1982); a MAC below 0.8 means the case has no clear counterpart. "
+      "Lateral and torsional modes move the lane little, so their deck shapes are small.</p>\n",
+      esc(base.label), num(base.json["modal"]["deck_shapes_y_m"].number().value_or(0)));
+  if (!others.empty()) {
+    std::vector<std::string> head{"Baseline mode", "f (Hz)"};
+    for (const Case* c : others) head.push_back(swatch(r.colour_of(c->name)) + esc(c->label));
+    Table t(head, true);
+    t.caption("Paired modes: the case's mode number, frequency (change) and MAC");
+    for (std::size_t k = 0; k < n; ++k) {
+      std::vector<std::string> row{
+          fmt::format("{}{}", k + 1, k < dirs.size() ? " (" + esc(dirs[k]) + ")" : std::string()),
+          k < f0.size() ? fmt::format("{:.3f}", f0[k]) : ""};
+      std::vector<bool> numeric{false, true};
+      for (std::size_t c = 0; c < others.size(); ++c) {
+        const Pair& p = pairs[k][c];
+        const auto f = others[c]->json["modal"]["frequencies_hz"].numbers();
+        std::string cell = p.mode < 0 ? std::string("\u2013")
+                                      : fmt::format("{}: {:.3f} Hz", p.mode + 1,
+                                                    static_cast<std::size_t>(p.mode) < f.size()
+                                                        ? f[static_cast<std::size_t>(p.mode)]
+                                                        : 0.0);
+        if (p.mode >= 0 && k < f0.size() && static_cast<std::size_t>(p.mode) < f.size() &&
+            f0[k] > 0)
+          cell += fmt::format(" ({}%)",
+                              signed1(100.0 * (f[static_cast<std::size_t>(p.mode)] / f0[k] - 1)));
+        if (p.mode >= 0) cell += fmt::format(", MAC {:.2f}", p.mac);
+        if (p.mode >= 0 && p.mac < 0.8) cell = "<span class=\"delta\">" + cell + "</span>";
+        row.push_back(cell);
+        numeric.push_back(false);
+      }
+      t.row(row, numeric);
+    }
+    h += t.html();
+  }
+  // The gallery: one panel per baseline mode, the baseline's shape and the paired shape of
+  // each case (sign aligned), so a stiffening that changes the shape is visible.
+  std::vector<std::string> panels;
+  auto scaled = [](std::vector<double> v, double sign) {
+    double m = 0;
+    for (double x : v)
+      if (std::isfinite(x)) m = std::max(m, std::abs(x));
+    for (double& x : v) x = m > 0 ? sign * x / m : 0.0;
+    return v;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    LinePlot plot;
+    plot.x_label = "x (m)";
+    plot.y_label = "vertical shape (scaled)";
+    plot.width = 440;
+    plot.height = 200;
+    plot.title = fmt::format("Mode {} of {}{}", k + 1, base.label,
+                             k < f0.size() ? fmt::format(", {:.3f} Hz", f0[k]) : std::string());
+    plot.series.push_back({fmt::format("{} mode {}", base.label, k + 1),
+                           b->x,
+                           scaled(b->modes[k], 1.0),
+                           0,
+                           0,
+                           1.6,
+                           {},
+                           0,
+                           true});
+    for (std::size_t c = 0; c < others.size(); ++c) {
+      const Pair& p = pairs[k][c];
+      if (p.mode < 0 || p.mac < 0.8) continue;
+      const auto& m = shapes[c].modes[static_cast<std::size_t>(p.mode)];
+      const double sign = dot(b->modes[k], m) < 0 ? -1.0 : 1.0;
+      plot.series.push_back({fmt::format("{} mode {}", others[c]->label, p.mode + 1),
+                             shapes[c].x,
+                             scaled(m, sign),
+                             r.colour_of(others[c]->name),
+                             1,
+                             1.1,
+                             {},
+                             0,
+                             others.size() <= 3});
+    }
+    panels.push_back("<div class=\"panel\">" + render_line_plot(plot) + "</div>");
+  }
+  std::string grid = "<div class=\"panels\">";
+  for (const auto& p : panels) grid += p;
+  grid += "</div>";
+  h += figure("fig-mode-shapes", grid,
+              fmt::format("The lowest {} modes of {} (black) with the MAC-paired modes of the "
+                          "other cases (dashed, in their colours; pairs with MAC \u2265 0.8).",
+                          n, esc(base.label)),
+              " data-figure=\"mode-shapes\"");
+  return h;
+}
+
+}  // namespace vbi::report

@@ -20,6 +20,8 @@
 #include "vbi/core/progress.h"
 #include "vbi/core/threads.h"
 #include "vbi/core/version.h"
+#include "vbi/fem/deck.h"
+#include "vbi/fem/interpolation.h"
 #include "vbi/fem/vtk.h"
 #include "vbi/simulation/comfort.h"
 #include "vbi/simulation/comparison.h"
@@ -112,6 +114,33 @@ json vehicle_track(const Vehicle& v, double end_s) {
     x.push_back(v.tyre_x(0, ti));
   }
   return {{"t_s", t}, {"x_m", x}};
+}
+
+// The vertical shapes of the first modes along the first vehicle's lane, for the report's
+// mode-shape gallery and the MAC pairing of modes between cases (docs/results-format.md).
+void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
+  const auto& spec = *c.spec;
+  const auto& modes = c.prepared->modes();
+  const auto& deck = spec.bridge->deck;
+  const long count = std::min<long>(12, modes.shapes_full.cols());
+  if (count == 0 || !(deck.x_end > deck.x_start)) return;
+  const double y = spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y;
+  std::string csv = "x_m";
+  for (long k = 0; k < count; ++k) csv += fmt::format(",mode_{}", k + 1);
+  csv += '\n';
+  const int stations = 201;
+  for (int i = 0; i < stations; ++i) {
+    const double x = deck.x_start + (deck.x_end - deck.x_start) * i / (stations - 1);
+    const auto w = fem::deck_point_weights(spec.bridge->model, deck, x, y);
+    if (!w.on_deck) continue;
+    csv += fmt::format("{:.4f}", x);
+    for (long k = 0; k < count; ++k)
+      csv += fmt::format(",{:.6e}", fem::apply(w.vertical, modes.shapes_full.col(k)));
+    csv += '\n';
+  }
+  write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"), csv);
+  j["modal"]["deck_shapes_csv"] = "deck-modes/" + spec.name + ".csv";
+  j["modal"]["deck_shapes_y_m"] = y;
 }
 
 json case_json(const CaseOutcome& c, const StudySpec& study) {
@@ -340,6 +369,7 @@ json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* b
   if (!spectrum.empty()) j["acceleration_spectrum"] = spectrum;
   if (json cf = comfort::comfort_json(c.realisations.front().history); !cf.is_null())
     j["comfort"] = cf;
+  write_deck_modes(out, c, j);
   json road = j["road"];
   write_road_files(out, c, road);
   j["road"] = road;

@@ -598,15 +598,24 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
                   "strips massless so the "
                   "slab mass is counted once).",
                   t, p.deck.concrete, n_lines));
-  say(
-      fmt::format("Deck joints: the slab panels are laid on the cross beams with concrete only at "
-                  "the joints, so the strips "
-                  "cross each cross beam through a {} m joint zone with {} of the slab's vertical "
-                  "bending stiffness "
-                  "(equivalent fixity factor {:.2f} in the main span: weak but not zero "
-                  "continuity, as a cast joint without "
-                  "continuous top reinforcement); axial, lateral and torsional continuity kept.",
-                  e, p.deck.joint_stiffness_ratio, gamma));
+  // A deck continuous over the cross beams (fixity 1, the composite variant) is not the
+  // weak cast joint the sentence below describes (issue 14: the bullet contradicted itself).
+  if (gamma >= 0.995)
+    say(
+        fmt::format("Deck joints: the deck is continuous over the cross beams (equivalent fixity "
+                    "factor {:.2f} in the main span), as a composite deck with continuous "
+                    "reinforcement; axial, lateral and torsional continuity kept.",
+                    gamma));
+  else
+    say(fmt::format(
+        "Deck joints: the slab panels are laid on the cross beams with concrete only at "
+        "the joints, so the strips "
+        "cross each cross beam through a {} m joint zone with {} of the slab's vertical "
+        "bending stiffness "
+        "(equivalent fixity factor {:.2f} in the main span: weak but not zero "
+        "continuity, as a cast joint without "
+        "continuous top reinforcement); axial, lateral and torsional continuity kept.",
+        e, p.deck.joint_stiffness_ratio, gamma));
   say(fmt::format(
       "Deck meshed with elements of at most {} m inside each panel (at least 3 plus the two joint "
       "elements), so local slab modes between cross beams are represented.",

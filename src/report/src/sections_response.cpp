@@ -212,8 +212,9 @@ std::string section_scheme(Results& r, const Scheme& s) {
     for (const auto& c : s.cases) panels.push_back(history_panel(r, c, r.probe, q, tl, true, 440));
     std::string caption = fmt::format(
         "{} at <code>{}</code>, {}: each case of {} (colour) against the baseline (grey){}. "
-        "Rings mark each trace's {} value; dashed lines are the paper's peaks; dotted "
-        "verticals mark where the truck's front axle enters each span.",
+        "Rings mark each trace's {} value in the window (the table gives the whole run's); "
+        "dashed lines are the paper's peaks; dotted verticals mark where the truck's front "
+        "axle enters each span.",
         q.name, esc(r.probe), tl.zoom_to_s > tl.zoom_from_s ? tl.zoom_text : "whole run",
         esc(s.label),
         tl.zoom_to_s > tl.zoom_from_s

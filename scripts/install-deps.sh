@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   clang libclang-rt-14-dev clang-format
   libeigen3-dev libsuitesparse-dev libspectra-dev libopenblas0-pthread
-  libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
+  libosmesa6-dev libpng-dev libjpeg-dev libfreetype-dev fonts-dejavu-core
   libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev libopenmpi-dev openmpi-bin calculix-ccx

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "vbi/core/error.h"
+#include "vbi/simulation/run_case.h"
 #include "vbi/simulation/scene_input.h"
 
 namespace vbi::simulation {
@@ -109,6 +110,55 @@ TEST_F(SceneFiles, TyreNameWithACommaIsRejected) {
       "position_m = [0.0, 0.0]\nkz_N_m = 1.0e5\n";
   std::string e = error_of(kBridge + vehicle);
   EXPECT_TRUE(has(e, "s.toml:18:8: vehicles[0].model.tyres[0].name: ")) << e;
+}
+
+// ---------------------------------------------------------------------------
+// Unbounded work (issue 17, item 3)
+
+TEST_F(SceneFiles, CrawlingVehicleIsRefusedWithTheEstimateAndTheOverridingKey) {
+  // speed_m_s = 1e-6 over 25 m: about 1e9 steps or more; the value sits at line 10, col 13.
+  const std::string slow =
+      "[[vehicles]]\npreset = \"sprung-mass\"\nspeed_m_s = 1e-6\n[render]\nenabled = false\n";
+  std::string e = error_of(kBridge + slow);
+  EXPECT_TRUE(has(e, "s.toml:10:13: vehicles[0].speed_m_s: case \"s\" would ")) << e;
+  EXPECT_TRUE(has(e, "time steps")) << e;
+  EXPECT_TRUE(has(e, "analysis.max_stored_values")) << e;
+  // With history rows thinned out, the step count itself is refused (1e-8 m/s: 1.9e11 steps
+  // at least).
+  std::string slower = slow;
+  slower.replace(slower.find("1e-6"), 4, "1e-8");
+  e = error_of(kBridge + slower + "[analysis]\noutput_every = 100000\n");
+  EXPECT_TRUE(has(e, "DOF-steps")) << e;
+  EXPECT_TRUE(has(e, "raise analysis.max_work")) << e;
+  // The limits are the user's to raise.
+  EXPECT_EQ(error_of(kBridge + slow + "[analysis]\nmax_work = 1e30\nmax_stored_values = 1e30\n"),
+            "");
+}
+
+TEST_F(SceneFiles, TinyTimeStepIsRefusedAtDtS) {
+  std::string e = error_of(kBridge + kVehicle + "[analysis]\ndt_s = 1e-10\n");
+  EXPECT_TRUE(has(e, "s.toml:12:8: analysis.dt_s: ")) << e;
+}
+
+TEST_F(SceneFiles, StudySpeedOverrideIsCheckedWhereItIsSet) {
+  std::string e =
+      error_of(kBridge + kVehicle + "[[cases]]\nname = \"a\"\nvehicle_speed_m_s = 1e-7\n");
+  EXPECT_TRUE(has(e, "s.toml:13:21: cases[0].vehicle_speed_m_s: ")) << e;
+}
+
+TEST_F(SceneFiles, MovingForceIsRefusedOnceTheModesFixTheStep) {
+  // A moving force has no frequency of its own, so the scene alone bounds nothing; the
+  // modal analysis gives the step, and the case is refused before any step is solved.
+  const std::string slow =
+      "[[vehicles]]\npreset = \"moving-force\"\nspeed_m_s = 1e-6\n[render]\nenabled = false\n";
+  StudySpec s = load_study(write("mf.toml", kBridge + slow));
+  try {
+    PreparedCase prepared(s.cases.front());
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(has(e.what(), "mf.toml:10:13: vehicles[0].speed_m_s: case \"mf\" would hold "))
+        << e.what();
+  }
 }
 
 }  // namespace

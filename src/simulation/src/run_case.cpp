@@ -11,6 +11,7 @@
 #include "vbi/coupling/modal_bridge.h"
 #include "vbi/coupling/quasi_static.h"
 #include "vbi/road/sampled.h"
+#include "vbi/simulation/work_estimate.h"
 
 namespace vbi::simulation {
 
@@ -146,7 +147,9 @@ PreparedCase::PreparedCase(const CaseSpec& spec) : spec_(spec) {
   if (!(t_end > 0))
     throw InputError("no vehicle reaches the end of the deck: check start_m and direction");
   t_end += a.tail_s;
-  steps_ = std::max<long>(1, std::lround(std::ceil(t_end / dt_ - 1e-9)));
+  const double steps = std::ceil(t_end / dt_ - 1e-9);
+  check_work(spec, estimate_work(spec, steps, bridge_->size()));  // the real figure, unsolved
+  steps_ = std::max<long>(1, std::lround(steps));
 
   if (a.quasi_static) {
     // The same vehicles crossing without inertia on a smooth road, sampled finely enough

@@ -14,6 +14,7 @@
 #include "vbi/simulation/bridge_input.h"
 #include "vbi/simulation/road_input.h"
 #include "vbi/simulation/vehicle_input.h"
+#include "vbi/simulation/work_estimate.h"
 
 namespace vbi::simulation {
 
@@ -198,6 +199,8 @@ AnalysisSpec read_analysis(const Table& root) {
   a.tail_s = t.number("tail_s", Range::closed(0.0, 600.0, "s"), 0.0);
   a.output_every = static_cast<int>(t.integer("output_every", 1, 100000, 1));
   a.quasi_static = t.boolean("quasi_static", true);
+  a.max_work = t.number("max_work", Range::positive("DOF-steps"), a.max_work);
+  a.max_stored_values = t.number("max_stored_values", Range::positive(""), a.max_stored_values);
   t.finish();
   return a;
 }
@@ -276,6 +279,21 @@ CaseSpec read_case(const Table& root, const std::string& name) {
     c.road.level = r.level;
   }
   c.analysis = read_analysis(root);
+  // A refusal for too much work points at what sets the step count: dt_s, or the
+  // slowest vehicle's speed.
+  if (c.analysis.dt_s > 0) {
+    Table a = root.table("analysis");
+    c.analysis.work_where = a.location("dt_s");
+    c.analysis.work_key = a.key_path("dt_s");
+  } else {
+    std::size_t slowest = 0;
+    for (std::size_t i = 1; i < c.vehicles.size(); ++i)
+      if (c.vehicles[i].speed_m_s < c.vehicles[slowest].speed_m_s) slowest = i;
+    const Table& v = vehicles[slowest];
+    const char* key = v.has("speed_km_h") ? "speed_km_h" : "speed_m_s";
+    c.analysis.work_where = v.location(key);
+    c.analysis.work_key = v.key_path(key);
+  }
   c.render = read_render(root);
   c.monte_carlo = read_monte_carlo(root, {});
   if (c.monte_carlo.realisations > 1 && !c.road.roughness)
@@ -325,6 +343,7 @@ StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
     std::string name = check_scene_name(root, path);
     s.cases.push_back(read_case(root, name));
     root.finish();
+    check_work(s.cases.back(), estimate_work(s.cases.back()));
     return s;
   }
   s.is_study = true;
@@ -370,9 +389,15 @@ StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
     CaseSpec c = read_case(merged, name);
     if (e.has("label")) c.label = e.string("label");
     if (e.has("description")) c.description = e.string("description");
-    if (auto v = e.optional_number("vehicle_speed_m_s", {0.0, 1000.0, true, false, "m/s"}))
+    if (auto v = e.optional_number("vehicle_speed_m_s", {0.0, 1000.0, true, false, "m/s"})) {
       for (auto& vs : c.vehicles) vs.speed_m_s = *v;
+      if (!(c.analysis.dt_s > 0)) {
+        c.analysis.work_where = e.location("vehicle_speed_m_s");
+        c.analysis.work_key = e.key_path("vehicle_speed_m_s");
+      }
+    }
     if (study_sets_mc) c.monte_carlo = study_mc;
+    check_work(c, estimate_work(c));
     e.finish();
     // Keys of the case's scene that no reader asked for; a study file holding the scene
     // itself also has the study's keys, read below.

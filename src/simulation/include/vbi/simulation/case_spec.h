@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vbi/bridges/bridge.h"
+#include "vbi/core/error.h"
 #include "vbi/integration/newmark.h"
 #include "vbi/road/profile.h"
 #include "vbi/vehicle/vehicle.h"
@@ -55,6 +56,13 @@ struct AnalysisSpec {
   double tail_s = 0.0;             ///< free vibration after the last axle leaves the deck
   int output_every = 1;            ///< history rows every k steps
   bool quasi_static = true;        ///< compute deflection_static_min_m and daf
+  /// Largest estimated work of a case, in DOF-steps (see work_estimate.h): > 0.
+  double max_work = 2e11;
+  /// Largest number of values held in memory for the outputs (history cells, frame
+  /// coordinates): > 0; 5e8 doubles are 4 GB.
+  double max_stored_values = 5e8;
+  SourceLocation work_where;  ///< where a refusal points: the key that sets the step count
+  std::string work_key;       ///< its key path
 };
 
 struct RenderSpec {

@@ -405,4 +405,38 @@ TEST(CliSafety, RerunRemovesOnlyVbisOwnFrames) {
   EXPECT_TRUE(fs::exists(frames / "frame_00000.png"));
 }
 
+// ---------------------------------------------------------------------------
+// Nonsense that used to pass with exit code 0 (issue 17, item 4)
+
+TEST(CliValidate, NonsenseValuesAreLocatedBadInput) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"elements", "elements = 10\narea_m2 = 1e-300"},             // a near-mechanism
+      {"E_Pa", "E_Pa = 1e308"},                                    // E I overflows to inf
+      {"modes", "modes = 4\ndt_s = 1"},                            // the crossing is one step
+      {"speed_km_h", "speed_km_h = 100.0\nstart_m = 40.0"},        // past the deck end
+      {"speed_km_h", "speed_km_h = 100.0\nname = \"a\\u0000b\""},  // NUL in a name
+  };
+  for (const auto& [prefix, replacement] : cases) {
+    auto lines = valid_scene_lines();
+    replace_line(lines, prefix, replacement);
+    fs::path scene = dir.write("nonsense.toml", joined(lines));
+    Result r = run_vbi({"validate", scene.string()});
+    EXPECT_EQ(r.exit_code, 2) << replacement << ": " << r.out << r.err;
+    EXPECT_TRUE(contains(r.err, scene.string() + ":")) << replacement << ": " << r.err;
+  }
+}
+
+TEST(CliValidate, VehicleStartingOnTheDeckIsAWarning) {
+  TempDir dir;
+  auto lines = valid_scene_lines();
+  int line = replace_line(lines, "speed_km_h", "speed_km_h = 100.0\nstart_m = 5.0") + 1;
+  fs::path scene = dir.write("on-deck.toml", joined(lines));
+  Result r = run_vbi({"validate", scene.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, scene.string() + ":" + std::to_string(line) +
+                                  ":11: vehicles[0].start_m: the vehicle starts on the deck"))
+      << r.err;
+}
+
 }  // namespace

@@ -161,5 +161,53 @@ TEST_F(SceneFiles, MovingForceIsRefusedOnceTheModesFixTheStep) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Nonsense that used to run with exit code 0 (issue 17, item 4)
+
+// kBridge with one line replaced; `key` starts the line.
+std::string bridge_with(const std::string& key, const std::string& line) {
+  std::string b = kBridge;
+  auto pos = b.find(key);
+  if (pos == std::string::npos) return b + line + "\n";
+  b.replace(pos, b.find('\n', pos) - pos, line);
+  return b;
+}
+
+TEST_F(SceneFiles, NearMechanismAreaIsRejected) {
+  std::string e = error_of(bridge_with("elements", "elements = 4\narea_m2 = 1e-300") + kVehicle);
+  EXPECT_TRUE(has(e, "s.toml:8:11: bridge.area_m2: ")) << e;
+  EXPECT_TRUE(has(e, "radius of gyration")) << e;
+}
+
+TEST_F(SceneFiles, ValuesThatOverflowAreLocated) {
+  // E_Pa = 1e308 is finite, E I is not.
+  std::string e = error_of(bridge_with("E_Pa", "E_Pa = 1e308") + kVehicle);
+  EXPECT_TRUE(has(e, "s.toml:4:8: bridge.E_Pa: ")) << e;
+  e = error_of(bridge_with("mass_per_length", "mass_per_length_kg_m = 1e308") + kVehicle);
+  EXPECT_TRUE(has(e, "bridge.E_Pa: ")) << e;  // the frequency check names E_Pa first
+  e = error_of(kBridge + "[[probes]]\nname = \"far\"\nx_m = 1e308\n" + kVehicle);
+  EXPECT_TRUE(has(e, "s.toml:10:7: probes[0].x_m: x_m = 1e+308 m is off the deck")) << e;
+}
+
+TEST_F(SceneFiles, CrossingInOneStepIsRejected) {
+  // 25 m at 100 km/h take 0.9 s (plus the vehicle's length): dt_s = 1 is one step.
+  std::string e = error_of(kBridge + kVehicle + "[analysis]\ndt_s = 1\n");
+  EXPECT_TRUE(has(e, "s.toml:12:8: analysis.dt_s: dt_s = 1 s cuts the ")) << e;
+  EXPECT_EQ(error_of(kBridge + kVehicle + "[analysis]\ndt_s = 0.01\n"), "");
+}
+
+TEST_F(SceneFiles, StartPastTheDeckEndIsRejected) {
+  std::string e = error_of(kBridge + kVehicle + "start_m = 30.0\n");
+  EXPECT_TRUE(has(e,
+                  "s.toml:11:11: vehicles[0].start_m: start_m = 30 m puts every tyre past "
+                  "the end of the 25 m deck"))
+      << e;
+}
+
+TEST_F(SceneFiles, NulInAVehicleNameIsRejected) {
+  std::string e = error_of(kBridge + kVehicle + "name = \"a\\u0000b\"\n");
+  EXPECT_TRUE(has(e, "s.toml:11:8: vehicles[0].name: vehicle name \"a\\x00b\"")) << e;
+}
+
 }  // namespace
 }  // namespace vbi::simulation

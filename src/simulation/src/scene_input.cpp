@@ -10,7 +10,9 @@
 #include "vbi/bridges/simple_beam.h"
 #include "vbi/core/data_paths.h"
 #include "vbi/core/error.h"
+#include "vbi/core/log.h"
 #include "vbi/core/output_paths.h"
+#include "vbi/fem/model.h"
 #include "vbi/simulation/bridge_input.h"
 #include "vbi/simulation/road_input.h"
 #include "vbi/simulation/vehicle_input.h"
@@ -23,6 +25,9 @@ using scene::Range;
 using scene::Table;
 
 namespace {
+
+// Fewest time steps a crossing may be cut into with an explicit dt_s.
+constexpr int kMinCrossingSteps = 10;
 
 // A name as it can be shown in a one-line message: control bytes as \xNN.
 std::string printable(const std::string& s) {
@@ -54,6 +59,26 @@ bridges::GeneratedBridge read_simple_beam(const Table& t) {
     t.fail("elements",
            fmt::format("expected an even number (a node at midspan), got {}", elements));
   p.elements = static_cast<int>(elements);
+  // A beam whose radius of gyration sqrt(I / A) exceeds its span, or is below 1e-5 of it,
+  // is a near-mechanism in one direction (area_m2 = 1e-300 gave 24 modes at 0 Hz).
+  for (double factor : {1.0, p.lateral_stiffness_factor}) {
+    const double r = std::sqrt(p.I * factor / p.area);
+    if (!(r <= p.length && r >= 1e-5 * p.length))
+      t.fail(t.has("area_m2") ? "area_m2" : "I_m4",
+             fmt::format("I_m4 = {:g}{} and area_m2 = {:g} give a radius of gyration of {:.3g} m "
+                         "for a {:g} m span; a beam needs one between 1e-5 x span and the span",
+                         p.I, factor == 1.0 ? "" : fmt::format(" (x {:g} laterally)", factor),
+                         p.area, r, p.length));
+  }
+  // First bending frequency of the pinned beam, (pi / L)^2 sqrt(EI / m) / (2 pi) (Clough &
+  // Penzien, Dynamics of Structures, 2nd ed., eq. 18-19): outside [1e-3, 1e4] Hz the
+  // numbers are not a road bridge, and beyond it they overflow (E_Pa = 1e308: EI = inf).
+  const double f1 = M_PI / (2.0 * p.length * p.length) * std::sqrt(p.E * p.I / p.mass_per_length);
+  if (!(f1 >= 1e-3 && f1 <= 1e4))
+    t.fail("E_Pa", fmt::format("E_Pa = {:g}, I_m4 = {:g}, mass_per_length_kg_m = {:g} and "
+                               "length_m = {:g} give a first frequency of {:.3g} Hz; expected "
+                               "one in [0.001, 10000] Hz",
+                               p.E, p.I, p.mass_per_length, p.length, f1));
   t.finish();
   return bridges::generate_simple_beam(p);
 }
@@ -78,7 +103,17 @@ std::shared_ptr<const bridges::GeneratedBridge> read_bridge(
   Table t = root.table("bridge");
   std::string type = t.choice("type", bridge_types());
   *type_out = type;
-  auto bridge = std::make_shared<bridges::GeneratedBridge>(bridge_readers().at(type)(t));
+  std::shared_ptr<bridges::GeneratedBridge> bridge;
+  try {
+    bridge = std::make_shared<bridges::GeneratedBridge>(bridge_readers().at(type)(t));
+    // Every generated number is finite and in range, or the scene is told where.
+    fem::validate(bridge->model);
+    fem::validate_deck(bridge->model, bridge->deck);
+  } catch (const InputError& e) {
+    if (!e.where().file.empty()) throw;
+    throw InputError(t.location(), t.path(),
+                     fmt::format("the bridge these values generate is not valid: {}", e.what()));
+  }
   for (const auto& p : extra_probes) {
     auto same = [&](const bridges::ProbePoint& q) { return q.name == p.name; };
     auto it = std::find_if(bridge->probes.begin(), bridge->probes.end(), same);
@@ -150,6 +185,23 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
   for (const auto& l : bridge.lanes)
     if (l.name == v.lane) v.lane_y = l.y + offset;
   v.start_m = t.number("start_m", Range::closed(-10000.0, 10000.0, "m"), 0.0);
+  // Each tyre's distance past the deck entry at t = 0, along the direction of travel.
+  const double deck_length = bridge.deck.x_end - bridge.deck.x_start;
+  double last = v.start_m, first = v.start_m;
+  for (const auto& ty : v.model.tyres) {
+    last = std::min(last, v.start_m + ty.position.x());
+    first = std::max(first, v.start_m + ty.position.x());
+  }
+  if (!v.model.tyres.empty() && last >= deck_length)
+    t.fail("start_m", fmt::format("start_m = {:g} m puts every tyre past the end of the {:g} m "
+                                  "deck: the vehicle never crosses it",
+                                  v.start_m, deck_length));
+  if (!v.model.tyres.empty() && first > 0.0 && last < deck_length)
+    log::warn(
+        "{}: {}: the vehicle starts on the deck (a tyre {:g} m past the entry at t = 0): "
+        "it is set down on the bridge, not driven onto it",
+        t.location("start_m").to_string(), t.key_path("start_m"),
+        std::max(0.0, std::min(first, deck_length)));
   if (std::abs(v.lane_y) > 0.5 * bridge.deck.width + 1e-9 && bridge.deck.width > 0)
     t.fail("lane_offset_m",
            fmt::format("the vehicle centreline at y = {:g} m lies outside the {:g} m wide deck",
@@ -296,6 +348,22 @@ CaseSpec read_case(const Table& root, const std::string& name) {
   }
   c.render = read_render(root);
   c.monte_carlo = read_monte_carlo(root, {});
+  // A crossing of a handful of steps samples nothing (dt_s = 1: one step, every peak 0).
+  const double crossing = crossing_time_s(c);
+  if (c.analysis.dt_s > 0 && crossing / c.analysis.dt_s < kMinCrossingSteps)
+    root.table("analysis")
+        .fail("dt_s", fmt::format("dt_s = {:g} s cuts the {:.3g} s crossing into {:.3g} steps; at "
+                                  "least {} are needed (leave dt_s out for an automatic step)",
+                                  c.analysis.dt_s, crossing, crossing / c.analysis.dt_s,
+                                  kMinCrossingSteps));
+  // Probes the scene adds must lie on the deck (the generator's are placed there).
+  const auto probe_tables = root.tables("probes");
+  for (const Table& p : probe_tables) {
+    const double x = p.number("x_m", Range{});
+    if (x < bridge.deck.x_start || x > bridge.deck.x_end)
+      p.fail("x_m", fmt::format("x_m = {:g} m is off the deck, which runs from {:g} to {:g} m", x,
+                                bridge.deck.x_start, bridge.deck.x_end));
+  }
   if (c.monte_carlo.realisations > 1 && !c.road.roughness)
     root.fail("monte_carlo",
               "several realisations need a random road: add [road] with a roughness class");

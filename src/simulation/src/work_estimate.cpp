@@ -27,21 +27,6 @@ double rigid_deck_frequency_hz(const VehicleSpec& v) {
   return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff())) / (2.0 * M_PI);
 }
 
-// Time for the last tyre of the slowest vehicle to leave the deck, plus the tail (s);
-// the same geometry as run_case.cpp's pass_time.
-double crossing_time_s(const CaseSpec& spec) {
-  const auto& deck = spec.bridge->deck;
-  const double length = deck.x_end - deck.x_start;
-  double t = 0;
-  for (const auto& v : spec.vehicles) {
-    if (!(v.speed_m_s > 0)) continue;
-    double rear = 0;  // how far the last tyre is behind the reference point
-    for (const auto& ty : v.model.tyres) rear = std::max(rear, -ty.position.x());
-    t = std::max(t, (length - v.start_m + rear) / v.speed_m_s);
-  }
-  return t + spec.analysis.tail_s;
-}
-
 int vehicle_dofs(const CaseSpec& spec) {
   int n = 0;
   for (const auto& v : spec.vehicles)
@@ -69,6 +54,21 @@ WorkEstimate finish(const CaseSpec& spec, double steps, double bridge_dofs, bool
 }
 
 }  // namespace
+
+// Time for the last tyre of the slowest vehicle to leave the deck, plus the tail (s);
+// the same geometry as run_case.cpp's pass_time.
+double crossing_time_s(const CaseSpec& spec) {
+  const auto& deck = spec.bridge->deck;
+  const double length = deck.x_end - deck.x_start;
+  double t = 0;
+  for (const auto& v : spec.vehicles) {
+    if (!(v.speed_m_s > 0)) continue;
+    double rear = 0;  // how far the last tyre is behind the reference point
+    for (const auto& ty : v.model.tyres) rear = std::max(rear, -ty.position.x());
+    t = std::max(t, (length - v.start_m + rear) / v.speed_m_s);
+  }
+  return t + spec.analysis.tail_s;
+}
 
 WorkEstimate estimate_work(const CaseSpec& spec) {
   const auto& a = spec.analysis;

@@ -25,6 +25,9 @@ WorkEstimate estimate_work(const CaseSpec& spec);
 /// Once the step count and the bridge's DOFs are known (after the modal analysis).
 WorkEstimate estimate_work(const CaseSpec& spec, double steps, int bridge_dofs);
 
+/// Time until the last tyre of the slowest vehicle leaves the deck, plus analysis.tail_s (s).
+double crossing_time_s(const CaseSpec& spec);
+
 /// Throws a located InputError when `e.total` exceeds `spec.analysis.max_work`, giving the
 /// estimate and the key that raises the limit.
 void check_work(const CaseSpec& spec, const WorkEstimate& e);

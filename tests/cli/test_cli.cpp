@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -437,6 +438,79 @@ TEST(CliValidate, VehicleStartingOnTheDeckIsAWarning) {
   EXPECT_TRUE(contains(r.err, scene.string() + ":" + std::to_string(line) +
                                   ":11: vehicles[0].start_m: the vehicle starts on the deck"))
       << r.err;
+}
+
+// ---------------------------------------------------------------------------
+// The results folder as a whole (issue 17, items 5 and 6)
+
+TEST(CliRun, OutThatIsAFileIsBadInputBeforeSolving) {
+  TempDir dir;
+  fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
+  fs::path file = dir.write("taken", "a file\n");
+  Result r = run_vbi({"run", scene.string(), "--out", file.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "exists and is not a folder")) << r.err;
+  EXPECT_FALSE(contains(r.out, "w_min")) << "solved before checking --out:\n" << r.out;
+  EXPECT_EQ(slurp(file), "a file\n");
+}
+
+TEST(CliRun, LockedOutIsBadInput) {
+  TempDir dir;
+  fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  // Another run holds the folder's lock.
+  int fd = ::open((out / ".vbi-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--quiet"});
+  ::close(fd);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "another vbi run is writing there")) << r.err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+TEST(CliRun, FailedRerunLeavesThePreviousResultsWhole) {
+  TempDir dir;
+  fs::path scene = dir.write("case.toml", joined(valid_scene_lines()));
+  const fs::path out = dir.path() / "out";
+  Result first = run_vbi({"run", scene.string(), "--out", out.string(), "--no-report", "--quiet"});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string summary = slurp(out / "summary.json");
+  const std::string history = slurp(out / "histories" / "case.csv");
+  // The same case, now too long for the work limit once its modes fix the time step: it
+  // fails after the output folder was opened.
+  auto lines = valid_scene_lines();
+  replace_line(lines, "preset", "preset = \"moving-force\"");
+  replace_line(lines, "speed_km_h", "speed_m_s = 1e-6");
+  dir.write("case.toml", joined(lines));
+  Result second = run_vbi({"run", scene.string(), "--out", out.string(), "--quiet"});
+  EXPECT_EQ(second.exit_code, 2) << second.err;
+  EXPECT_EQ(slurp(out / "summary.json"), summary);
+  EXPECT_EQ(slurp(out / "histories" / "case.csv"), history);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string().rfind(".vbi-staging-", 0), 0u) << e.path();
+}
+
+TEST(CliRun, LeftoversOfAKilledRunAreRemovedAndNothingElse) {
+  TempDir dir;
+  fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out / ".vbi-staging-99999" / "histories");
+  std::ofstream(out / ".vbi-staging-99999" / "histories" / "x.csv") << "half\n";
+  fs::create_directories(out / "histories");
+  std::ofstream(out / "histories" / ".ok.tmp4242-0.csv") << "half\n";
+  std::ofstream(out / ".summary.tmp4242-1.json") << "{";
+  std::ofstream(out / ".mine") << "user's\n";
+  std::ofstream(out / "notes.tmp") << "user's\n";
+  Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--no-report", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / ".vbi-staging-99999"));
+  EXPECT_FALSE(fs::exists(out / "histories" / ".ok.tmp4242-0.csv"));
+  EXPECT_FALSE(fs::exists(out / ".summary.tmp4242-1.json"));
+  EXPECT_TRUE(fs::exists(out / ".mine"));
+  EXPECT_TRUE(fs::exists(out / "notes.tmp"));
+  EXPECT_TRUE(fs::exists(out / "histories" / "ok.csv"));
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "vbi/core/atomic_file.h"
 #include "vbi/core/error.h"
+#include "vbi/core/output_folder.h"
 #include "vbi/core/output_paths.h"
 
 namespace vbi {
@@ -66,6 +68,22 @@ TEST(OutputPaths, RemoveOutputsInTouchesOnlyMatchingFilesAndNoLinkTargets) {
   EXPECT_NO_THROW(remove_outputs_in(root, "missing", is_png));
   EXPECT_THROW(remove_outputs_in(root, "../x", is_png), Error);
   fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace vbi
+
+namespace vbi {
+namespace {
+
+TEST(OutputFolderNames, TempNamesAreRecognisedAndNothingElse) {
+  EXPECT_TRUE(is_vbi_temp_name(temp_name_for("/o/histories/a.csv").filename().string()));
+  EXPECT_TRUE(is_vbi_temp_name(".frame_00001.tmp123-4.png"));
+  EXPECT_TRUE(is_vbi_temp_name(".summary.tmp1-0.json"));
+  EXPECT_TRUE(is_vbi_temp_name(".x.tmp1-0"));
+  for (const char* other :
+       {"a.csv", ".mine", "notes.tmp", ".a.tmp", ".a.tmpx-1.csv", ".a.tmp1-.csv", ".vbi-lock"})
+    EXPECT_FALSE(is_vbi_temp_name(other)) << other;
 }
 
 }  // namespace

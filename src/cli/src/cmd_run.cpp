@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_folder.h"
 #include "vbi/core/output_paths.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
@@ -45,7 +46,14 @@ int run(const RunArgs& args) {
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
-  simulation::run_study(study, args.out, options);
+  // Checked, locked and cleaned before anything is solved; the results appear together.
+  OutputFolder folder(args.out);
+  simulation::run_study(study, folder.staging(), options);
+  folder.commit([](const fs::path& dir, const std::string& file) {
+    // Frames of a longer earlier run; vbi's own names only (frames/CASE/frame_NNNNN.png).
+    return *dir.begin() == "frames" && file.rfind("frame_", 0) == 0 && file.size() == 15 &&
+           file.substr(11) == ".png";
+  });
   log::info("results written to {}", args.out.string());
   return 0;
 }

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_folder.h"
 #include "vbi/core/output_paths.h"
 #include "vbi/media/render_outputs.h"
 #include "vbi/simulation/outputs.h"
@@ -50,11 +51,18 @@ int run(const RunArgs& args) {
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
-  auto result = simulation::run_study(study, args.out, options);
+  // Checked, locked and cleaned before anything is solved; the results appear together.
+  OutputFolder folder(args.out);
+  auto result = simulation::run_study(study, folder.staging(), options);
   if (args.render) {
-    media::render_outputs(args.out, study, result.outcomes);
-    if (args.report) simulation::build_report(args.out);
+    media::render_outputs(folder.staging(), study, result.outcomes);
+    if (args.report) simulation::build_report(folder.staging());
   }
+  folder.commit([](const fs::path& dir, const std::string& file) {
+    // Frames of a longer earlier run; vbi's own names only (frames/CASE/frame_NNNNN.png).
+    return *dir.begin() == "frames" && file.rfind("frame_", 0) == 0 && file.size() == 15 &&
+           file.substr(11) == ".png";
+  });
   log::info("results written to {}", args.out.string());
   return 0;
 }

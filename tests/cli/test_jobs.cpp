@@ -3,87 +3,24 @@
 // wall-clock "timing_s" entries). The study is small on purpose (two cases of the
 // paper's two-axle check on a rough road, five roughness realisations each) so that it
 // runs in well under a second, yet it has more tasks than threads in both phases.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "vbi_process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kSource = VBI_TEST_SOURCE_DIR;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "vbi-jobs-test-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-struct Process {
-  int exit_code = -1;
-  std::string err;
-};
-
-// Runs VBI_EXE with `args` (no shell); stdout is discarded, stderr kept.
-Process run_vbi(const std::vector<std::string>& args, const fs::path& capture_dir) {
-  const std::string err_file = (capture_dir / "stderr").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  std::vector<std::string> argv_s{VBI_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, VBI_EXE, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  Process r;
-  if (rc != 0) {
-    ADD_FAILURE() << "posix_spawn(" << VBI_EXE << ") failed: " << rc;
-    return r;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-  }
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.err = slurp(err_file);
-  return r;
-}
+using vbi::test::Process;
+using vbi::test::run_vbi;
+using vbi::test::slurp;
+using vbi::test::TempDir;
 
 // The wall-clock timings are the only part of summary.json allowed to differ.
 void drop_timings(nlohmann::json& j) {
@@ -153,13 +90,11 @@ TEST(CliJobs, OneAndTwoThreadsWriteIdenticalResults) {
   const fs::path study = dir.path() / "study.toml";
   const fs::path one = dir.path() / "jobs-1", two = dir.path() / "jobs-2";
   const Process r1 = run_vbi({"run", study.string(), "--out", one.string(), "--no-render",
-                              "--no-report", "--jobs", "1", "--verbose"},
-                             dir.path());
+                              "--no-report", "--jobs", "1", "--verbose"});
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   EXPECT_NE(r1.err.find("1 worker thread"), std::string::npos) << r1.err;
   const Process r2 = run_vbi({"run", study.string(), "--out", two.string(), "--no-render",
-                              "--no-report", "--jobs", "2", "--verbose"},
-                             dir.path());
+                              "--no-report", "--jobs", "2", "--verbose"});
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   EXPECT_NE(r2.err.find("2 worker threads"), std::string::npos) << r2.err;
   // stderr is a file here, not a terminal: no progress line, from any thread.

@@ -5,6 +5,8 @@
 
 #include "commands.h"
 #include "vbi/core/log.h"
+#include "vbi/render/engine.h"
+#include "vbi/render/settings.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
 
@@ -30,6 +32,12 @@ int run(const RunArgs& args) {
     log::info("no scene given: running the built-in arch bridge reinforcement study ({})",
               scene.string());
   auto study = simulation::load_study(scene);
+  if (args.render) {
+    bool frames = false;
+    for (const auto& c : study.cases) frames = frames || c.render.enabled;
+    // A machine without Mesa learns it now, not after the solve (exit 1, naming the package).
+    if (frames) render::require_backend(render::RenderSettings{}.backend);
+  }
   simulation::StudyOptions options;
   options.render = args.render;
   options.report = args.report;

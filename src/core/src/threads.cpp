@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <sched.h>
 
+#include <cstdlib>
 #include <thread>
 
 namespace vbi {

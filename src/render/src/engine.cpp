@@ -42,15 +42,28 @@ const std::vector<std::string>& known_backends() {
   return names;
 }
 
-std::unique_ptr<Engine> make_engine(std::string_view backend, const EngineOptions& options) {
-  if (backend == "osmesa") return make_osmesa_engine(options);
-  if (backend == "null") return std::make_unique<NullEngine>(options);
+namespace {
+[[noreturn]] void unknown_backend(std::string_view backend) {
   std::string known;
   for (const auto& n : known_backends()) known += (known.empty() ? "" : ", ") + n;
   const auto hint = closest_match(backend, known_backends());
   throw InputError(fmt::format("unknown render backend '{}'{}; known backends: {}", backend,
                                hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint),
                                known));
+}
+
+}  // namespace
+
+std::unique_ptr<Engine> make_engine(std::string_view backend, const EngineOptions& options) {
+  if (backend == "osmesa") return make_osmesa_engine(options);
+  if (backend == "null") return std::make_unique<NullEngine>(options);
+  unknown_backend(backend);
+}
+
+void require_backend(std::string_view backend) {
+  if (backend == "osmesa") return require_osmesa();
+  if (backend == "null") return;
+  unknown_backend(backend);
 }
 
 const NullEngineStats& null_engine_stats(const Engine& engine) {

@@ -6,7 +6,7 @@
 
 namespace vbi::render {
 
-GlContext::GlContext(int width, int height) : width_(width), height_(height) {
+GlContext::GlContext(int width, int height) : api_(osmesa_api()), width_(width), height_(height) {
   const int attributes[] = {OSMESA_FORMAT,
                             OSMESA_RGBA,
                             OSMESA_DEPTH_BITS,
@@ -22,7 +22,7 @@ GlContext::GlContext(int width, int height) : width_(width), height_(height) {
                             OSMESA_CONTEXT_MINOR_VERSION,
                             3,
                             0};
-  context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+  context_ = api_.create_context_attribs(attributes, nullptr);
   if (context_ == nullptr)
     throw Error(
         "cannot create an OSMesa OpenGL 3.3 core context (is Mesa's libOSMesa with "
@@ -34,60 +34,60 @@ GlContext::GlContext(int width, int height) : width_(width), height_(height) {
 GlContext::~GlContext() {
   if (context_ == nullptr) return;
   // Unbind first if current, so Mesa drops its references to our framebuffer.
-  if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-  OSMesaDestroyContext(context_);
+  if (api_.get_current_context() == context_) api_.make_current(nullptr, nullptr, 0, 0, 0);
+  api_.destroy_context(context_);
 }
 
 void GlContext::make_current() {
-  if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_))
+  if (!api_.make_current(context_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_))
     throw Error("OSMesaMakeCurrent failed");
 }
 
-GLuint compile_shader(const ShaderSource& source, ShaderStage stage) {
+GLuint compile_shader(const GlApi& gl, const ShaderSource& source, ShaderStage stage) {
   GLuint shader =
-      glCreateShader(stage == ShaderStage::kVertex ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER);
+      gl.glCreateShader(stage == ShaderStage::kVertex ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER);
   const char* text = source.text.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
+  gl.glShaderSource(shader, 1, &text, nullptr);
+  gl.glCompileShader(shader);
   GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  gl.glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (ok != GL_TRUE) {
     GLint length = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    gl.glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
     std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
-    glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    gl.glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
     log.resize(log.find('\0') == std::string::npos ? log.size() : log.find('\0'));
-    glDeleteShader(shader);
+    gl.glDeleteShader(shader);
     throw Error(fmt::format("shader {} does not compile:\n{}", source.name,
                             format_shader_log(source.name, log)));
   }
   return shader;
 }
 
-GLuint link_program(const ShaderSource& vertex, const ShaderSource& fragment) {
-  GLuint vs = compile_shader(vertex, ShaderStage::kVertex);
+GLuint link_program(const GlApi& gl, const ShaderSource& vertex, const ShaderSource& fragment) {
+  GLuint vs = compile_shader(gl, vertex, ShaderStage::kVertex);
   GLuint fs = 0;
   try {
-    fs = compile_shader(fragment, ShaderStage::kFragment);
+    fs = compile_shader(gl, fragment, ShaderStage::kFragment);
   } catch (...) {
-    glDeleteShader(vs);
+    gl.glDeleteShader(vs);
     throw;
   }
-  GLuint program = glCreateProgram();
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
-  glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+  GLuint program = gl.glCreateProgram();
+  gl.glAttachShader(program, vs);
+  gl.glAttachShader(program, fs);
+  gl.glLinkProgram(program);
+  gl.glDeleteShader(vs);
+  gl.glDeleteShader(fs);
   GLint ok = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  gl.glGetProgramiv(program, GL_LINK_STATUS, &ok);
   if (ok != GL_TRUE) {
     GLint length = 0;
-    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+    gl.glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
     std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
-    glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    gl.glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
     log.resize(log.find('\0') == std::string::npos ? log.size() : log.find('\0'));
-    glDeleteProgram(program);
+    gl.glDeleteProgram(program);
     // Link logs refer to either stage; name both files.
     throw Error(fmt::format("shaders {} + {} do not link:\n{}", vertex.name, fragment.name,
                             format_shader_log(vertex.name + "+" + fragment.name, log)));

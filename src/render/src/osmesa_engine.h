@@ -6,4 +6,6 @@
 
 namespace vbi::render {
 std::unique_ptr<Engine> make_osmesa_engine(const EngineOptions& options);
+/// Loads libOSMesa if need be; throws vbi::Error naming the package if it cannot.
+void require_osmesa();
 }  // namespace vbi::render

@@ -65,8 +65,8 @@ std::string format_shader_log(const std::string& file_name, const std::string& l
 
 void check_shader_compiles(const ShaderSource& source, ShaderStage stage) {
   GlContext context(16, 16);
-  GLuint shader = compile_shader(source, stage);
-  glDeleteShader(shader);
+  GLuint shader = compile_shader(context.gl(), source, stage);
+  context.gl().glDeleteShader(shader);
 }
 
 }  // namespace vbi::render

@@ -89,6 +89,11 @@ const std::vector<std::string>& known_backends();
 /// the backend cannot start (no OSMesa context).
 std::unique_ptr<Engine> make_engine(std::string_view backend, const EngineOptions& options);
 
+/// Throws what make_engine() would when `backend` cannot start on this machine (for
+/// "osmesa": libOSMesa.so.8 cannot be loaded; the message names the Debian package), without
+/// making a context, so that a run needing frames can fail before it solves.
+void require_backend(std::string_view backend);
+
 /// The null backend's counters, for tests: how much it was asked to draw.
 struct NullEngineStats {
   long frames = 0;

@@ -1,7 +1,7 @@
 #pragma once
-// Running a scene or study end to end and writing the results contract's files:
-// summary.json, histories/CASE.csv, road/CASE.csv, road/CASE-psd.csv, then the
-// frames, animation and report when asked for.
+// Running a scene or study and writing the results contract's number files:
+// summary.json, histories/CASE.csv, road/CASE.csv, road/CASE-psd.csv. Frames and the
+// report are later stages of the command (vbi::media, vbi::report).
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,9 +14,8 @@
 namespace vbi::simulation {
 
 struct StudyOptions {
-  bool render = true;
-  bool report = true;
-  int realisations_override = 0;        ///< > 0 replaces every case's Monte Carlo count
+  bool render = true;             ///< record the primary realisation's frames (drawn by vbi::media)
+  int realisations_override = 0;  ///< > 0 replaces every case's Monte Carlo count
   std::string representation_override;  ///< "modal" / "full" / "" (as in the scene)
   std::string scene_display;            ///< how the scene path is written into summary.json
   int jobs = 0;  ///< worker threads for cases and realisations; 0 = every core (results do not

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <exception>
+#include <iterator>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <unsupported/Eigen/FFT>
@@ -35,17 +36,20 @@ namespace {
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string write_history_csv(const History& h) {
-  std::string out;
-  for (std::size_t i = 0; i < h.columns.size(); ++i) out += (i ? "," : "") + h.columns[i];
-  out += '\n';
+  // Formatted in place into one growing buffer: a temporary string per value cost more
+  // than the formatting itself on the arch study's histories.
+  fmt::memory_buffer out;
+  for (std::size_t i = 0; i < h.columns.size(); ++i)
+    fmt::format_to(std::back_inserter(out), "{}{}", i ? "," : "", h.columns[i]);
+  out.push_back('\n');
   for (const auto& row : h.rows) {
     for (std::size_t i = 0; i < row.size(); ++i) {
-      if (i > 0) out += ',';
-      out += fmt::format("{:.9g}", row[i]);
+      if (i > 0) out.push_back(',');
+      fmt::format_to(std::back_inserter(out), "{:.9g}", row[i]);
     }
-    out += '\n';
+    out.push_back('\n');
   }
-  return out;
+  return fmt::to_string(out);
 }
 
 // Road profile along the travelled stretch and its periodogram against the target PSD.
@@ -62,14 +66,15 @@ void write_road_files(const fs::path& dir, const CaseOutcome& c, json& road) {
   const double dx = 0.05;
   const long n = static_cast<long>((x1 - x0) / dx) + 1;
   std::vector<double> left(static_cast<std::size_t>(n));
-  std::string csv = "station_m,left_m,right_m\n";
+  fmt::memory_buffer csv;
+  fmt::format_to(std::back_inserter(csv), "station_m,left_m,right_m\n");
   for (long i = 0; i < n; ++i) {
     double x = x0 + dx * static_cast<double>(i);
     left[static_cast<std::size_t>(i)] = profile->height(x, 0);
-    csv += fmt::format("{:.4f},{:.6e},{:.6e}\n", x, left[static_cast<std::size_t>(i)],
-                       profile->height(x, 1));
+    fmt::format_to(std::back_inserter(csv), "{:.4f},{:.6e},{:.6e}\n", x,
+                   left[static_cast<std::size_t>(i)], profile->height(x, 1));
   }
-  write_file_atomic(dir / "road" / (spec.name + ".csv"), csv);
+  write_file_atomic(dir / "road" / (spec.name + ".csv"), fmt::to_string(csv));
   road["profile_csv"] = "road/" + spec.name + ".csv";
 
   if (!spec.road.roughness) return;

@@ -22,7 +22,7 @@ class Oscillator : public SecondOrderSystem {
                           Vector& a) override {
     a[0] = (force(t) - c_ * vp[0] - k_ * dp[0]) / (m_ + s.gamma_dt * c_ + s.beta_dt2 * k_);
   }
-  double displacement_limit() const override { return 1e6; }
+  Vector displacement_limits() const override { return Vector::Constant(1, 1e6); }
 
  private:
   double force(double t) const { return f0_ * std::sin(w_ * t); }

@@ -7,30 +7,54 @@
 
 namespace vbi::coupling {
 
+namespace {
+
+// CHOLMOD keeps solve workspace inside the factor, so concurrent solves on one
+// factor are serialised; the full form is the reference, not the fast path.
+class CholmodOperator : public EffectiveOperator {
+ public:
+  explicit CholmodOperator(const fem::SparseMatrix& A) { factor_.factor(A); }
+  void solve_in_place(Eigen::Ref<Matrix> x) const override {
+    if (x.cols() == 0) return;
+    std::lock_guard lock(mutex_);
+    work_ = x;  // one multi-right-hand-side solve for all columns
+    x = factor_.solve(work_);
+  }
+
+ private:
+  linsolve::CholmodFactor factor_;
+  mutable std::mutex mutex_;
+  mutable Matrix work_;
+};
+
+}  // namespace
+
 FullBridge::FullBridge(const fem::AssembledModel& system, double a0, double a1,
                        double highest_frequency_hz)
     : K_(system.K), M_(system.M), T_(system.T), T_rows_(system.T), f_high_(highest_frequency_hz) {
   C_ = a0 * M_ + a1 * K_;
 }
 
-void FullBridge::internal_force(const Vector& d, const Vector& v, Vector& out) const {
+void FullBridge::internal_force(const Eigen::Ref<const Vector>& d,
+                                const Eigen::Ref<const Vector>& v, Vector& out) const {
   out = C_ * v + K_ * d;
 }
 
-void FullBridge::prepare(double beta_dt2, double gamma_dt) {
-  if (beta_dt2 == prepared_beta_dt2_ && gamma_dt == prepared_gamma_dt_) return;
+std::shared_ptr<const EffectiveOperator> FullBridge::effective(double beta_dt2,
+                                                               double gamma_dt) const {
+  std::lock_guard lock(mutex_);
+  if (effective_ && effective_->beta_dt2 == beta_dt2 && effective_->gamma_dt == gamma_dt)
+    return effective_;
   fem::SparseMatrix A = M_ + gamma_dt * C_ + beta_dt2 * K_;
-  effective_.factor(A);
-  prepared_beta_dt2_ = beta_dt2;
-  prepared_gamma_dt_ = gamma_dt;
-}
-
-Matrix FullBridge::solve(const Matrix& rhs) const {
-  if (!effective_.factored()) throw Error("FullBridge::solve before prepare()");
-  return effective_.solve(rhs);
+  auto op = std::make_shared<CholmodOperator>(A);
+  op->beta_dt2 = beta_dt2;
+  op->gamma_dt = gamma_dt;
+  effective_ = op;
+  return op;
 }
 
 Vector FullBridge::solve_mass(const Vector& rhs) const {
+  std::lock_guard lock(mutex_);
   if (!mass_.factored()) {
     try {
       mass_.factor(M_);
@@ -44,13 +68,16 @@ Vector FullBridge::solve_mass(const Vector& rhs) const {
   return mass_.solve(rhs);
 }
 
-Vector FullBridge::project(const fem::DofWeights& weights) const {
+void FullBridge::add_projection(const fem::DofWeights& weights, double scale,
+                                Eigen::Ref<Vector> out) const {
   // w^T u_full = w^T T q: accumulate the rows of T named by the weights.
-  Vector out = Vector::Zero(T_.cols());
   for (const auto& [dof, w] : weights)
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(T_rows_, dof); it; ++it)
-      out[it.col()] += w * it.value();
-  return out;
+      out[it.col()] += scale * w * it.value();
+}
+
+Vector FullBridge::coordinate_limits(double physical) const {
+  return Vector::Constant(size(), physical);  // the reduced DOFs are nodal translations/rotations
 }
 
 std::string FullBridge::dof_name(int i) const {

@@ -3,49 +3,96 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include "vbi/core/error.h"
+#include "vbi/fem/model.h"
 
 namespace vbi::coupling {
 
+namespace {
+
+class DiagonalOperator : public EffectiveOperator {
+ public:
+  explicit DiagonalOperator(Vector inverse) : inverse_(std::move(inverse)) {}
+  void solve_in_place(Eigen::Ref<Matrix> x) const override { x = inverse_.asDiagonal() * x; }
+  const Vector* inverse_diagonal() const override { return &inverse_; }
+
+ private:
+  Vector inverse_;
+};
+
+}  // namespace
+
+Vector BridgeRepresentation::project(const fem::DofWeights& weights) const {
+  Vector out = Vector::Zero(size());
+  add_projection(weights, 1.0, out);
+  return out;
+}
+
 ModalBridge::ModalBridge(const fem::ModalResult& modes, Vector damping_ratio)
-    : shapes_full_(modes.shapes_full), omega_(modes.omega), zeta_(std::move(damping_ratio)) {
+    : shapes_by_dof_(modes.shapes_full.transpose()),
+      omega_(modes.omega),
+      zeta_(std::move(damping_ratio)) {
   if (zeta_.size() != omega_.size())
     throw Error(fmt::format("{} damping ratios for {} modes", zeta_.size(), omega_.size()));
   for (Eigen::Index i = 0; i < zeta_.size(); ++i)
     if (!(zeta_[i] >= 0.0 && zeta_[i] < 1.0))
       throw InputError(
           fmt::format("modal damping ratio {} of mode {} outside [0, 1)", zeta_[i], i + 1));
-  diagonal_ = Vector::Ones(omega_.size());
+  c_ = (2.0 * zeta_.array() * omega_.array()).matrix();
+  k_ = omega_.array().square().matrix();
+  max_translation_ = Vector::Zero(omega_.size());
+  for (Eigen::Index dof = 0; dof < shapes_by_dof_.cols(); ++dof)
+    if (dof % fem::kDofsPerNode < 3)
+      max_translation_ = max_translation_.cwiseMax(shapes_by_dof_.col(dof).cwiseAbs());
 }
 
-void ModalBridge::internal_force(const Vector& d, const Vector& v, Vector& out) const {
-  out = (2.0 * zeta_.array() * omega_.array() * v.array() + omega_.array().square() * d.array())
-            .matrix();
-}
-
-void ModalBridge::prepare(double beta_dt2, double gamma_dt) {
-  diagonal_ =
-      (1.0 + gamma_dt * 2.0 * zeta_.array() * omega_.array() + beta_dt2 * omega_.array().square())
-          .matrix();
-}
-
-Matrix ModalBridge::solve(const Matrix& rhs) const {
-  return diagonal_.cwiseInverse().asDiagonal() * rhs;
-}
-
-Vector ModalBridge::project(const fem::DofWeights& weights) const {
-  Vector out = Vector::Zero(omega_.size());
-  for (const auto& [dof, w] : weights) out += w * shapes_full_.row(dof).transpose();
+Vector ModalBridge::coordinate_limits(double physical) const {
+  // |q_m| max|phi_m| bounds the mode's largest translation: a mode of large modal mass
+  // (small phi) may reach a large amplitude before the deck moves far.
+  Vector out(omega_.size());
+  for (Eigen::Index m = 0; m < out.size(); ++m)
+    out[m] = max_translation_[m] > 0 ? physical / max_translation_[m]
+                                     : std::numeric_limits<double>::infinity();
   return out;
 }
 
+void ModalBridge::internal_force(const Eigen::Ref<const Vector>& d,
+                                 const Eigen::Ref<const Vector>& v, Vector& out) const {
+  out = (c_.array() * v.array() + k_.array() * d.array()).matrix();
+}
+
+std::shared_ptr<const EffectiveOperator> ModalBridge::effective(double beta_dt2,
+                                                                double gamma_dt) const {
+  std::lock_guard lock(mutex_);
+  if (effective_ && effective_->beta_dt2 == beta_dt2 && effective_->gamma_dt == gamma_dt)
+    return effective_;
+  // A = I + gamma dt C + beta dt^2 K is diagonal: store its inverse.
+  Vector diagonal = (1.0 + gamma_dt * c_.array() + beta_dt2 * k_.array()).matrix();
+  auto op = std::make_shared<DiagonalOperator>(diagonal.cwiseInverse());
+  op->beta_dt2 = beta_dt2;
+  op->gamma_dt = gamma_dt;
+  effective_ = op;
+  return op;
+}
+
+void ModalBridge::add_projection(const fem::DofWeights& weights, double scale,
+                                 Eigen::Ref<Vector> out) const {
+  for (const auto& [dof, w] : weights) out += (scale * w) * shapes_by_dof_.col(dof);
+}
+
+Vector ModalBridge::full_displacement(const Vector& q) const {
+  return shapes_by_dof_.transpose() * q;
+}
+
 std::string ModalBridge::dof_name(int i) const {
-  return fmt::format("bridge mode {} ({:.3f} Hz)", i + 1, omega_[i] / (2.0 * M_PI));
+  return fmt::format("bridge mode {} ({:.3f} Hz)", i + 1, omega_[i] / (2.0 * std::numbers::pi));
 }
 
 double ModalBridge::highest_frequency_hz() const {
-  return omega_.size() > 0 ? omega_.maxCoeff() / (2.0 * M_PI) : 0.0;
+  return omega_.size() > 0 ? omega_.maxCoeff() / (2.0 * std::numbers::pi) : 0.0;
 }
 
 Vector rayleigh_modal_damping(const Vector& omega, double a0, double a1) {

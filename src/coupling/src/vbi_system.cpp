@@ -4,92 +4,84 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <numbers>
 
 #include "vbi/core/error.h"
 
 namespace vbi::coupling {
 
-double VehicleInstance::tyre_x(std::size_t tyre, double t) const {
-  return start_x + direction * (speed * t + model.tyres[tyre].position.x());
+namespace {
+
+std::vector<int> relative_offsets(const std::vector<VehicleInstance>& vehicles) {
+  std::vector<int> o;
+  int n = 0;
+  for (const auto& v : vehicles) {
+    o.push_back(n);
+    n += v.assembled.size();
+  }
+  return o;
 }
 
-double VehicleInstance::tyre_y(std::size_t tyre) const {
-  return lane_y + direction * model.tyres[tyre].position.y();
+int total_dofs(const std::vector<VehicleInstance>& vehicles) {
+  int n = 0;
+  for (const auto& v : vehicles) n += v.assembled.size();
+  return n;
 }
 
-int VehicleInstance::tyre_track(std::size_t tyre) const {
-  return model.tyres[tyre].position.y() >= 0.0 ? 0 : 1;
-}
+}  // namespace
 
-VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck, BridgeRepresentation& bridge,
-                     std::vector<VehicleInstance> vehicles,
+VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
+                     const BridgeRepresentation& bridge, std::vector<VehicleInstance> vehicles,
                      std::shared_ptr<const road::Profile> road)
     : model_(model),
       deck_(deck),
       bridge_(bridge),
       vehicles_(std::move(vehicles)),
-      road_(std::move(road)) {
-  bridge_size_ = bridge_.size();
-  for (const auto& v : vehicles_) {
-    vehicle_offset_.push_back(bridge_size_ + vehicle_dofs_);
-    vehicle_dofs_ += v.assembled.size();
-  }
+      road_(road),
+      bridge_size_(bridge.size()),
+      vehicle_dofs_(total_dofs(vehicles_)),
+      channels_(model, deck, bridge, vehicles_, std::move(road), vehicle_dofs_,
+                relative_offsets(vehicles_)) {
   const int nv = vehicle_dofs_;
   Mv_ = Matrix::Zero(nv, nv);
   Cv_ = Matrix::Zero(nv, nv);
   Kv_ = Matrix::Zero(nv, nv);
-  int tyre_base = 0;
+  const std::vector<int> rel = relative_offsets(vehicles_);
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
     const auto& v = vehicles_[k];
     const auto& av = v.assembled;
-    const int o = vehicle_offset_[k] - bridge_size_, n = av.size();
-    if (n > 0) {
-      Mv_.block(o, o, n, n) = av.M;
-      Cv_.block(o, o, n, n) = av.C;
-      Kv_.block(o, o, n, n) = av.K;
-    }
-    tyre_index_.push_back(tyre_base);
-    std::vector<TyreState> states;
-    for (std::size_t t = 0; t < v.model.tyres.size(); ++t) {
-      const auto& tyre = v.model.tyres[t];
-      auto make = [&](bool vertical) {
-        Channel ch;
-        ch.vehicle = static_cast<int>(k);
-        ch.tyre = static_cast<int>(t);
-        ch.vertical = vertical;
-        ch.k = vertical ? tyre.kz : tyre.ky;
-        ch.c = vertical ? tyre.cz : tyre.cy;
-        ch.preload = vertical ? av.static_load[t] : 0.0;
-        ch.B = Vector::Zero(nv);
-        if (n > 0) {
-          const auto& b = vertical ? av.bz[t] : av.by[t];
-          ch.B.segment(o, n) = b;
-        }
-        ch.U = Vector::Zero(bridge_size_);
-        return ch;
-      };
-      channels_.push_back(make(true));
-      // Lateral coupling only where the tyre has lateral stiffness and the body can move sideways.
-      if (tyre.ky > 0.0 && n > 0 && av.by[t].squaredNorm() > 0.0) channels_.push_back(make(false));
-      active_.push_back(1);
-      open_loss_.push_back(-1);
-      states.push_back({av.static_load[t], true});
-    }
-    tyre_base += static_cast<int>(v.model.tyres.size());
+    const int o = rel[k], n = av.size();
+    vehicle_offset_.push_back(bridge_size_ + o);
+    if (n == 0) continue;
+    Mv_.block(o, o, n, n) = av.M;
+    Cv_.block(o, o, n, n) = av.C;
+    Kv_.block(o, o, n, n) = av.K;
     // The assembled K and C hold the tyres on a rigid road; here the tyres are the
     // contact channels instead, so their share comes out of the vehicle block.
-    if (n > 0) {
-      for (std::size_t t = 0; t < v.model.tyres.size(); ++t) {
-        const auto& tyre = v.model.tyres[t];
-        Kv_.block(o, o, n, n) -=
-            tyre.kz * av.bz[t] * av.bz[t].transpose() + tyre.ky * av.by[t] * av.by[t].transpose();
-        Cv_.block(o, o, n, n) -=
-            tyre.cz * av.bz[t] * av.bz[t].transpose() + tyre.cy * av.by[t] * av.by[t].transpose();
-      }
+    for (std::size_t t = 0; t < v.model.tyres.size(); ++t) {
+      const auto& tyre = v.model.tyres[t];
+      Kv_.block(o, o, n, n) -=
+          tyre.kz * av.bz[t] * av.bz[t].transpose() + tyre.ky * av.by[t] * av.by[t].transpose();
+      Cv_.block(o, o, n, n) -=
+          tyre.cz * av.bz[t] * av.bz[t].transpose() + tyre.cy * av.by[t] * av.by[t].transpose();
     }
-    tyre_states_.push_back(std::move(states));
   }
-  last_force_.assign(channels_.size(), 0.0);
+  const int nb = bridge_size_, nc = channels_.count();
+  ib_.resize(nb);
+  av0_ = Vector::Zero(nv);
+  ab_.resize(nb);
+  av_ = Vector::Zero(nv);
+  R_.resize(nb, nc + 1);
+  G_.resize(nc, nc);
+  for (Vector* w : {&Ud_, &Uv_, &Uslope_d_, &Bd_, &Bv_, &Uab0_, &Bav0_, &delta_, &rate_, &f0_, &s_,
+                    &W_, &F_, &rhs_})
+    w->setZero(nc);
+  last_force_ = Vector::Zero(nc);
+  for (int i = 0; i < nc; ++i) W_[i] = channels_.channel(i).preload;
+  act_.assign(static_cast<std::size_t>(nc), 0);
+  active_list_.reserve(static_cast<std::size_t>(nc));
+  S_.resize(nc, nc);
+  pivot_.resize(static_cast<std::size_t>(nc));
 }
 
 std::string VbiSystem::dof_name(int i) const {
@@ -102,36 +94,33 @@ std::string VbiSystem::dof_name(int i) const {
   return fmt::format("DOF {}", i);
 }
 
-void VbiSystem::update_channels(double t) {
-  for (auto& ch : channels_) {
-    const auto& v = vehicles_[ch.vehicle];
-    double x = v.tyre_x(ch.tyre, t), y = v.tyre_y(ch.tyre);
-    fem::DeckPointWeights w = fem::deck_point_weights(model_, deck_, x, y);
-    ch.on_deck = w.on_deck;
-    if (w.on_deck) {
-      ch.U = bridge_.project(ch.vertical ? w.vertical : w.lateral);
-      // Lateral channels act along the vehicle's own y, which is -Y when travelling along -X.
-      if (!ch.vertical) ch.U *= static_cast<double>(v.direction);
-    } else {
-      ch.U.setZero();
-    }
-    if (ch.vertical && road_) {
-      int track = v.tyre_track(ch.tyre);
-      ch.r = road_->height(x, track);
-      ch.r_rate = road_->slope(x, track) * v.direction * v.speed;
-    } else {
-      ch.r = ch.r_rate = 0.0;
-    }
-  }
+Vector VbiSystem::displacement_limits() const {
+  Vector limits(size());
+  limits.head(bridge_size_) = bridge_.coordinate_limits(kRunawayDisplacement);
+  limits.tail(vehicle_dofs_).setConstant(kRunawayDisplacement);
+  return limits;
 }
 
-double VbiSystem::channel_delta(const Channel& ch, const Vector& d, const Vector& v,
-                                double* rate) const {
-  const auto db = d.head(bridge_size_), vb = v.head(bridge_size_);
-  const auto dv = d.tail(vehicle_dofs_), vv = v.tail(vehicle_dofs_);
-  double delta = ch.U.dot(db) + ch.r - ch.B.dot(dv);
-  if (rate) *rate = ch.U.dot(vb) + ch.r_rate - ch.B.dot(vv);
-  return delta;
+void VbiSystem::channel_kinematics(const Vector& d, const Vector& v) {
+  const int nb = bridge_size_, nv = vehicle_dofs_;
+  const Matrix& U = channels_.U();
+  const Matrix& B = channels_.B();
+  Ud_.noalias() = U.transpose() * d.head(nb);
+  Uv_.noalias() = U.transpose() * v.head(nb);
+  if (convective_) Uslope_d_.noalias() = channels_.U_slope().transpose() * d.head(nb);
+  if (nv > 0) {
+    Bd_.noalias() = B.transpose() * d.tail(nv);
+    Bv_.noalias() = B.transpose() * v.tail(nv);
+  }
+  for (int i = 0; i < channels_.count(); ++i) {
+    const auto& ch = channels_.channel(i);
+    delta_[i] = Ud_[i] + ch.r - Bd_[i];
+    // d/dt of U(x(t)) q: the deck velocity under the tyre plus the deck slope times the
+    // contact point's speed (the convective term; issue 12, item 2).
+    double deck_rate = Uv_[i];
+    if (convective_) deck_rate += ch.x_rate * Uslope_d_[i];
+    rate_[i] = deck_rate + ch.r_rate - Bv_[i];
+  }
 }
 
 Vector VbiSystem::equilibrium_state(double t) const {
@@ -140,12 +129,14 @@ Vector VbiSystem::equilibrium_state(double t) const {
   // (K_v + sum k B B^T) x = sum k B r: the vehicle resting on the rough, undeformed road.
   Matrix K = Kv_;
   Vector f = Vector::Zero(vehicle_dofs_);
-  for (const auto& ch : channels_) {
+  for (int i = 0; i < channels_.count(); ++i) {
+    const auto& ch = channels_.channel(i);
     if (!ch.vertical) continue;
     const auto& v = vehicles_[ch.vehicle];
     double r = road_->height(v.tyre_x(ch.tyre, t), v.tyre_track(ch.tyre));
-    K += ch.k * ch.B * ch.B.transpose();
-    f += ch.k * r * ch.B;
+    const auto b = channels_.B().col(i);
+    K += ch.k * b * b.transpose();
+    f += ch.k * r * b;
   }
   return K.ldlt().solve(f);
 }
@@ -153,23 +144,26 @@ Vector VbiSystem::equilibrium_state(double t) const {
 double VbiSystem::highest_vehicle_frequency_hz() const {
   if (vehicle_dofs_ == 0) return 0.0;
   Matrix K = Kv_;
-  for (const auto& ch : channels_) K += ch.k * ch.B * ch.B.transpose();
+  for (int i = 0; i < channels_.count(); ++i) {
+    const auto b = channels_.B().col(i);
+    K += channels_.channel(i).k * b * b.transpose();
+  }
   Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> es(K, Mv_, Eigen::EigenvaluesOnly);
   if (es.info() != Eigen::Success) return 0.0;
-  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff())) / (2.0 * M_PI);
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff())) / (2.0 * std::numbers::pi);
 }
 
 void VbiSystem::initial_acceleration(double t0, const Vector& d0, const Vector& v0, Vector& a0) {
-  update_channels(t0);
+  channels_.update(t0);
+  channel_kinematics(d0, v0);
+  const Matrix& U = channels_.U();
   Vector fb = Vector::Zero(bridge_size_), fv = Vector::Zero(vehicle_dofs_);
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
-    const auto& ch = channels_[i];
-    double rate = 0;
-    double delta = channel_delta(ch, d0, v0, &rate);
-    double F = ch.k * delta + ch.c * rate;
+  for (int i = 0; i < channels_.count(); ++i) {
+    const auto& ch = channels_.channel(i);
+    const double F = ch.k * delta_[i] + ch.c * rate_[i];
     last_force_[i] = F;
-    fb -= ch.U * (ch.preload + F);
-    fv += ch.B * F;
+    fb -= U.col(i) * (ch.preload + F);
+    if (vehicle_dofs_ > 0) fv += channels_.B().col(i) * F;
   }
   Vector ib(bridge_size_);
   bridge_.internal_force(d0.head(bridge_size_), v0.head(bridge_size_), ib);
@@ -183,138 +177,145 @@ void VbiSystem::initial_acceleration(double t0, const Vector& d0, const Vector& 
   }
 }
 
+void VbiSystem::prepare_step(double beta_dt2, double gamma_dt) {
+  if (factors_.bridge && beta_dt2 == factors_.beta_dt2 && gamma_dt == factors_.gamma_dt) return;
+  factors_.bridge = bridge_.effective(beta_dt2, gamma_dt);
+  factors_.beta_dt2 = beta_dt2;
+  factors_.gamma_dt = gamma_dt;
+  const int nv = vehicle_dofs_, nc = channels_.count();
+  if (nv > 0) {
+    Eigen::LDLT<Matrix> Av(Mv_ + gamma_dt * Cv_ + beta_dt2 * Kv_);
+    factors_.AvC = Av.solve(Cv_);
+    factors_.AvK = Av.solve(Kv_);
+    factors_.Z = Av.solve(channels_.B());
+    factors_.H = channels_.B().transpose() * factors_.Z;
+  } else {
+    factors_.Z = Matrix::Zero(0, nc);
+    factors_.H = Matrix::Zero(nc, nc);
+  }
+}
+
+// Solves S F_A = rhs (na x na, in S_ and rhs_) by Gaussian elimination with partial
+// pivoting in place, leaving F_A in rhs_.
+void VbiSystem::solve_forces(int na) {
+  for (int k = 0; k < na; ++k) {
+    int p = k;
+    for (int i = k + 1; i < na; ++i)
+      if (std::abs(S_(i, k)) > std::abs(S_(p, k))) p = i;
+    if (p != k) {
+      S_.row(k).head(na).swap(S_.row(p).head(na));
+      std::swap(rhs_[k], rhs_[p]);
+    }
+    const double pivot = S_(k, k);
+    for (int i = k + 1; i < na; ++i) {
+      const double l = S_(i, k) / pivot;
+      if (l == 0.0) continue;
+      for (int j = k + 1; j < na; ++j) S_(i, j) -= l * S_(k, j);
+      rhs_[i] -= l * rhs_[k];
+    }
+  }
+  for (int k = na; k-- > 0;) {
+    double r = rhs_[k];
+    for (int j = k + 1; j < na; ++j) r -= S_(k, j) * rhs_[j];
+    rhs_[k] = r / S_(k, k);
+  }
+}
+
 void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients& c,
                                    const Vector& dp, const Vector& vp, Vector& a) {
-  const double e = c.beta_dt2, g = c.gamma_dt;
-  if (e != prepared_beta_dt2_ || g != prepared_gamma_dt_) {
-    bridge_.prepare(e, g);
-    if (vehicle_dofs_ > 0) Av_factor_.compute(Mv_ + g * Cv_ + e * Kv_);
-    prepared_beta_dt2_ = e;
-    prepared_gamma_dt_ = g;
+  const double beta_dt2 = c.beta_dt2, gamma_dt = c.gamma_dt;
+  prepare_step(beta_dt2, gamma_dt);
+  channels_.update(t);
+  const int nb = bridge_size_, nv = vehicle_dofs_, nc = channels_.count();
+  const Matrix& U = channels_.U();
+  const Matrix& B = channels_.B();
+
+  // One bridge solve for the load-free acceleration and the influence of unit channel
+  // forces: [a_b0 | Y] = A_b^-1 [-(C v + K d) | U]. Off the deck U (and so Y) is zero.
+  bridge_.internal_force(dp.head(nb), vp.head(nb), ib_);
+  R_.col(0) = -ib_;
+  R_.rightCols(nc) = U;
+  factors_.bridge->solve_in_place(R_);
+  const auto ab0 = R_.col(0);
+  const auto Y = R_.rightCols(nc);
+  if (nv > 0) {
+    av0_.noalias() = -factors_.AvC * vp.tail(nv);
+    av0_.noalias() -= factors_.AvK * dp.tail(nv);
   }
-  update_channels(t);
-  const int nb = bridge_size_, nv = vehicle_dofs_, nc = static_cast<int>(channels_.size());
+  const Matrix& Z = factors_.Z;
+  const Matrix& H = factors_.H;
+  G_.noalias() = U.transpose() * Y;  // U_i . A_b^-1 U_j
 
-  // Load-free accelerations.
-  Vector ib(nb);
-  bridge_.internal_force(dp.head(nb), vp.head(nb), ib);
-  Vector ab0 = bridge_.solve(-ib);
-  Vector av0 = Vector::Zero(nv);
-  if (nv > 0) av0 = Av_factor_.solve(-(Cv_ * vp.tail(nv) + Kv_ * dp.tail(nv)));
-
-  // Influence of unit channel forces: Y = A_b^-1 U (bridge), Z = A_v^-1 B (vehicles).
-  std::vector<int> deck_channels;
-  for (int i = 0; i < nc; ++i)
-    if (channels_[i].on_deck) deck_channels.push_back(i);
-  Matrix Ucols(nb, static_cast<Eigen::Index>(deck_channels.size()));
-  for (std::size_t j = 0; j < deck_channels.size(); ++j)
-    Ucols.col(static_cast<Eigen::Index>(j)) = channels_[deck_channels[j]].U;
-  Matrix Yd = deck_channels.empty() ? Matrix(nb, 0) : bridge_.solve(Ucols);
-  Matrix Y = Matrix::Zero(nb, nc);
-  for (std::size_t j = 0; j < deck_channels.size(); ++j)
-    Y.col(deck_channels[j]) = Yd.col(static_cast<Eigen::Index>(j));
-  Matrix Bm(nv, nc), Umat(nb, nc);
+  channel_kinematics(dp, vp);
+  Uab0_.noalias() = U.transpose() * ab0;
+  if (nv > 0) Bav0_.noalias() = B.transpose() * av0_;
   for (int i = 0; i < nc; ++i) {
-    Bm.col(i) = channels_[i].B;
-    Umat.col(i) = channels_[i].U;
-  }
-  Matrix Z = nv > 0 ? Matrix(Av_factor_.solve(Bm)) : Matrix::Zero(0, nc);
-  Matrix G = Umat.transpose() * Y;  // U_i . A_b^-1 U_j
-  Matrix H = Bm.transpose() * Z;    // B_i . A_v^-1 B_j
-
-  Vector f0(nc), s(nc), W(nc), Uab0(nc), Bav0(nc);
-  for (int i = 0; i < nc; ++i) {
-    const auto& ch = channels_[i];
-    double rate = 0;
-    double delta = channel_delta(ch, dp, vp, &rate);
-    f0[i] = ch.k * delta + ch.c * rate;
-    s[i] = e * ch.k + g * ch.c;
-    W[i] = ch.preload;
-    Uab0[i] = ch.U.dot(ab0);
-    Bav0[i] = ch.B.dot(av0);
+    const auto& ch = channels_.channel(i);
+    f0_[i] = ch.k * delta_[i] + ch.c * rate_[i];
+    s_[i] = beta_dt2 * ch.k + gamma_dt * ch.c;
   }
 
-  Vector F(nc), ab(nb), av(nv);
-  std::vector<char> act(nc);
   bool settled = false;
   for (int iteration = 0; iteration < 30 && !settled; ++iteration) {
-    std::vector<int> A;
+    active_list_.clear();
     for (int i = 0; i < nc; ++i) {
-      act[i] = active_[tyre_index_[channels_[i].vehicle] + channels_[i].tyre];
-      if (act[i])
-        A.push_back(i);
+      act_[i] = channels_.active(i) ? 1 : 0;
+      if (act_[i])
+        active_list_.push_back(i);
       else
-        F[i] = -W[i];  // airborne: the tyre carries nothing (the vehicle loses W)
+        F_[i] = -W_[i];  // airborne: the tyre carries nothing (the vehicle loses W)
     }
-    const int na = static_cast<int>(A.size());
+    const int na = static_cast<int>(active_list_.size());
     if (na > 0) {
-      Matrix S = Matrix::Identity(na, na);
-      Vector rhs(na);
       for (int p = 0; p < na; ++p) {
-        int i = A[p];
-        double r = f0[i] + s[i] * (Uab0[i] - Bav0[i]);
+        const int i = active_list_[p];
+        double r = f0_[i] + s_[i] * (Uab0_[i] - Bav0_[i]);
         for (int q = 0; q < na; ++q) {
-          int j = A[q];
-          S(p, q) += s[i] * (G(i, j) + H(i, j));
-          r -= s[i] * G(i, j) * W[j];
+          const int j = active_list_[q];
+          S_(p, q) = (p == q ? 1.0 : 0.0) + s_[i] * (G_(i, j) + H(i, j));
+          r -= s_[i] * G_(i, j) * W_[j];
         }
         for (int j = 0; j < nc; ++j)
-          if (!act[j]) r -= s[i] * H(i, j) * F[j];
-        rhs[p] = r;
+          if (!act_[j]) r -= s_[i] * H(i, j) * F_[j];
+        rhs_[p] = r;
       }
-      Vector Fa = S.partialPivLu().solve(rhs);
-      for (int p = 0; p < na; ++p) F[A[p]] = Fa[p];
+      solve_forces(na);
+      for (int p = 0; p < na; ++p) F_[active_list_[p]] = rhs_[p];
     }
-    ab = ab0;
+    ab_ = ab0;
     for (int j = 0; j < nc; ++j)
-      if (act[j]) ab -= Y.col(j) * (W[j] + F[j]);
-    if (nv > 0) av = av0 + Z * F;
+      if (act_[j]) ab_ -= Y.col(j) * (W_[j] + F_[j]);
+    if (nv > 0) {
+      av_.noalias() = Z * F_;
+      av_ += av0_;
+    }
 
     // Unilateral contact: release tyres that would pull, land those that touch again.
     settled = true;
     for (int i = 0; i < nc; ++i) {
-      const auto& ch = channels_[i];
+      const auto& ch = channels_.channel(i);
       if (!ch.vertical) continue;
-      char& state = active_[tyre_index_[ch.vehicle] + ch.tyre];
-      if (state && W[i] + F[i] < 0.0) {
-        state = 0;
+      if (channels_.active(i) && W_[i] + F_[i] < 0.0) {
+        channels_.set_active(i, false);
         settled = false;
-      } else if (!state) {
-        double pen =
-            ch.k * (ch.U.dot(dp.head(nb) + e * ab) + ch.r - ch.B.dot(dp.tail(nv) + e * av));
-        if (W[i] + pen > 0.0) {
-          state = 1;
+      } else if (!channels_.active(i)) {
+        double pen = ch.k * (U.col(i).dot(dp.head(nb) + beta_dt2 * ab_) + ch.r -
+                             (nv > 0 ? B.col(i).dot(dp.tail(nv) + beta_dt2 * av_) : 0.0));
+        if (W_[i] + pen > 0.0) {
+          channels_.set_active(i, true);
           settled = false;
         }
       }
     }
   }
   if (!settled) ++unsettled_steps_;
-  for (int i = 0; i < nc; ++i) last_force_[i] = F[i];
-  a.resize(size());
-  a.head(nb) = ab;
-  if (nv > 0) a.tail(nv) = av;
+  last_force_ = F_;
+  a.head(nb) = ab_;
+  if (nv > 0) a.tail(nv) = av_;
 }
 
 void VbiSystem::accept_step(double t, const Vector&, const Vector&, const Vector&) {
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
-    const auto& ch = channels_[i];
-    if (!ch.vertical) continue;
-    int flat = tyre_index_[ch.vehicle] + ch.tyre;
-    bool on = active_[flat] != 0;
-    auto& st = tyre_states_[ch.vehicle][ch.tyre];
-    st.in_contact = on;
-    st.vertical_force = on ? ch.preload + last_force_[i] : 0.0;
-    if (!on && open_loss_[flat] < 0) {
-      const auto& v = vehicles_[ch.vehicle];
-      losses_.push_back({v.name, v.model.tyres[ch.tyre].name, t, -1.0});
-      open_loss_[flat] = static_cast<int>(losses_.size()) - 1;
-    } else if (on && open_loss_[flat] >= 0) {
-      auto& loss = losses_[open_loss_[flat]];
-      loss.duration = t - loss.t_start;
-      open_loss_[flat] = -1;
-    }
-  }
+  channels_.accept(t, last_force_);
 }
 
 }  // namespace vbi::coupling

@@ -69,6 +69,26 @@ DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double
   return out;
 }
 
+DeckInterval deck_point_interval(const Model& model, const Deck& deck, double x, double y) {
+  DeckInterval out{deck.x_start, deck.x_end};
+  const auto& lines = deck.lines;
+  std::size_t hi = 0;
+  while (hi < lines.size() && lines[hi].y < y) ++hi;
+  auto clip = [&](const DeckLine& line) {
+    LinePoint p = locate_on_line(model, line, x);
+    out.x_lo = std::max(out.x_lo, beam_point(model, p.beam, 0.0).x());
+    out.x_hi = std::min(out.x_hi, beam_point(model, p.beam, 1.0).x());
+  };
+  // The same choice of lines as deck_point_weights.
+  if (lines.size() == 1 || hi == 0 || hi == lines.size()) {
+    clip(hi == lines.size() ? lines.back() : lines.front());
+  } else {
+    clip(lines[hi - 1]);
+    clip(lines[hi]);
+  }
+  return out;
+}
+
 void validate_deck(const Model& model, const Deck& deck) {
   if (deck.lines.empty()) throw InputError({}, "deck", "the deck has no longitudinal lines");
   if (!(deck.x_end > deck.x_start))

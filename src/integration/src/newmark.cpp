@@ -17,9 +17,13 @@ double NewmarkParameters::critical_omega_dt() const {
 
 namespace {
 
-void check_state(const SecondOrderSystem& system, long step, double t, const Vector& d,
-                 const Vector& v, const Vector& a) {
-  const double limit = system.displacement_limit();
+void check_state(const SecondOrderSystem& system, const Vector& limits, long step, double t,
+                 const Vector& d, const Vector& v, const Vector& a) {
+  // The common case, vectorised; the loop below only runs to name the culprit.
+  const bool limited = limits.size() == d.size();
+  if (d.allFinite() && v.allFinite() && a.allFinite() &&
+      (!limited || (d.array().abs() <= limits.array()).all()))
+    return;
   for (Eigen::Index i = 0; i < d.size(); ++i) {
     int k = static_cast<int>(i);
     if (!std::isfinite(d[i]))
@@ -30,17 +34,18 @@ void check_state(const SecondOrderSystem& system, long step, double t, const Vec
     if (!std::isfinite(a[i]))
       throw DivergenceError(step, t,
                             fmt::format("acceleration of {} is {}", system.dof_name(k), a[i]));
-    if (std::abs(d[i]) > limit)
+    if (limited && std::abs(d[i]) > limits[i])
       throw DivergenceError(
           step, t,
           fmt::format("displacement of {} reached {:.4g}, beyond the runaway limit {:.4g}",
-                      system.dof_name(k), d[i], limit));
+                      system.dof_name(k), d[i], limits[i]));
   }
 }
 
 void notify(const std::vector<Subscription>& observers, const StepState& s, bool last) {
   for (const auto& sub : observers)
-    if (sub.observer != nullptr && (s.step % std::max<long>(1, sub.every) == 0 || last))
+    if (sub.observer != nullptr &&
+        (s.step % std::max<long>(1, sub.every) == 0 || (last && sub.and_last)))
       sub.observer->on_step(s);
 }
 
@@ -59,9 +64,10 @@ void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Sche
   const int n = system.size();
   if (d.size() != n || v.size() != n) throw Error("initial state does not match the system size");
   Vector a(n);
+  const Vector limits = system.displacement_limits();
   double t = schedule.t0;
   system.initial_acceleration(t, d, v, a);
-  check_state(system, 0, t, d, v, a);
+  check_state(system, limits, 0, t, d, v, a);
   system.accept_step(t, d, v, a);
   notify(observers, StepState{0, t, d, v, a}, false);
 
@@ -72,10 +78,11 @@ void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Sche
     t = schedule.t0 + static_cast<double>(step) * dt;
     d_pred = d + dt * v + (dt * dt * (0.5 - p.beta)) * a;
     v_pred = v + (dt * (1.0 - p.gamma)) * a;
+    // (Eigen evaluates these into the pre-sized vectors: no allocation in the loop.)
     system.solve_acceleration(t, c, d_pred, v_pred, a);
     d = d_pred + c.beta_dt2 * a;
     v = v_pred + c.gamma_dt * a;
-    check_state(system, step, t, d, v, a);
+    check_state(system, limits, step, t, d, v, a);
     system.accept_step(t, d, v, a);
     notify(observers, StepState{step, t, d, v, a}, step == schedule.steps);
   }

@@ -195,80 +195,109 @@ std::shared_ptr<const road::Profile> PreparedCase::road(unsigned seed) const {
 
 namespace {
 
-class Recorder : public integration::StepObserver {
- public:
-  Recorder(const PreparedCase& prep, const coupling::VbiSystem& sys,
-           const std::vector<Eigen::VectorXd>& probe_u, RealisationResult& out,
-           const RunOptions& options, long frame_every, long history_every)
-      : prep_(prep),
-        sys_(sys),
-        probe_u_(probe_u),
-        out_(out),
-        options_(options),
-        frame_every_(frame_every),
-        history_every_(history_every) {}
+// The run's outputs are three subscriptions to the time loop, each with its own cadence:
+// the maxima see every step, the history and the frames every k-th.
 
+class MaximaObserver : public integration::StepObserver {
+ public:
+  MaximaObserver(const coupling::VbiSystem& sys, const Eigen::MatrixXd& probe_rows,
+                 std::vector<ProbeMaxima>& probes, std::vector<VehicleOutcome>& vehicles,
+                 const std::function<void(long)>& progress)
+      : sys_(sys), rows_(probe_rows), probes_(probes), vehicles_(vehicles), progress_(progress) {
+    w_.resize(rows_.cols());
+    v_.resize(rows_.cols());
+    a_.resize(rows_.cols());
+  }
   void on_step(const integration::StepState& s) override {
     const int nb = sys_.bridge_size();
-    const auto& spec = prep_.spec();
-    const auto& probes = spec.bridge->probes;
-    std::vector<double> row;
-    if (options_.record_history && s.step % history_every_ == 0) row.push_back(s.t);
-    for (std::size_t p = 0; p < probes.size(); ++p) {
-      double w = probe_u_[p].dot(s.d.head(nb)), v = probe_u_[p].dot(s.v.head(nb)),
-             a = probe_u_[p].dot(s.a.head(nb));
-      auto& m = out_.probes[probes[p].name];
-      m.deflection_min_m = std::min(m.deflection_min_m, w);
-      m.deflection_max_m = std::max(m.deflection_max_m, w);
-      m.velocity_absmax_m_s = std::max(m.velocity_absmax_m_s, std::abs(v));
-      m.acceleration_absmax_m_s2 = std::max(m.acceleration_absmax_m_s2, std::abs(a));
-      if (!row.empty()) {
-        row.push_back(w);
-        row.push_back(v);
-        row.push_back(a);
-      }
+    w_.noalias() = rows_.transpose() * s.d.head(nb);
+    v_.noalias() = rows_.transpose() * s.v.head(nb);
+    a_.noalias() = rows_.transpose() * s.a.head(nb);
+    for (std::size_t p = 0; p < probes_.size(); ++p) {
+      const auto i = static_cast<Eigen::Index>(p);
+      auto& m = probes_[p];
+      m.deflection_min_m = std::min(m.deflection_min_m, w_[i]);
+      m.deflection_max_m = std::max(m.deflection_max_m, w_[i]);
+      m.velocity_absmax_m_s = std::max(m.velocity_absmax_m_s, std::abs(v_[i]));
+      m.acceleration_absmax_m_s2 = std::max(m.acceleration_absmax_m_s2, std::abs(a_[i]));
     }
     const auto& vehicles = sys_.vehicles();
     for (std::size_t k = 0; k < vehicles.size(); ++k) {
-      int dof = vehicles[k].assembled.main_body_vertical_dof;
-      double z = 0, acc = 0;
-      if (dof >= 0) {
-        z = s.d[sys_.vehicle_offset(k) + dof];
-        acc = s.a[sys_.vehicle_offset(k) + dof];
-        // The start transient of a vehicle set down on the road is not a response.
-        out_.vehicles[k].body_vertical_acceleration_absmax_m_s2 =
-            std::max(out_.vehicles[k].body_vertical_acceleration_absmax_m_s2, std::abs(acc));
-      }
-      if (!row.empty()) {
-        row.push_back(z);
-        row.push_back(acc);
-        for (const auto& tyre : sys_.tyre_states()[k]) row.push_back(tyre.vertical_force);
-      }
+      const int dof = vehicles[k].assembled.main_body_vertical_dof;
+      if (dof < 0) continue;
+      // Every step counts, the first included: the vehicle starts in equilibrium on the
+      // road, so there is no set-down transient to leave out.
+      const double acc = s.a[sys_.vehicle_offset(k) + dof];
+      vehicles_[k].body_vertical_acceleration_absmax_m_s2 =
+          std::max(vehicles_[k].body_vertical_acceleration_absmax_m_s2, std::abs(acc));
     }
-    if (!row.empty()) out_.history.rows.push_back(std::move(row));
-    if (frame_every_ > 0 && s.step % frame_every_ == 0) {
-      FrameRecord f;
-      f.t = s.t;
-      f.bridge = s.d.head(nb);
-      for (std::size_t k = 0; k < vehicles.size(); ++k)
-        f.vehicles.push_back(s.d.segment(sys_.vehicle_offset(k), vehicles[k].assembled.size()));
-      out_.frames.push_back(std::move(f));
-    }
-    if (options_.on_step) options_.on_step(s.step);
+    if (progress_) progress_(s.step);
   }
 
  private:
-  const PreparedCase& prep_;
   const coupling::VbiSystem& sys_;
-  const std::vector<Eigen::VectorXd>& probe_u_;
-  RealisationResult& out_;
-  const RunOptions& options_;
-  long frame_every_, history_every_;
+  const Eigen::MatrixXd& rows_;  ///< bridge size x probes
+  std::vector<ProbeMaxima>& probes_;
+  std::vector<VehicleOutcome>& vehicles_;
+  const std::function<void(long)>& progress_;
+  Eigen::VectorXd w_, v_, a_;
+};
+
+class HistoryObserver : public integration::StepObserver {
+ public:
+  HistoryObserver(const coupling::VbiSystem& sys, const Eigen::MatrixXd& probe_rows,
+                  History& history)
+      : sys_(sys), rows_(probe_rows), history_(history) {}
+  void on_step(const integration::StepState& s) override {
+    const int nb = sys_.bridge_size();
+    std::vector<double> row;
+    row.reserve(history_.columns.size());
+    row.push_back(s.t);
+    for (Eigen::Index p = 0; p < rows_.cols(); ++p) {
+      row.push_back(rows_.col(p).dot(s.d.head(nb)));
+      row.push_back(rows_.col(p).dot(s.v.head(nb)));
+      row.push_back(rows_.col(p).dot(s.a.head(nb)));
+    }
+    const auto& vehicles = sys_.vehicles();
+    for (std::size_t k = 0; k < vehicles.size(); ++k) {
+      const int dof = vehicles[k].assembled.main_body_vertical_dof;
+      const int o = sys_.vehicle_offset(k);
+      row.push_back(dof >= 0 ? s.d[o + dof] : 0.0);
+      row.push_back(dof >= 0 ? s.a[o + dof] : 0.0);
+      for (const auto& tyre : sys_.tyre_states()[k]) row.push_back(tyre.vertical_force);
+    }
+    history_.rows.push_back(std::move(row));
+  }
+
+ private:
+  const coupling::VbiSystem& sys_;
+  const Eigen::MatrixXd& rows_;
+  History& history_;
+};
+
+class FrameObserver : public integration::StepObserver {
+ public:
+  FrameObserver(const coupling::VbiSystem& sys, std::vector<FrameRecord>& frames)
+      : sys_(sys), frames_(frames) {}
+  void on_step(const integration::StepState& s) override {
+    FrameRecord f;
+    f.t = s.t;
+    f.bridge = s.d.head(sys_.bridge_size());
+    const auto& vehicles = sys_.vehicles();
+    for (std::size_t k = 0; k < vehicles.size(); ++k)
+      f.vehicles.push_back(s.d.segment(sys_.vehicle_offset(k), vehicles[k].assembled.size()));
+    frames_.push_back(std::move(f));
+  }
+
+ private:
+  const coupling::VbiSystem& sys_;
+  std::vector<FrameRecord>& frames_;
 };
 
 }  // namespace
 
-RealisationResult run_realisation(PreparedCase& prep, unsigned seed, const RunOptions& options) {
+RealisationResult run_realisation(const PreparedCase& prep, unsigned seed,
+                                  const RunOptions& options) {
   const auto& spec = prep.spec();
   const auto& bridge = *spec.bridge;
   RealisationResult out;
@@ -278,17 +307,18 @@ RealisationResult run_realisation(PreparedCase& prep, unsigned seed, const RunOp
   auto road = prep.road(seed);
   coupling::VbiSystem sys(bridge.model, bridge.deck, prep.bridge(), prep.vehicles(), road);
 
-  std::vector<Eigen::VectorXd> probe_u;
-  for (const auto& p : bridge.probes) {
-    auto w = fem::deck_point_weights(bridge.model, bridge.deck, p.x, p.y);
+  // Probe rows by index: one column of bridge weights per probe, in scene order.
+  Eigen::MatrixXd probe_rows(prep.bridge().size(), static_cast<Eigen::Index>(bridge.probes.size()));
+  std::vector<ProbeMaxima> maxima(bridge.probes.size());
+  for (std::size_t p = 0; p < bridge.probes.size(); ++p) {
+    const auto& probe = bridge.probes[p];
+    auto w = fem::deck_point_weights(bridge.model, bridge.deck, probe.x, probe.y);
     if (!w.on_deck)
       throw InputError(fmt::format("probe \"{}\" at x = {:g} m lies off the deck [{:g}, {:g}] m",
-                                   p.name, p.x, bridge.deck.x_start, bridge.deck.x_end));
-    probe_u.push_back(prep.bridge().project(w.vertical));
-    ProbeMaxima m;
-    m.deflection_min_m = std::numeric_limits<double>::infinity();
-    m.deflection_max_m = -std::numeric_limits<double>::infinity();
-    out.probes[p.name] = m;
+                                   probe.name, probe.x, bridge.deck.x_start, bridge.deck.x_end));
+    probe_rows.col(static_cast<Eigen::Index>(p)) = prep.bridge().project(w.vertical);
+    maxima[p].deflection_min_m = std::numeric_limits<double>::infinity();
+    maxima[p].deflection_max_m = -std::numeric_limits<double>::infinity();
   }
   for (const auto& v : prep.vehicles()) out.vehicles.push_back({v.name, 0.0, 0, {}});
 
@@ -304,17 +334,24 @@ RealisationResult run_realisation(PreparedCase& prep, unsigned seed, const RunOp
       cols.push_back(fmt::format("{}.{}.force_N", v.name, t.name));
   }
 
-  long frame_every = 0;
+  MaximaObserver maxima_obs(sys, probe_rows, maxima, out.vehicles, options.on_step);
+  HistoryObserver history_obs(sys, probe_rows, out.history);
+  FrameObserver frame_obs(sys, out.frames);
+  // History rows and frames fall on multiples of their cadence only (no extra last row).
+  std::vector<integration::Subscription> subs{{&maxima_obs, 1, true}};
+  if (options.record_history)
+    subs.push_back({&history_obs, std::max<long>(1, spec.analysis.output_every), false});
   if (options.frame_rate > 0)
-    frame_every = std::max<long>(1, std::lround(1.0 / (options.frame_rate * prep.dt_s())));
-  Recorder rec(prep, sys, probe_u, out, options, frame_every, spec.analysis.output_every);
+    subs.push_back({&frame_obs,
+                    std::max<long>(1, std::lround(1.0 / (options.frame_rate * prep.dt_s()))),
+                    false});
 
   const int n = sys.size();
   Eigen::VectorXd d0 = Eigen::VectorXd::Zero(n), v0 = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd xv = sys.equilibrium_state(0.0);
   if (xv.size() > 0) d0.tail(xv.size()) = xv;
   integration::integrate(sys, spec.analysis.newmark, {0.0, prep.dt_s(), prep.steps()}, d0, v0,
-                         {{&rec, 1}});
+                         subs);
 
   out.unsettled_contact_steps = sys.unsettled_steps();
   for (std::size_t k = 0; k < out.vehicles.size(); ++k)
@@ -324,11 +361,13 @@ RealisationResult run_realisation(PreparedCase& prep, unsigned seed, const RunOp
         ++out.vehicles[k].contact_losses;
       }
 
-  for (auto& [name, m] : out.probes) {
-    auto it = prep.static_minima().find(name);
+  for (std::size_t p = 0; p < bridge.probes.size(); ++p) {
+    ProbeMaxima& m = maxima[p];
+    auto it = prep.static_minima().find(bridge.probes[p].name);
     m.deflection_static_min_m = it != prep.static_minima().end() ? it->second : kNaN;
     m.daf =
         it != prep.static_minima().end() && it->second < 0 ? m.deflection_min_m / it->second : kNaN;
+    out.probes[bridge.probes[p].name] = m;
   }
   return out;
 }

@@ -2,7 +2,12 @@
 // The bridge as the coupled solver sees it: coordinates q (modal amplitudes or
 // the reduced FE DOFs), operators on them, and the map from a point on the deck
 // to those coordinates. The coupled system never knows which form it has.
+//
+// Thread safety: once built, a representation is read-only. The step-size
+// dependent effective operator is made on first request and memoised under a
+// lock, so several runs (threads) may share one bridge.
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 
 #include "vbi/fem/interpolation.h"
@@ -12,23 +17,41 @@ namespace vbi::coupling {
 using Vector = Eigen::VectorXd;
 using Matrix = Eigen::MatrixXd;
 
+/// A = M + gamma_dt C + beta_dt2 K of one step size, immutable once made.
+class EffectiveOperator {
+ public:
+  virtual ~EffectiveOperator() = default;
+  /// Overwrites the columns of x with A^-1 x. Safe to call from several threads.
+  virtual void solve_in_place(Eigen::Ref<Matrix> x) const = 0;
+  /// 1 / A_ii when A is diagonal (the modal form), else null: lets the coupled step
+  /// fuse the solve into its channel loops.
+  virtual const Vector* inverse_diagonal() const { return nullptr; }
+  double beta_dt2 = 0, gamma_dt = 0;  ///< s^2, s: the coefficients it was made for
+};
+
 class BridgeRepresentation {
  public:
   virtual ~BridgeRepresentation() = default;
   virtual int size() const = 0;
-  /// out = C v + K d.
-  virtual void internal_force(const Vector& d, const Vector& v, Vector& out) const = 0;
-  /// Readies solve() for A = M + gamma_dt C + beta_dt2 K (factored once and reused).
-  virtual void prepare(double beta_dt2, double gamma_dt) = 0;
-  /// Solves A X = Y for one or several columns.
-  virtual Matrix solve(const Matrix& rhs) const = 0;
-  /// Solves M x = y (initial acceleration).
+  /// out = C v + K d (out pre-sized: no allocation).
+  virtual void internal_force(const Eigen::Ref<const Vector>& d, const Eigen::Ref<const Vector>& v,
+                              Vector& out) const = 0;
+  /// The effective operator for these coefficients, made once and shared (thread-safe).
+  virtual std::shared_ptr<const EffectiveOperator> effective(double beta_dt2,
+                                                             double gamma_dt) const = 0;
+  /// Solves M x = y (initial acceleration). Thread-safe.
   virtual Vector solve_mass(const Vector& rhs) const = 0;
   /// The coordinates' generalised weights of a full-DOF weight row (w^T u_full = result^T q).
-  virtual Vector project(const fem::DofWeights& weights) const = 0;
+  Vector project(const fem::DofWeights& weights) const;
+  /// out += scale * project(weights), without allocating.
+  virtual void add_projection(const fem::DofWeights& weights, double scale,
+                              Eigen::Ref<Vector> out) const = 0;
   /// Full nodal displacements (6 per node) from coordinates.
   virtual Vector full_displacement(const Vector& q) const = 0;
   virtual std::string dof_name(int i) const = 0;
+  /// Per coordinate, the |q_i| at which some physical translation reaches `physical` (m):
+  /// `physical` itself for FE DOFs, `physical` / max |phi| for a mode shape phi.
+  virtual Vector coordinate_limits(double physical) const = 0;
   /// Highest natural frequency represented (Hz), for choosing the time step.
   virtual double highest_frequency_hz() const = 0;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // Modal bridge: q are amplitudes of mass-normalised modes, so M = I,
-// K = diag(omega^2), C = diag(2 zeta omega).
+// K = diag(omega^2), C = diag(2 zeta omega), and the effective matrix is diagonal.
+#include <mutex>
 #include <vector>
 
 #include "vbi/coupling/bridge_representation.h"
@@ -13,18 +14,29 @@ class ModalBridge : public BridgeRepresentation {
   /// `damping_ratio` per mode (size = modes), each in [0, 1).
   ModalBridge(const fem::ModalResult& modes, Vector damping_ratio);
   int size() const override { return static_cast<int>(omega_.size()); }
-  void internal_force(const Vector& d, const Vector& v, Vector& out) const override;
-  void prepare(double beta_dt2, double gamma_dt) override;
-  Matrix solve(const Matrix& rhs) const override;
+  void internal_force(const Eigen::Ref<const Vector>& d, const Eigen::Ref<const Vector>& v,
+                      Vector& out) const override;
+  std::shared_ptr<const EffectiveOperator> effective(double beta_dt2,
+                                                     double gamma_dt) const override;
   Vector solve_mass(const Vector& rhs) const override { return rhs; }
-  Vector project(const fem::DofWeights& weights) const override;
-  Vector full_displacement(const Vector& q) const override { return shapes_full_ * q; }
+  void add_projection(const fem::DofWeights& weights, double scale,
+                      Eigen::Ref<Vector> out) const override;
+  Vector full_displacement(const Vector& q) const override;
   std::string dof_name(int i) const override;
+  Vector coordinate_limits(double physical) const override;
   double highest_frequency_hz() const override;
+  /// 2 zeta omega and omega^2 per mode (1/s, 1/s^2): C and K of the modal form.
+  const Vector& damping_diagonal() const { return c_; }
+  const Vector& stiffness_diagonal() const { return k_; }
 
  private:
-  Matrix shapes_full_;
-  Vector omega_, zeta_, diagonal_;
+  // Mode shapes stored DOF-major (modes x full DOFs, column-major), so the row of
+  // one DOF over all modes is contiguous: the contact projection reads it at unit stride.
+  Matrix shapes_by_dof_;
+  Vector omega_, zeta_, c_, k_;
+  Vector max_translation_;  ///< per mode, max |phi| over the translational DOFs
+  mutable std::mutex mutex_;
+  mutable std::shared_ptr<const EffectiveOperator> effective_;
 };
 
 /// Modal damping ratios from Rayleigh coefficients: zeta = a0 / (2 omega) + a1 omega / 2.

@@ -2,22 +2,23 @@
 // The coupled vehicle-bridge system (paper Eq. 29) as a SecondOrderSystem.
 // State = [bridge coordinates; vehicle 0 DOFs; vehicle 1 DOFs; ...].
 //
-// Each tyre couples through a vertical and (if ky > 0) a lateral channel. The
-// relative displacement of a channel is delta = U.q_bridge + r(x) - B.x_vehicle
-// (deck motion at the contact point through the element shape functions, plus
-// roughness, minus the tyre's upper end), and the tyre force is
+// The tyres are contact channels (TyreChannels: geometry, road, active set, loss
+// log); this class is the coupled eliminator. The tyre force of a channel is
 // P = W + k delta + c delta' (W: static load). Contact is unilateral: a tyre
 // whose force would pull leaves the road and carries nothing until it touches
 // again. Per step the new accelerations are found by block elimination: one
-// bridge solve for the load-free part, one per active channel for its influence
-// (Y = A^-1 U), then a small dense system for the channel forces and vehicle
-// accelerations; the active set is iterated until consistent.
+// multi-right-hand-side bridge solve for the load-free part and the channels'
+// influence (Y = A_b^-1 U), the vehicle side's A_v^-1 B and B^T A_v^-1 B made once
+// per step size, then a small dense system for the channel forces; the active set
+// is iterated until consistent. Nothing is allocated inside the time loop: the work
+// arrays are members sized once.
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "vbi/coupling/bridge_representation.h"
+#include "vbi/coupling/tyre_channels.h"
 #include "vbi/fem/deck.h"
 #include "vbi/integration/newmark.h"
 #include "vbi/road/profile.h"
@@ -25,39 +26,14 @@
 
 namespace vbi::coupling {
 
-struct VehicleInstance {
-  std::string name;
-  vehicle::VehicleModel model;
-  vehicle::AssembledVehicle assembled;
-  double speed = 0.0;    ///< m/s, > 0
-  int direction = 1;     ///< +1 travels along +X, -1 along -X
-  double lane_y = 0.0;   ///< m, global Y of the vehicle centreline
-  double start_x = 0.0;  ///< m, global X of the vehicle reference point at t = 0
-  /// Global X of a tyre at time t.
-  double tyre_x(std::size_t tyre, double t) const;
-  double tyre_y(std::size_t tyre) const;
-  /// Road track of a tyre: 0 left of the vehicle centreline (or on it), 1 right.
-  int tyre_track(std::size_t tyre) const;
-};
-
-struct ContactLoss {
-  std::string vehicle;
-  std::string tyre;
-  double t_start = 0.0;  ///< s
-  double duration = -1;  ///< s; < 0 while still airborne at the end
-};
-
-/// Per-tyre forces of the last accepted step (N, compressive positive).
-struct TyreState {
-  double vertical_force = 0.0;
-  bool in_contact = true;
-};
-
 class VbiSystem : public integration::SecondOrderSystem {
  public:
-  /// `road` may be null for a smooth road. The model, deck and bridge must outlive the system.
-  VbiSystem(const fem::Model& model, const fem::Deck& deck, BridgeRepresentation& bridge,
+  /// `road` may be null for a smooth road. The model, deck and bridge must outlive the
+  /// system; the bridge is only read, so several systems (threads) may share it.
+  VbiSystem(const fem::Model& model, const fem::Deck& deck, const BridgeRepresentation& bridge,
             std::vector<VehicleInstance> vehicles, std::shared_ptr<const road::Profile> road);
+  VbiSystem(const VbiSystem&) = delete;
+  VbiSystem& operator=(const VbiSystem&) = delete;
 
   int size() const override { return bridge_size_ + vehicle_dofs_; }
   void initial_acceleration(double t0, const Vector& d0, const Vector& v0, Vector& a0) override;
@@ -65,7 +41,10 @@ class VbiSystem : public integration::SecondOrderSystem {
                           const Vector& v_pred, Vector& a) override;
   void accept_step(double t, const Vector& d, const Vector& v, const Vector& a) override;
   std::string dof_name(int i) const override;
-  double displacement_limit() const override { return 100.0; }
+  /// 100 m of physical displacement, per coordinate (modal amplitudes scaled by their
+  /// largest translation), 100 m or rad for vehicle DOFs.
+  Vector displacement_limits() const override;
+  static constexpr double kRunawayDisplacement = 100.0;  ///< m
 
   int bridge_size() const { return bridge_size_; }
   /// Index of vehicle k's first DOF in the state vector.
@@ -73,48 +52,56 @@ class VbiSystem : public integration::SecondOrderSystem {
   const std::vector<VehicleInstance>& vehicles() const { return vehicles_; }
   /// Vehicle DOFs in static equilibrium on the road profile at t (bridge undeformed).
   Vector equilibrium_state(double t) const;
-  const std::vector<ContactLoss>& contact_losses() const { return losses_; }
-  const std::vector<std::vector<TyreState>>& tyre_states() const { return tyre_states_; }
+  const std::vector<ContactLoss>& contact_losses() const { return channels_.losses(); }
+  const std::vector<std::vector<TyreState>>& tyre_states() const { return channels_.tyre_states(); }
+  const TyreChannels& channels() const { return channels_; }
   /// Largest vehicle natural frequency (Hz) including tyre stiffness on a rigid road.
   double highest_vehicle_frequency_hz() const;
   /// Number of active-set iterations that did not settle (should stay 0).
   long unsettled_steps() const { return unsettled_steps_; }
+  /// Include the convective rate v dw/dx (deck slope under the moving tyre) in the tyre
+  /// damper (default on); off reproduces the older, incomplete rate.
+  void set_convective_damping(bool on) { convective_ = on; }
 
  private:
-  struct Channel {
-    int vehicle = 0;
-    int tyre = 0;
-    bool vertical = true;
-    double k = 0, c = 0;
-    double preload = 0;        ///< W for vertical channels, 0 for lateral
-    Vector B;                  ///< over the vehicle's DOFs
-    Vector U;                  ///< bridge coordinates (zero off the deck)
-    double r = 0, r_rate = 0;  ///< road height and its rate (vertical channels)
-    bool on_deck = false;
+  // Everything that depends only on the step size (beta dt^2, gamma dt).
+  struct StepFactors {
+    double beta_dt2 = -1, gamma_dt = -1;
+    std::shared_ptr<const EffectiveOperator> bridge;
+    Matrix AvC, AvK;  ///< A_v^-1 C_v, A_v^-1 K_v
+    Matrix Z;         ///< A_v^-1 B
+    Matrix H;         ///< B^T A_v^-1 B
   };
-  void update_channels(double t);
-  double channel_delta(const Channel& ch, const Vector& d, const Vector& v, double* rate) const;
-  Vector vehicle_part(const Vector& full, std::size_t k) const;
+  void prepare_step(double beta_dt2, double gamma_dt);
+  /// Relative displacement and rate of every channel for the state (d, v) into delta_, rate_.
+  void channel_kinematics(const Vector& d, const Vector& v);
+  void solve_forces(int na);
 
   const fem::Model& model_;
   const fem::Deck& deck_;
-  BridgeRepresentation& bridge_;
+  const BridgeRepresentation& bridge_;
   std::vector<VehicleInstance> vehicles_;
   std::shared_ptr<const road::Profile> road_;
   int bridge_size_ = 0;
   int vehicle_dofs_ = 0;
   std::vector<int> vehicle_offset_;
-  std::vector<Channel> channels_;
-  std::vector<char> active_;     ///< per tyre (both channels follow the vertical one)
-  std::vector<int> tyre_index_;  ///< flat tyre index base per vehicle
-  Matrix Mv_, Cv_, Kv_;          ///< block-diagonal over all vehicles
-  Eigen::LDLT<Matrix> Av_factor_;
-  double prepared_beta_dt2_ = -1, prepared_gamma_dt_ = -1;
-  std::vector<ContactLoss> losses_;
-  std::vector<int> open_loss_;  ///< per tyre: index into losses_ or -1
-  std::vector<std::vector<TyreState>> tyre_states_;
-  std::vector<double> last_force_;  ///< per channel, from the last solve
+  TyreChannels channels_;
+  Matrix Mv_, Cv_, Kv_;  ///< block-diagonal over all vehicles, tyres taken out
+  StepFactors factors_;
+  bool convective_ = false;
   long unsettled_steps_ = 0;
+
+  // Work arrays of one step, sized in the constructor.
+  Vector ib_, av0_, ab_, av_;
+  Matrix R_;  ///< [-internal force | U], solved in place to [a_b0 | Y]
+  Matrix G_;  ///< U^T A_b^-1 U
+  Vector Ud_, Uv_, Uslope_d_, Bd_, Bv_, Uab0_, Bav0_, delta_, rate_;
+  Vector f0_, s_, W_, F_, last_force_;
+  std::vector<char> act_;
+  std::vector<int> active_list_;
+  Matrix S_;  ///< active-set system, top-left na x na used
+  Vector rhs_;
+  std::vector<int> pivot_;
 };
 
 }  // namespace vbi::coupling

@@ -35,6 +35,14 @@ struct DeckPointWeights {
 };
 DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double x, double y);
 
+/// The interval [x_lo, x_hi] (m) around x over which deck_point_weights(x', y) keeps
+/// the same beams, so that its weights are one cubic polynomial in x' (the Hermite
+/// shape functions of those beams). x must lie on the deck.
+struct DeckInterval {
+  double x_lo = 0.0, x_hi = 0.0;
+};
+DeckInterval deck_point_interval(const Model& model, const Deck& deck, double x, double y);
+
 /// Checks that lines are ordered, their beams exist, are contiguous and run along +X.
 /// Throws vbi::InputError.
 void validate_deck(const Model& model, const Deck& deck);

@@ -51,8 +51,9 @@ class SecondOrderSystem {
                            const Vector& /*a*/) {}
   /// Human-readable name of DOF i, for divergence messages.
   virtual std::string dof_name(int i) const { return "DOF " + std::to_string(i); }
-  /// |d_i| beyond this means the run has blown up (m or rad); infinity disables.
-  virtual double displacement_limit() const { return std::numeric_limits<double>::infinity(); }
+  /// Per DOF, |d_i| beyond limits[i] means the run has blown up (in the DOF's own units:
+  /// a modal form scales its physical limit per mode). Empty: no limit.
+  virtual Vector displacement_limits() const { return {}; }
 };
 
 struct StepState {
@@ -72,7 +73,8 @@ class StepObserver {
 
 struct Subscription {
   StepObserver* observer = nullptr;
-  long every = 1;  ///< called on steps 0, every, 2 every, ... and on the last step
+  long every = 1;        ///< called on steps 0, every, 2 every, ...
+  bool and_last = true;  ///< ... and on the last step, whatever its number
 };
 
 struct Schedule {

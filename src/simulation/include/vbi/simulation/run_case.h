@@ -50,11 +50,10 @@ struct RealisationResult {
   double dt_s = 0;
   long steps = 0;
   long unsettled_contact_steps = 0;
-  double max_abs_bridge_displacement_m =
-      0;  ///< largest |u| of any deck-line node, for amplification
 };
 
-/// Bridge analysis shared by every realisation of a case.
+/// Bridge analysis shared by every realisation of a case. Once built it is only read, so
+/// run_realisation may be called on one PreparedCase from several threads at once.
 class PreparedCase {
  public:
   explicit PreparedCase(const CaseSpec& spec);
@@ -63,7 +62,8 @@ class PreparedCase {
   const fem::ModalResult& modes() const { return modes_; }
   /// Modes retained by the modal representation.
   int modes_used() const { return modes_used_; }
-  coupling::BridgeRepresentation& bridge() { return *bridge_; }
+  /// Read-only after construction: runs on several threads share it.
+  const coupling::BridgeRepresentation& bridge() const { return *bridge_; }
   /// The coupled vehicles, assembled and placed.
   const std::vector<coupling::VehicleInstance>& vehicles() const { return vehicles_; }
   double dt_s() const { return dt_; }
@@ -91,9 +91,12 @@ class PreparedCase {
 struct RunOptions {
   bool record_history = true;
   double frame_rate = 0;                   ///< frames per second to record (0 = none)
-  std::function<void(long step)> on_step;  ///< progress
+  std::function<void(long step)> on_step;  ///< progress, called after every step
 };
 
-RealisationResult run_realisation(PreparedCase& prepared, unsigned seed, const RunOptions& options);
+/// Integrates one roughness realisation. Thread-safe for one `prepared` shared by several
+/// threads: all per-run state lives in the run's own VbiSystem and observers.
+RealisationResult run_realisation(const PreparedCase& prepared, unsigned seed,
+                                  const RunOptions& options);
 
 }  // namespace vbi::simulation

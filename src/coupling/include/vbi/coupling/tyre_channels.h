@@ -1,0 +1,123 @@
+#pragma once
+// The tyres as contact channels, apart from the coupled eliminator (VbiSystem):
+// where each tyre touches the deck, the bridge row U of that point, the road
+// under it, which tyres are on the road (the active set), and the log of
+// contact losses.
+//
+// Each tyre gives a vertical and (if ky > 0) a lateral channel. The relative
+// displacement of a channel is delta = U.q_bridge + r(x) - B.x_vehicle (deck
+// motion at the contact point through the element shape functions, plus
+// roughness, minus the tyre's upper end).
+//
+// Contact geometry: along one deck interval (the same beams under the tyre) the
+// point's weights are the beams' cubic shape functions, so U(x) is one cubic
+// polynomial in x with vector coefficients. A channel keeps the four coefficient
+// vectors of the interval it is on and evaluates U (and dU/dx) each step by
+// Horner's rule; it re-projects only when it crosses into the next interval.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vbi/coupling/bridge_representation.h"
+#include "vbi/fem/deck.h"
+#include "vbi/road/profile.h"
+#include "vbi/vehicle/vehicle.h"
+
+namespace vbi::coupling {
+
+struct VehicleInstance {
+  std::string name;
+  vehicle::VehicleModel model;
+  vehicle::AssembledVehicle assembled;
+  double speed = 0.0;    ///< m/s, > 0
+  int direction = 1;     ///< +1 travels along +X, -1 along -X
+  double lane_y = 0.0;   ///< m, global Y of the vehicle centreline
+  double start_x = 0.0;  ///< m, global X of the vehicle reference point at t = 0
+  /// Forward speed (m/s) at time t (s); constant for now.
+  double speed_at(double t) const;
+  /// Global X of a tyre at time t.
+  double tyre_x(std::size_t tyre, double t) const;
+  double tyre_y(std::size_t tyre) const;
+  /// Road track of a tyre: 0 left of the vehicle centreline (or on it), 1 right.
+  int tyre_track(std::size_t tyre) const;
+};
+
+struct ContactLoss {
+  std::string vehicle;
+  std::string tyre;
+  double t_start = 0.0;  ///< s
+  double duration = -1;  ///< s; < 0 while still airborne at the end
+};
+
+/// Per-tyre forces of the last accepted step (N, compressive positive).
+struct TyreState {
+  double vertical_force = 0.0;
+  bool in_contact = true;
+};
+
+class TyreChannels {
+ public:
+  struct Channel {
+    int vehicle = 0;
+    int tyre = 0;
+    int flat_tyre = 0;  ///< index over all tyres of all vehicles
+    bool vertical = true;
+    double k = 0, c = 0;       ///< N/m, N s/m
+    double preload = 0;        ///< N: W for vertical channels, 0 for lateral
+    double r = 0, r_rate = 0;  ///< road height (m) and its rate (m/s), vertical channels
+    double x = 0, y = 0;       ///< m, contact point (global X, Y)
+    double x_rate = 0;         ///< m/s, dx/dt of the contact point
+    bool on_deck = false;
+  };
+
+  /// `road` may be null (smooth). The model, deck, bridge and vehicles must outlive this.
+  TyreChannels(const fem::Model& model, const fem::Deck& deck, const BridgeRepresentation& bridge,
+               const std::vector<VehicleInstance>& vehicles,
+               std::shared_ptr<const road::Profile> road, int vehicle_dofs,
+               const std::vector<int>& vehicle_offset);
+
+  int count() const { return static_cast<int>(channels_.size()); }
+  const Channel& channel(int i) const { return channels_[static_cast<std::size_t>(i)]; }
+  /// Bridge rows of the channels at the last update (bridge size x count; zero off the deck).
+  const Matrix& U() const { return U_; }
+  /// d U / d x (per m) at the last update: the deck slope under each contact point.
+  const Matrix& U_slope() const { return dU_; }
+  /// Vehicle rows of the channels (vehicle DOFs x count), constant.
+  const Matrix& B() const { return B_; }
+
+  /// Moves every channel to time t: contact point, U, dU/dx, road height and rate.
+  void update(double t);
+
+  /// Active set: a tyre is on the road (both of its channels follow its vertical one).
+  bool active(int channel) const { return active_[channels_[channel].flat_tyre] != 0; }
+  void set_active(int channel, bool on) { active_[channels_[channel].flat_tyre] = on ? 1 : 0; }
+
+  /// Commits the accepted step: tyre forces (`force` per channel, beyond the preload)
+  /// and the loss log.
+  void accept(double t, const Vector& force);
+  const std::vector<ContactLoss>& losses() const { return losses_; }
+  const std::vector<std::vector<TyreState>>& tyre_states() const { return tyre_states_; }
+
+ private:
+  struct Interval {
+    double x_lo = 1, x_hi = 0;  ///< empty until first used
+    Matrix coeff;               ///< bridge size x 4: U(x) = sum_p coeff_p s^p
+  };
+  void locate(std::size_t i);
+
+  const fem::Model& model_;
+  const fem::Deck& deck_;
+  const BridgeRepresentation& bridge_;
+  const std::vector<VehicleInstance>& vehicles_;
+  std::shared_ptr<const road::Profile> road_;
+  std::vector<Channel> channels_;
+  std::vector<Interval> interval_;
+  Matrix U_, dU_, B_;
+  std::vector<char> active_;  ///< per flat tyre
+  std::vector<int> open_loss_;
+  std::vector<ContactLoss> losses_;
+  std::vector<std::vector<TyreState>> tyre_states_;
+};
+
+}  // namespace vbi::coupling

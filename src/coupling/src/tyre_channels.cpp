@@ -1,0 +1,172 @@
+#include "vbi/coupling/tyre_channels.h"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace vbi::coupling {
+
+double VehicleInstance::speed_at(double /*t*/) const { return speed; }
+
+double VehicleInstance::tyre_x(std::size_t tyre, double t) const {
+  return start_x + direction * (speed * t + model.tyres[tyre].position.x());
+}
+
+double VehicleInstance::tyre_y(std::size_t tyre) const {
+  return lane_y + direction * model.tyres[tyre].position.y();
+}
+
+int VehicleInstance::tyre_track(std::size_t tyre) const {
+  return model.tyres[tyre].position.y() >= 0.0 ? 0 : 1;
+}
+
+namespace {
+
+// Interior sample points of an interval (in s = (x - x_lo) / (x_hi - x_lo)): away from the
+// ends, where the beam under a node is ambiguous, and well conditioned for a cubic.
+constexpr double kSamples[4] = {0.125, 0.375, 0.625, 0.875};
+
+// (V^T)^-1 with V_kp = s_k^p: maps the four sampled rows to the monomial coefficients.
+Eigen::Matrix4d monomial_from_samples() {
+  Eigen::Matrix4d Vt;
+  for (int k = 0; k < 4; ++k)
+    for (int p = 0; p < 4; ++p) Vt(p, k) = std::pow(kSamples[k], p);
+  return Vt.inverse();
+}
+
+}  // namespace
+
+TyreChannels::TyreChannels(const fem::Model& model, const fem::Deck& deck,
+                           const BridgeRepresentation& bridge,
+                           const std::vector<VehicleInstance>& vehicles,
+                           std::shared_ptr<const road::Profile> road, int vehicle_dofs,
+                           const std::vector<int>& vehicle_offset)
+    : model_(model), deck_(deck), bridge_(bridge), vehicles_(vehicles), road_(std::move(road)) {
+  std::vector<Vector> b_cols;
+  int flat = 0;
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const auto& v = vehicles_[k];
+    const auto& av = v.assembled;
+    const int o = vehicle_offset[k], n = av.size();
+    std::vector<TyreState> states;
+    for (std::size_t t = 0; t < v.model.tyres.size(); ++t, ++flat) {
+      const auto& tyre = v.model.tyres[t];
+      auto add = [&](bool vertical) {
+        Channel ch;
+        ch.vehicle = static_cast<int>(k);
+        ch.tyre = static_cast<int>(t);
+        ch.flat_tyre = flat;
+        ch.vertical = vertical;
+        ch.k = vertical ? tyre.kz : tyre.ky;
+        ch.c = vertical ? tyre.cz : tyre.cy;
+        ch.preload = vertical ? av.static_load[t] : 0.0;
+        channels_.push_back(ch);
+        Vector b = Vector::Zero(vehicle_dofs);
+        if (n > 0) b.segment(o, n) = vertical ? av.bz[t] : av.by[t];
+        b_cols.push_back(std::move(b));
+      };
+      add(true);
+      // Lateral coupling only where the tyre has lateral stiffness and the body can move sideways.
+      if (tyre.ky > 0.0 && n > 0 && av.by[t].squaredNorm() > 0.0) add(false);
+      active_.push_back(1);
+      open_loss_.push_back(-1);
+      states.push_back({av.static_load[t], true});
+    }
+    tyre_states_.push_back(std::move(states));
+  }
+  const int nc = count(), nb = bridge_.size();
+  B_ = Matrix::Zero(vehicle_dofs, nc);
+  for (int i = 0; i < nc; ++i) B_.col(i) = b_cols[static_cast<std::size_t>(i)];
+  U_ = Matrix::Zero(nb, nc);
+  dU_ = Matrix::Zero(nb, nc);
+  interval_.resize(channels_.size());
+  for (auto& iv : interval_) iv.coeff = Matrix::Zero(nb, 4);
+}
+
+void TyreChannels::locate(std::size_t i) {
+  Channel& ch = channels_[i];
+  Interval& iv = interval_[i];
+  const double sign = ch.vertical ? 1.0 : static_cast<double>(vehicles_[ch.vehicle].direction);
+  auto weights_at = [&](double x) {
+    fem::DeckPointWeights w = fem::deck_point_weights(model_, deck_, x, ch.y);
+    return ch.vertical ? w.vertical : w.lateral;
+  };
+  const fem::DeckInterval d = fem::deck_point_interval(model_, deck_, ch.x, ch.y);
+  iv.coeff.setZero();
+  if (d.x_hi > d.x_lo && ch.x >= d.x_lo && ch.x <= d.x_hi) {
+    static const Eigen::Matrix4d kToMonomial = monomial_from_samples();
+    for (int k = 0; k < 4; ++k) {
+      const fem::DofWeights w = weights_at(d.x_lo + kSamples[k] * (d.x_hi - d.x_lo));
+      for (int p = 0; p < 4; ++p)
+        bridge_.add_projection(w, sign * kToMonomial(k, p), iv.coeff.col(p));
+    }
+    iv.x_lo = d.x_lo;
+    iv.x_hi = d.x_hi;
+  } else {
+    // Beyond the flexible part of the end beams the weights are those of the beam end:
+    // U is constant there. Only this point is covered, so the next step locates again.
+    bridge_.add_projection(weights_at(ch.x), sign, iv.coeff.col(0));
+    iv.x_lo = iv.x_hi = ch.x;
+  }
+}
+
+void TyreChannels::update(double t) {
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    Channel& ch = channels_[i];
+    const auto& v = vehicles_[ch.vehicle];
+    ch.x = v.tyre_x(ch.tyre, t);
+    ch.y = v.tyre_y(ch.tyre);
+    const double speed = v.speed_at(t);
+    ch.x_rate = v.direction * speed;
+    const bool on = !deck_.lines.empty() && ch.x >= deck_.x_start && ch.x <= deck_.x_end;
+    const auto col = static_cast<Eigen::Index>(i);
+    if (on) {
+      Interval& iv = interval_[i];
+      if (!(ch.x >= iv.x_lo && ch.x <= iv.x_hi)) locate(i);
+      const double h = iv.x_hi - iv.x_lo;
+      const auto& C = iv.coeff;
+      if (h > 0) {
+        const double s = (ch.x - iv.x_lo) / h;
+        // Horner's rule on U(s) = C0 + s C1 + s^2 C2 + s^3 C3 and its x derivative.
+        U_.col(col) = C.col(0) + s * (C.col(1) + s * (C.col(2) + s * C.col(3)));
+        dU_.col(col) = (C.col(1) + s * (2.0 * C.col(2) + (3.0 * s) * C.col(3))) / h;
+      } else {
+        U_.col(col) = C.col(0);
+        dU_.col(col).setZero();
+      }
+    } else if (ch.on_deck) {
+      U_.col(col).setZero();
+      dU_.col(col).setZero();
+    }
+    ch.on_deck = on;
+    if (ch.vertical && road_) {
+      const int track = v.tyre_track(ch.tyre);
+      ch.r = road_->height(ch.x, track);
+      ch.r_rate = road_->slope(ch.x, track) * ch.x_rate;
+    } else {
+      ch.r = ch.r_rate = 0.0;
+    }
+  }
+}
+
+void TyreChannels::accept(double t, const Vector& force) {
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const auto& ch = channels_[i];
+    if (!ch.vertical) continue;
+    const int flat = ch.flat_tyre;
+    const bool on = active_[flat] != 0;
+    auto& st = tyre_states_[ch.vehicle][ch.tyre];
+    st.in_contact = on;
+    st.vertical_force = on ? ch.preload + force[static_cast<Eigen::Index>(i)] : 0.0;
+    if (!on && open_loss_[flat] < 0) {
+      const auto& v = vehicles_[ch.vehicle];
+      losses_.push_back({v.name, v.model.tyres[ch.tyre].name, t, -1.0});
+      open_loss_[flat] = static_cast<int>(losses_.size()) - 1;
+    } else if (on && open_loss_[flat] >= 0) {
+      auto& loss = losses_[open_loss_[flat]];
+      loss.duration = t - loss.t_start;
+      open_loss_[flat] = -1;
+    }
+  }
+}
+
+}  // namespace vbi::coupling

@@ -1,5 +1,5 @@
 #pragma once
-// The stages after the numbers: console table and report (frames: vbi::media).
+// The console table of a finished run (frames: vbi::media; the report: vbi::report).
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -10,8 +10,5 @@ namespace vbi::simulation {
 
 /// Prints the per-case maxima (and reductions for studies) to stdout.
 void print_summary_table(const nlohmann::json& summary);
-
-/// Writes DIR/report.html from the files in DIR.
-void build_report(const std::filesystem::path& out);
 
 }  // namespace vbi::simulation

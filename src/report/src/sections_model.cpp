@@ -602,7 +602,9 @@ std::string section_mode_shapes(Results& r) {
     plot.height = 200;
     plot.title = fmt::format("Mode {} of {}{}", k + 1, base.label,
                              k < f0.size() ? fmt::format(", {:.3f} Hz", f0[k]) : std::string());
-    plot.series.push_back({fmt::format("{} mode {}", base.label, k + 1),
+    plot.series.push_back({fmt::format("{} mode {}{}{}", base.label, k + 1,
+                                       k < f0.size() ? fmt::format(", {:.3f} Hz", f0[k]) : "",
+                                       k < dirs.size() ? " (" + dirs[k] + ")" : ""),
                            b->x,
                            scaled(b->modes[k], 1.0),
                            0,

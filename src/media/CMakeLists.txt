@@ -4,4 +4,4 @@
 vbi_add_module(media
   SOURCES src/render_outputs.cpp
   PUBLIC_DEPS vbi::simulation vbi::render nlohmann_json::nlohmann_json
-  PRIVATE_DEPS vbi::core fmt::fmt)
+  PRIVATE_DEPS vbi::core fmt::fmt TBB::tbb)

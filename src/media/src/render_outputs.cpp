@@ -1,11 +1,23 @@
 // Frames, stills and animations of a finished study. One amplification and one
 // colour range serve every case, so cases can be compared picture to picture.
+//
+// Frames are drawn at the animation's own rate (30 fps by default) on a time map that
+// slows the video down while the truck is over the probe and speeds it up elsewhere;
+// the states in between the solver's stored ones are interpolated linearly (bridge
+// coordinates and vehicle DOFs alike, so the drawn displacement is the interpolated one).
+// Frames are spread over the cores with oneTBB, one renderer (one OSMesa context) per
+// worker thread, each frame written under its own index: the files do not depend on
+// the thread count.
 #include "vbi/media/render_outputs.h"
 
 #include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
+#include <atomic>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "vbi/core/atomic_file.h"
@@ -20,7 +32,6 @@
 namespace vbi::media {
 
 using simulation::CaseOutcome;
-using simulation::FrameRecord;
 using simulation::RenderSpec;
 using simulation::StudySpec;
 
@@ -29,25 +40,26 @@ using nlohmann::json;
 
 namespace {
 
-render::FrameState frame_state(const CaseOutcome& c, const FrameRecord& f) {
-  render::FrameState s;
-  s.time_s = f.t;
-  s.title = c.spec->label;
-  s.speed_m_s = c.spec->vehicles.empty() ? 0.0 : c.spec->vehicles.front().speed_m_s;
-  s.bridge_displacement = c.prepared->bridge().full_displacement(f.bridge);
-  const auto& vehicles = c.prepared->vehicles();
-  for (std::size_t k = 0; k < vehicles.size(); ++k) {
-    const auto& v = vehicles[k];
-    render::VehicleFrame vf;
-    vf.model = &v.model;
-    vf.assembled = &v.assembled;
-    vf.direction = v.direction;
-    vf.reference_position = Eigen::Vector3d(v.start_x + v.direction * v.speed * f.t, v.lane_y,
-                                            c.spec->bridge->deck.surface_z_offset);
-    vf.dofs = f.vehicles[k];
-    s.vehicles.push_back(std::move(vf));
+/// The deflection history at the case's first probe, with its peak.
+std::optional<render::ProbeTrace> probe_trace(const CaseOutcome& c) {
+  const auto& bridge = *c.spec->bridge;
+  if (bridge.probes.empty() || c.realisations.empty()) return std::nullopt;
+  const auto& h = c.realisations.front().history;
+  const std::string column = bridge.probes.front().name + ".w_m";
+  std::size_t tc = h.columns.size(), wc = h.columns.size();
+  for (std::size_t k = 0; k < h.columns.size(); ++k) {
+    if (h.columns[k] == "t_s") tc = k;
+    if (h.columns[k] == column) wc = k;
   }
-  return s;
+  if (tc == h.columns.size() || wc == h.columns.size() || h.rows.size() < 2) return std::nullopt;
+  render::ProbeTrace t;
+  t.label = c.spec->label.empty() ? c.spec->name : c.spec->label;
+  for (const auto& row : h.rows) {
+    t.time_s.push_back(row[tc]);
+    t.deflection_m.push_back(row[wc]);
+    if (std::abs(row[wc]) > std::abs(t.peak_m)) t.peak_m = row[wc], t.peak_time_s = row[tc];
+  }
+  return t;
 }
 
 double largest_deck_displacement(const CaseOutcome& c) {
@@ -64,22 +76,117 @@ double largest_deck_displacement(const CaseOutcome& c) {
   return m;
 }
 
-// The frame nearest to the instant the first vehicle's reference is at the probe (or mid-deck).
-std::size_t still_frame(const CaseOutcome& c) {
+/// The smallest 1, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k at or above v (> 0): colour-bar ends
+/// that read as round millimetres.
+double nice_ceiling(double v) {
+  const double decade = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0})
+    if (m * decade >= v * (1 - 1e-12)) return m * decade;
+  return 10 * decade;
+}
+
+/// Everything one case needs to draw any instant.
+struct CaseDraw {
+  const CaseOutcome* c = nullptr;
+  std::shared_ptr<std::vector<render::ProbeTrace>> traces;  // [0] this case, may be empty
+  std::string probe;
+  std::optional<Eigen::Vector2d> probe_xy;
+  double t0 = 0, t1 = 0;  // s, stored states span
+  double t_focus = 0;     // s, first vehicle's middle over the probe (or mid-deck)
+  double peak_time = 0;   // s
+};
+
+CaseDraw case_draw(const CaseOutcome& c) {
+  CaseDraw d;
+  d.c = &c;
   const auto& frames = c.realisations.front().frames;
-  if (frames.empty() || c.prepared->vehicles().empty()) return 0;
+  d.t0 = frames.front().t;
+  d.t1 = frames.back().t;
+  d.traces = std::make_shared<std::vector<render::ProbeTrace>>();
+  if (auto t = probe_trace(c)) d.traces->push_back(std::move(*t));
   const auto& bridge = *c.spec->bridge;
-  double x = bridge.probes.empty() ? 0.5 * (bridge.deck.x_start + bridge.deck.x_end)
-                                   : bridge.probes.front().x;
-  const auto& v = c.prepared->vehicles().front();
-  std::size_t best = 0;
-  double best_d = 1e300;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    // The truck's middle over the point: its reference (front axle) a few metres past it.
-    double d = std::abs(v.start_x + v.direction * (v.speed * frames[i].t) - x - 3.0 * v.direction);
-    if (d < best_d) best_d = d, best = i;
+  double x = 0.5 * (bridge.deck.x_start + bridge.deck.x_end);
+  if (!bridge.probes.empty()) {
+    d.probe = bridge.probes.front().name;
+    d.probe_xy = Eigen::Vector2d(bridge.probes.front().x, bridge.probes.front().y);
+    x = bridge.probes.front().x;
   }
-  return best;
+  d.t_focus = 0.5 * (d.t0 + d.t1);
+  if (!c.prepared->vehicles().empty()) {
+    const auto& v = c.prepared->vehicles().front();
+    // The truck's middle over the point: its reference (front axle) a few metres past it.
+    if (v.speed > 0) d.t_focus = (x + 3.0 * v.direction - v.start_x) / (v.direction * v.speed);
+  }
+  d.t_focus = std::clamp(d.t_focus, d.t0, d.t1);
+  d.peak_time = d.traces->empty() ? d.t_focus : d.traces->front().peak_time_s;
+  return d;
+}
+
+/// The state at simulated time t, interpolated linearly between the stored ones.
+render::FrameState state_at(const CaseDraw& d, double t) {
+  const auto& c = *d.c;
+  const auto& frames = c.realisations.front().frames;
+  std::size_t i = 0;
+  {
+    auto it = std::upper_bound(frames.begin(), frames.end(), t,
+                               [](double v, const auto& f) { return v < f.t; });
+    i = it == frames.begin() ? 0 : static_cast<std::size_t>(it - frames.begin()) - 1;
+  }
+  const std::size_t j = std::min(i + 1, frames.size() - 1);
+  const double span = frames[j].t - frames[i].t;
+  const double w = span > 0 ? std::clamp((t - frames[i].t) / span, 0.0, 1.0) : 0.0;
+  render::FrameState s;
+  s.time_s = t;
+  s.title = c.spec->label.empty() ? c.spec->name : c.spec->label;
+  s.speed_m_s = c.spec->vehicles.empty() ? 0.0 : c.spec->vehicles.front().speed_m_s;
+  const Eigen::VectorXd q = (1 - w) * frames[i].bridge + w * frames[j].bridge;
+  s.bridge_displacement = c.prepared->bridge().full_displacement(q);
+  const auto& vehicles = c.prepared->vehicles();
+  for (std::size_t k = 0; k < vehicles.size(); ++k) {
+    const auto& v = vehicles[k];
+    render::VehicleFrame vf;
+    vf.model = &v.model;
+    vf.assembled = &v.assembled;
+    vf.direction = v.direction;
+    vf.reference_position = Eigen::Vector3d(v.start_x + v.direction * v.speed * t, v.lane_y,
+                                            c.spec->bridge->deck.surface_z_offset);
+    vf.dofs = (1 - w) * frames[i].vehicles[k] + w * frames[j].vehicles[k];
+    s.vehicles.push_back(std::move(vf));
+  }
+  s.probe_name = d.probe;
+  s.probe_xy = d.probe_xy;
+  s.traces = d.traces;
+  return s;
+}
+
+/// Simulated time of every video frame: the scene's time map, or slow motion over a
+/// window centred on t_focus and fast forward elsewhere. Piecewise linear in both.
+std::vector<double> frame_times(const RenderSpec& r, const CaseDraw& d) {
+  double t0 = d.t0, t1 = d.t1;
+  if (r.duration_s > 0) t1 = std::min(t1, t0 + r.duration_s);
+  std::vector<std::pair<double, double>> knots = r.time_map;  // (sim, video)
+  if (knots.empty()) {
+    const double a = std::clamp(d.t_focus - 0.5 * r.slow_window_s, t0, t1);
+    const double b = std::clamp(d.t_focus + 0.5 * r.slow_window_s, t0, t1);
+    knots.emplace_back(t0, 0.0);
+    if (a > t0) knots.emplace_back(a, knots.back().second + (a - t0) / r.fast_forward);
+    if (b > a) knots.emplace_back(b, knots.back().second + (b - a) / r.slow_motion);
+    if (t1 > b) knots.emplace_back(t1, knots.back().second + (t1 - b) / r.fast_forward);
+  }
+  std::vector<double> times;
+  if (knots.size() < 2) return {t0};
+  const double video_end = knots.back().second;
+  std::size_t k = 0;
+  for (long n = 0;; ++n) {
+    const double v = knots.front().second + static_cast<double>(n) / r.fps;
+    if (v > video_end + 1e-9) break;
+    while (k + 2 < knots.size() && knots[k + 1].second < v) ++k;
+    const auto& [sa, va] = knots[k];
+    const auto& [sb, vb] = knots[k + 1];
+    const double t = sa + (sb - sa) * std::clamp((v - va) / (vb - va), 0.0, 1.0);
+    if (t >= d.t0 - 1e-9 && t <= d.t1 + 1e-9) times.push_back(std::clamp(t, d.t0, d.t1));
+  }
+  return times;
 }
 
 render::RenderSettings settings_for(const RenderSpec& r, const std::string& camera,
@@ -92,15 +199,83 @@ render::RenderSettings settings_for(const RenderSpec& r, const std::string& came
   s.camera = camera;
   s.vehicle_amplification = r.vehicle_amplification;
   s.deck_colour_range_m = colour_range;
+  s.inset = r.inset;
+  s.strip = r.strip;
   return s;
 }
 
-std::size_t frame_count(const CaseOutcome& c) {
-  const auto& frames = c.realisations.front().frames;
-  const auto& r = c.spec->render;
-  if (r.duration_s <= 0) return frames.size();
-  return std::min(frames.size(), static_cast<std::size_t>(std::floor(r.duration_s * r.fps)) + 1);
+std::vector<render::CameraKey> camera_keys(const RenderSpec& r) {
+  std::vector<render::CameraKey> keys;
+  for (const auto& k : r.camera_path) {
+    render::CameraKey c;
+    c.time_s = k.time_s;
+    c.preset = k.preset;
+    c.eye = k.eye;
+    c.target = k.target;
+    c.fov_y_deg = k.fov_deg;
+    keys.push_back(std::move(c));
+  }
+  return keys;
 }
+
+std::string peak_note(const CaseDraw& d) {
+  if (d.traces->empty()) return "still at the first vehicle over mid-deck";
+  const double mm = 1e3 * d.traces->front().peak_m;
+  return fmt::format("still at the peak deflection: w = {}{:.2f} mm at t = {:.2f} s",
+                     mm < 0 ? "\u2212" : "", std::abs(mm), d.peak_time);
+}
+
+/// Draws frames 0..n-1 into DIR/frame_NNNNN.png over the TBB workers. `make` builds one
+/// painter per worker thread (its renderers own OSMesa contexts, current on that thread
+/// only); painter(i) returns frame i.
+template <class Make>
+void draw_frames(std::size_t n, const fs::path& dir, Make make, Progress& progress,
+                 std::atomic<std::size_t>& done) {
+  using Painter = decltype(make());
+  tbb::enumerable_thread_specific<std::optional<Painter>> painters;
+  std::mutex progress_mutex;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4), [&](const auto& range) {
+    auto& p = painters.local();
+    if (!p) p.emplace(make());
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      render::write_png(dir / fmt::format("frame_{:05d}.png", i), (*p)(i));
+      const std::size_t now = ++done;
+      std::lock_guard lock(progress_mutex);
+      progress.update(static_cast<double>(now));
+    }
+  });
+}
+
+/// Two panels stacked, a thin dark rule between them.
+render::Image stacked(const render::Image& top, const render::Image& bottom) {
+  render::Image out(std::max(top.width, bottom.width), top.height + bottom.height, 8, 10, 14);
+  for (int y = 0; y < top.height; ++y) std::copy_n(top.pixel(0, y), 4 * top.width, out.pixel(0, y));
+  for (int y = 2; y < bottom.height; ++y)
+    std::copy_n(bottom.pixel(0, y), 4 * bottom.width, out.pixel(0, top.height + y));
+  return out;
+}
+
+/// The renderers of one case's animation, and how they draw frame i.
+struct CasePainter {
+  std::unique_ptr<render::Renderer> r;
+  const CaseDraw* d;
+  const std::vector<double>* times;
+  render::Image operator()(std::size_t i) { return r->render(state_at(*d, (*times)[i])); }
+};
+
+struct SidePainter {
+  std::unique_ptr<render::Renderer> top, bottom;
+  const CaseDraw *a, *b;
+  const std::vector<double>* times;
+  std::shared_ptr<std::vector<render::ProbeTrace>> both;  // partner first, then baseline
+  render::Image operator()(std::size_t i) const {
+    const double t = (*times)[i];
+    auto sa = state_at(*a, t);
+    auto sb = state_at(*b, t);
+    sb.traces = both;
+    return stacked(top->render(sa), bottom->render(sb));
+  }
+};
 
 }  // namespace
 
@@ -112,122 +287,178 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     if (!in) throw Error(fmt::format("{}: cannot read", (out / "summary.json").string()));
     summary = json::parse(in);
   }
-  std::vector<const CaseOutcome*> cases;
+  std::vector<CaseDraw> cases;
   for (const auto& c : outcomes)
     if (c.spec->render.enabled && !c.realisations.empty() && !c.realisations.front().frames.empty())
-      cases.push_back(&c);
+      cases.push_back(case_draw(c));
   if (cases.empty()) return;
-  double largest = 0;
-  for (const auto* c : cases) largest = std::max(largest, largest_deck_displacement(*c));
-  const auto& first = *cases.front();
+  double largest = 0, largest_peak = 0;
+  for (const auto& d : cases) {
+    largest = std::max(largest, largest_deck_displacement(*d.c));
+    if (!d.traces->empty())
+      largest_peak = std::max(largest_peak, std::abs(d.traces->front().peak_m));
+  }
+  const auto& first = *cases.front().c;
   double amplification = first.spec->render.amplification > 0
                              ? first.spec->render.amplification
                              : render::automatic_amplification(first.spec->bridge->model, largest);
-  const double colour_range = largest > 0 ? largest : 1e-3;
-  log::info("rendering {} case{} (amplification x{:g})", cases.size(), cases.size() == 1 ? "" : "s",
-            amplification);
+  // The colour range is symmetric about zero and ends at the study's largest probe peak
+  // (rounded up): the deck elsewhere may move more, and saturates, but the point the
+  // study compares uses the whole scale.
+  const double reference = largest_peak > 0 ? largest_peak : largest;
+  const double colour_range = reference > 0 ? nice_ceiling(reference) : 1e-3;
+  log::info("rendering {} case{} (amplification x{:g}, colour range +-{:g} mm)", cases.size(),
+            cases.size() == 1 ? "" : "s", amplification, 1e3 * colour_range);
 
-  const CaseOutcome* baseline = nullptr;
-  const CaseOutcome* partner = nullptr;
-  for (const auto* c : cases) {
-    if (c->spec->name == study.baseline) baseline = c;
-    if (c->spec->name == study.side_by_side) partner = c;
+  const CaseDraw* baseline = nullptr;
+  const CaseDraw* partner = nullptr;
+  for (const auto& d : cases) {
+    if (d.c->spec->name == study.baseline) baseline = &d;
+    if (d.c->spec->name == study.side_by_side) partner = &d;
   }
-  // In a study every case gets stills; the baseline and the side-by-side partner are
-  // animated (CPU rendering makes seven full animations a long wait for little gain).
-  auto animated = [&](const CaseOutcome* c) {
-    return !study.is_study || c == baseline || c == partner;
-  };
-  std::size_t total = 0;
-  for (const auto* c : cases)
-    if (animated(c)) total += frame_count(*c);
   const bool side = baseline != nullptr && partner != nullptr && baseline != partner;
-  if (side) total += std::min(frame_count(*baseline), frame_count(*partner));
-  Progress progress("rendering", static_cast<double>(total));
-  std::size_t done = 0;
+  // In a study every case gets stills; the baseline is animated, and the side-by-side
+  // animation shows the partner (CPU rendering makes seven animations a long wait).
+  auto animated = [&](const CaseDraw* d) {
+    return !study.is_study || d == baseline || (d == partner && !side);
+  };
+  std::vector<std::vector<double>> times(cases.size());
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k)
+    if (animated(&cases[k])) {
+      times[k] = frame_times(cases[k].c->spec->render, cases[k]);
+      total += times[k].size();
+    }
+  std::vector<double> side_times;
+  if (side) {
+    side_times = frame_times(baseline->c->spec->render, *baseline);
+    total += side_times.size();
+  }
+  Progress progress("rendering", static_cast<double>(std::max<std::size_t>(total, 1)));
+  std::atomic<std::size_t> done{0};
   bool notice_shown = false;
+  auto show_notice = [&](const render::AnimationResult& anim) {
+    if (anim.made || notice_shown) return;
+    progress.finish();
+    log::info("{}", anim.notice);
+    notice_shown = true;
+  };
 
   auto& cases_json = summary["cases"];
-  for (const auto* c : cases) {
-    const auto& spec = *c->spec;
-    const auto& frames = c->realisations.front().frames;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const CaseDraw& d = cases[k];
+    const auto& spec = *d.c->spec;
     json* cj = nullptr;
     for (auto& j : cases_json)
       if (j["name"] == spec.name) cj = &j;
-    // Stills for the report.
+    // Stills for the report, at the moment of the case's peak.
     json stills = json::array();
-    std::size_t si = still_frame(*c);
+    auto peak_state = [&] {
+      auto s = state_at(d, d.peak_time);
+      s.note = peak_note(d);
+      return s;
+    };
     for (const auto& camera : spec.render.stills_cameras) {
-      render::Renderer r(spec.bridge->model, spec.bridge->deck,
-                         settings_for(spec.render, camera, colour_range), amplification);
+      auto settings = settings_for(spec.render, camera, colour_range);
+      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
       fs::path rel = fs::path("stills") / fmt::format("{}-{}.png", spec.name, camera);
-      render::write_png(out / rel, r.render(frame_state(*c, frames[si])));
+      render::write_png(out / rel, r.render(peak_state()));
       stills.push_back(rel.string());
     }
     if (cj) (*cj)["stills"] = stills;
-    if (!animated(c)) continue;
-    // The frame sequence and its animation.
-    render::Renderer r(spec.bridge->model, spec.bridge->deck,
-                       settings_for(spec.render, spec.render.camera, colour_range), amplification);
-    const std::size_t n = frame_count(*c);
-    fs::remove_all(out / "frames" /
-                   spec.name);  // a shorter rerun must not leave stale frames behind
-    for (std::size_t i = 0; i < n; ++i) {
-      render::write_png(render::frame_path(out, spec.name, static_cast<int>(i)),
-                        r.render(frame_state(*c, frames[i])));
-      progress.update(static_cast<double>(++done));
+    if (!animated(&d)) continue;
+    // The frame sequence, its poster (the peak in the animation's own camera) and video.
+    auto settings = settings_for(spec.render, spec.render.camera, colour_range);
+    settings.camera_path = camera_keys(spec.render);
+    const fs::path dir = out / "frames" / spec.name;
+    fs::remove_all(dir);  // a shorter rerun must not leave stale frames behind
+    fs::create_directories(dir);
+    const auto& t = times[k];
+    draw_frames(
+        t.size(), dir,
+        [&] {
+          return CasePainter{std::make_unique<render::Renderer>(
+                                 spec.bridge->model, spec.bridge->deck, settings, amplification),
+                             &d, &t};
+        },
+        progress, done);
+    fs::path poster = fs::path("animation") / (spec.name + "-poster.png");
+    {
+      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
+      render::write_png(out / poster, r.render(peak_state()));
     }
-    const bool want_preview = c == baseline || cases.size() == 1;
+    const bool want_preview = &d == baseline || cases.size() == 1;
     fs::path mp4 = fs::path("animation") / (spec.name + ".mp4");
     fs::path preview = want_preview ? fs::path("animation") / (spec.name + ".webp") : fs::path();
     fs::create_directories(out / "animation");
-    auto anim = render::assemble_animation(out / "frames" / spec.name, spec.render.fps, out / mp4,
+    auto anim = render::assemble_animation(dir, spec.render.fps, out / mp4,
                                            preview.empty() ? fs::path() : out / preview);
     if (cj) {
       (*cj)["frames"] = {{"folder", (fs::path("frames") / spec.name).string()},
-                         {"count", n},
+                         {"count", t.size()},
                          {"fps", spec.render.fps},
                          {"amplification", amplification}};
+      (*cj)["poster"] = poster.string();
       if (anim.made) {
         (*cj)["animation"] = mp4.string();
         if (!preview.empty()) (*cj)["preview"] = preview.string();
       }
     }
-    if (!anim.made && !notice_shown) {
-      progress.finish();
-      log::info("{}", anim.notice);
-      notice_shown = true;
-    }
+    show_notice(anim);
   }
 
   if (side) {
-    // The baseline and the chosen reinforced case in step, at the same scale.
-    const auto& rs = baseline->spec->render;
-    RenderSpec half = rs;
-    half.width = std::max(16, rs.width / 2 / 2 * 2);
-    render::Renderer left(baseline->spec->bridge->model, baseline->spec->bridge->deck,
-                          settings_for(half, rs.camera, colour_range), amplification);
-    render::Renderer right(partner->spec->bridge->model, partner->spec->bridge->deck,
-                           settings_for(half, rs.camera, colour_range), amplification);
-    const std::size_t n = std::min(frame_count(*baseline), frame_count(*partner));
-    fs::remove_all(out / "frames" / "side-by-side");
-    const auto& fa = baseline->realisations.front().frames;
-    const auto& fb = partner->realisations.front().frames;
-    std::size_t j = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      // The cases may step differently: pair each frame with the partner's nearest in time.
-      while (j + 1 < fb.size() && std::abs(fb[j + 1].t - fa[i].t) <= std::abs(fb[j].t - fa[i].t))
-        ++j;
-      auto a = left.render(frame_state(*baseline, fa[i]));
-      auto b = right.render(frame_state(*partner, fb[j]));
-      render::write_png(render::frame_path(out, "side-by-side", static_cast<int>(i)),
-                        render::side_by_side(a, b));
-      progress.update(static_cast<double>(++done));
+    // The baseline above the chosen reinforced case, in step and at the same scale, each
+    // at full width; the lower panel carries the one colour bar, as the axis of a strip
+    // with both deflection histories.
+    const auto& rs = baseline->c->spec->render;
+    const int strip = std::max(48, static_cast<int>(std::lround(0.22 * rs.height / 2)) * 2);
+    const int top_h = std::max(16, (rs.height - strip) / 4 * 2);
+    const int bottom_h = rs.height - top_h;
+    auto top_settings = settings_for(rs, rs.camera, colour_range);
+    top_settings.height = top_h;
+    top_settings.strip = false;
+    top_settings.inset = false;
+    top_settings.colour_bar = "none";
+    top_settings.details = false;
+    top_settings.camera_path = camera_keys(rs);
+    auto bottom_settings = top_settings;
+    bottom_settings.height = bottom_h;
+    bottom_settings.strip = true;
+    bottom_settings.strip_height_px = strip;
+    bottom_settings.colour_bar = "vertical";
+    bottom_settings.details = true;
+    auto both = std::make_shared<std::vector<render::ProbeTrace>>();
+    if (!partner->traces->empty()) both->push_back(partner->traces->front());
+    if (!baseline->traces->empty()) both->push_back(baseline->traces->front());
+    auto make = [&] {
+      return SidePainter{std::make_unique<render::Renderer>(baseline->c->spec->bridge->model,
+                                                            baseline->c->spec->bridge->deck,
+                                                            top_settings, amplification),
+                         std::make_unique<render::Renderer>(partner->c->spec->bridge->model,
+                                                            partner->c->spec->bridge->deck,
+                                                            bottom_settings, amplification),
+                         baseline,
+                         partner,
+                         &side_times,
+                         both};
+    };
+    const fs::path dir = out / "frames" / "side-by-side";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    draw_frames(side_times.size(), dir, make, progress, done);
+    {
+      std::vector<double> at_peak{baseline->peak_time};
+      auto painter = make();
+      painter.times = &at_peak;
+      render::write_png(out / "animation" / "side-by-side-poster.png", painter(0));
+      summary["side_by_side_poster"] = "animation/side-by-side-poster.png";
     }
     fs::path mp4 = fs::path("animation") / "side-by-side.mp4";
-    auto anim = render::assemble_animation(out / "frames" / "side-by-side", rs.fps, out / mp4, {});
+    auto anim = render::assemble_animation(dir, rs.fps, out / mp4, {});
     if (anim.made) summary["side_by_side"] = mp4.string();
-    summary["side_by_side_cases"] = {baseline->spec->name, partner->spec->name};
+    summary["side_by_side_cases"] = {baseline->c->spec->name, partner->c->spec->name};
+    show_notice(anim);
   }
   progress.finish();
   summary["render"] = {{"amplification", amplification}, {"deck_colour_range_m", colour_range}};

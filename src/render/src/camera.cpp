@@ -87,7 +87,7 @@ Eigen::Matrix4d Camera::projection(double aspect) const {
 
 const std::vector<std::string>& known_cameras() {
   static const std::vector<std::string> names{"elevation", "three-quarter", "follow",
-                                              "deck-close-up"};
+                                              "tracking",  "deck-close-up", "truck-close-up"};
   return names;
 }
 
@@ -113,11 +113,16 @@ Camera make_camera(const std::string& preset, const SceneExtent& ext, double asp
     c.target += lift;
     c.eye += lift;
   } else if (preset == "three-quarter") {
-    c.fov_y_deg = 30;
-    c.target = centre;
-    const Eigen::Vector3d to_eye = direction_from(32, 20);
-    // A wider margin keeps the bridge ends clear of the overlay panels in the corners.
-    c.eye = c.target + to_eye * fit_distance(ext, c.target, to_eye, c.fov_y_deg, aspect, 0.12);
+    // The wide shot: framed on the structure above the water. The piers' feet and the
+    // water add nothing, so the fitted box stops a little under the deck, and a low
+    // elevation keeps the long bridge wide in the frame instead of showing the river.
+    c.fov_y_deg = 24;
+    SceneExtent box = ext;
+    box.min.z() =
+        std::max(ext.min.z(), ext.deck_z - 0.25 * std::max(ext.max.z() - ext.deck_z, 1.0));
+    c.target = 0.5 * (box.min + box.max);
+    const Eigen::Vector3d to_eye = direction_from(24, 13);
+    c.eye = c.target + to_eye * fit_distance(box, c.target, to_eye, c.fov_y_deg, aspect, 0.03);
   } else if (preset == "follow") {
     // Behind and to the right of the first vehicle, looking ahead of it; scaled by
     // the deck width so small test models and real bridges are both framed.
@@ -127,6 +132,26 @@ Camera make_camera(const std::string& preset, const SceneExtent& ext, double asp
     const double s = std::clamp(2.2 * ext.deck_width, 8.0, 40.0);
     c.target = base + Eigen::Vector3d(dir * 0.8 * s, 0, 0.05 * s);
     c.eye = base + Eigen::Vector3d(-dir * 1.0 * s, -dir * 0.65 * s, 0.4 * s);
+  } else if (preset == "tracking") {
+    // Beside vehicles[0], level with its roof and a little ahead, moving with it: the
+    // truck, the deck around it and the members overhead, at a size that shows the body.
+    c.fov_y_deg = 32;
+    const Eigen::Vector3d base =
+        focus.value_or(Eigen::Vector3d(ext.deck_x_start, ext.deck_y, ext.deck_z));
+    const double s = std::clamp(3.0 * ext.deck_width, 12.0, 45.0);
+    c.target = base + Eigen::Vector3d(-dir * 3.0 + dir * 0.15 * s, 0, 0.08 * s);
+    c.eye = base + Eigen::Vector3d(-dir * 3.0 - dir * 0.25 * s, -dir * 1.0 * s, 0.3 * s);
+  } else if (preset == "truck-close-up") {
+    // A low rear three-quarter view of vehicles[0] for the picture-in-picture, from
+    // inside the deck edge so the suspenders never stand between camera and truck:
+    // body, axles and tyres fill the frame, and the amplified bounce and pitch show.
+    c.fov_y_deg = 34;
+    const Eigen::Vector3d base =
+        focus.value_or(Eigen::Vector3d(ext.deck_x_start, ext.deck_y, ext.deck_z));
+    c.target = base + Eigen::Vector3d(-dir * 4.0, 0, 1.3);
+    const double edge = ext.deck_y - dir * 0.5 * ext.deck_width;  // the side the camera is on
+    const double lateral = std::clamp(std::abs(base.y() - edge) - 0.8, 3.0, 12.0);
+    c.eye = c.target + Eigen::Vector3d(-dir * 11.0, -dir * lateral, 1.8);
   } else if (preset == "deck-close-up") {
     c.fov_y_deg = 35;
     c.target = focus ? Eigen::Vector3d(focus->x(), ext.deck_y, ext.deck_z) : deck_middle;
@@ -139,6 +164,36 @@ Camera make_camera(const std::string& preset, const SceneExtent& ext, double asp
     throw InputError(fmt::format("unknown camera preset '{}'{}; known presets: {}", preset,
                                  hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint),
                                  known));
+  }
+  set_clip_planes(c, ext);
+  return c;
+}
+
+Camera camera_on_path(const std::vector<CameraKey>& keys, double time_s, const SceneExtent& ext,
+                      double aspect, std::optional<Eigen::Vector3d> focus, int direction) {
+  if (keys.empty()) throw InputError("render.camera_path: no key frames");
+  auto at_key = [&](const CameraKey& k) {
+    Camera c;
+    if (!k.preset.empty()) {
+      c = make_camera(k.preset, ext, aspect, focus, direction);
+    } else {
+      c.eye = k.eye.value_or(Eigen::Vector3d(0, -10, 0));
+      c.target = k.target.value_or(Eigen::Vector3d::Zero());
+    }
+    if (k.fov_y_deg > 0) c.fov_y_deg = k.fov_y_deg;
+    return c;
+  };
+  std::size_t j = 0;
+  while (j + 1 < keys.size() && keys[j + 1].time_s <= time_s) ++j;
+  Camera c = at_key(keys[j]);
+  if (j + 1 < keys.size() && time_s > keys[j].time_s) {
+    const Camera b = at_key(keys[j + 1]);
+    const double u =
+        std::clamp((time_s - keys[j].time_s) / (keys[j + 1].time_s - keys[j].time_s), 0.0, 1.0);
+    const double w = u * u * (3 - 2 * u);  // smoothstep: no jerk at the keys
+    c.eye = (1 - w) * c.eye + w * b.eye;
+    c.target = (1 - w) * c.target + w * b.target;
+    c.fov_y_deg = (1 - w) * c.fov_y_deg + w * b.fov_y_deg;
   }
   set_clip_planes(c, ext);
   return c;

@@ -165,11 +165,13 @@ std::string format_factor(double f) {
   return fmt::format("{:.3g}", f);
 }
 
-std::string format_metres(double v) {
-  if (v == 0) return "0";
-  std::string s = fmt::format("{:+.3g}", v);
-  if (s[0] == '-') s = "\u2212" + s.substr(1);  // a true minus sign reads better
-  return s;
+/// m, from the first to the last axle plus a metre of overhang at each end.
+double vehicle_length(const vehicle::VehicleModel& vm) {
+  if (vm.tyres.empty()) return 4.0;
+  double lo = 0, hi = 0;
+  for (const auto& t : vm.tyres)
+    lo = std::min(lo, t.position.x()), hi = std::max(hi, t.position.x());
+  return hi - lo + 2.0;
 }
 
 }  // namespace
@@ -205,8 +207,24 @@ struct Renderer::Impl {
   double add_deck(Mesh& mesh, const Eigen::VectorXd& u);
   void add_surroundings(Mesh& mesh) const;
   void add_vehicle(Mesh& mesh, const VehicleFrame& v, const Eigen::VectorXd& u) const;
-  void add_overlay(DrawList& list, const FrameState& frame) const;
+  void add_probe(Mesh& mesh, const FrameState& frame, const Camera& camera);
+  /// Where the overlays go (px): margins, the strip under the 3D view, the inset.
+  struct Layout {
+    float margin = 4, pad = 3;
+    float strip_h = 0;                                         // 0 = no strip
+    float inset_x = 0, inset_y = 0, inset_w = 0, inset_h = 0;  // inset_w 0 = none
+  };
+  Layout layout(const FrameState& frame) const;
+  Camera camera_for(const std::string& preset, const FrameState& frame, double aspect) const;
+  void add_colour_bar(std::vector<OverlayVertex>& out, float x0, float y0, float x1, float y1,
+                      bool vertical) const;
+  void add_strip(std::vector<OverlayVertex>& out, const FrameState& frame, const Layout& l) const;
+  void add_overlay(DrawList& list, const FrameState& frame, const Layout& l,
+                   const Eigen::Matrix4f& view_projection) const;
   void check(const FrameState& frame) const;
+  std::unique_ptr<Engine> inset_engine;  // the picture-in-picture, when asked for
+  double probe_head_z = 0;               // m, top of this frame's probe marker
+  std::pair<std::size_t, std::size_t> mesh_without_probe{0, 0};  // vertex, index counts
 };
 
 Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSettings settings,
@@ -263,8 +281,15 @@ Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSetting
 
   EngineOptions options{m.settings.width, m.settings.height, m.settings.msaa};
   m.engine = make_engine(m.settings.backend, options);
+  if (m.settings.inset) {
+    const int iw = std::max(16, static_cast<int>(std::lround(0.3 * m.settings.width / 2)) * 2);
+    const int ih = std::max(16, static_cast<int>(std::lround(iw * 9.0 / 16.0 / 2)) * 2);
+    m.inset_engine = make_engine(m.settings.backend, {iw, ih, m.settings.msaa});
+  }
   // Text scales with the frame height so overlays stay legible from thumbnails to HD.
-  const int pixel_size = std::clamp(static_cast<int>(std::lround(m.settings.height / 32.0)), 9, 48);
+  // (by the width too: a short, wide side-by-side panel keeps the text of a 16:9 frame).
+  const double text_height = std::max<double>(m.settings.height, m.settings.width * 9.0 / 16.0);
+  const int pixel_size = std::clamp(static_cast<int>(std::lround(text_height / 32.0)), 9, 48);
   m.font = std::make_unique<FontAtlas>(font_file(), pixel_size);
   m.engine->set_glyph_texture(m.font->texture());
 }
@@ -662,78 +687,369 @@ void Renderer::Impl::add_vehicle(Mesh& mesh, const VehicleFrame& vf,
   }
 }
 
-void Renderer::Impl::add_overlay(DrawList& list, const FrameState& frame) const {
+namespace {
+
+void add_triangle(std::vector<OverlayVertex>& out, const Eigen::Vector2f& a,
+                  const Eigen::Vector2f& b, const Eigen::Vector2f& c, const float colour[4]) {
+  for (const auto* p : {&a, &b, &c})
+    out.push_back({p->x(), p->y(), -1, 0, {colour[0], colour[1], colour[2], colour[3]}});
+}
+
+/// Millimetres for a colour bar or axis label, with a true minus sign and an explicit plus.
+std::string format_mm(double value_m) {
+  const double mm = 1e3 * value_m;
+  if (std::abs(mm) < 1e-9) return "0";
+  std::string s = fmt::format("{:+.3g}", mm);
+  if (s[0] == '-') s = "\u2212" + s.substr(1);
+  return s;
+}
+
+/// Greedy word wrap into at most `max_lines` lines of `max_w` px; the last line is cut
+/// with an ellipsis when the text does not fit.
+std::vector<std::string> wrap_text(const FontAtlas& font, const std::string& text, float max_w,
+                                   int max_lines) {
+  std::vector<std::string> words;
+  {
+    std::string w;
+    for (char c : text) {
+      if (c == ' ') {
+        if (!w.empty()) words.push_back(w);
+        w.clear();
+      } else {
+        w += c;
+      }
+    }
+    if (!w.empty()) words.push_back(w);
+  }
+  std::vector<std::string> lines;
+  std::string cur;
+  std::size_t k = 0;
+  for (; k < words.size(); ++k) {
+    const std::string trial = cur.empty() ? words[k] : cur + " " + words[k];
+    if (font.text_width(trial) <= max_w || cur.empty()) {
+      cur = trial;
+      continue;
+    }
+    if (static_cast<int>(lines.size()) + 1 == max_lines) break;
+    lines.push_back(cur);
+    cur = words[k];
+  }
+  bool cut = k < words.size();
+  for (; k < words.size(); ++k) cur += " " + words[k];
+  if (cut || font.text_width(cur) > max_w) {
+    std::u32string t = decode_utf8(cur);
+    while (!t.empty() && font.text_width(encode_utf8(t) + "\u2026") > max_w) t.pop_back();
+    while (!t.empty() && t.back() == U' ') t.pop_back();
+    cur = encode_utf8(t) + "\u2026";
+  }
+  lines.push_back(cur);
+  return lines;
+}
+
+/// Colour-bar values: the ends, zero, and the halves when there is room.
+std::vector<double> bar_values(double range, bool room_for_halves) {
+  if (room_for_halves) return {range, 0.5 * range, 0, -0.5 * range, -range};
+  return {range, 0, -range};
+}
+
+const float kWhite[4] = {1, 1, 1, 1};
+const float kSoft[4] = {0.86f, 0.90f, 0.95f, 1};
+const float kPanel[4] = {0.05f, 0.07f, 0.10f, 0.62f};
+const float kTick[4] = {1, 1, 1, 0.9f};
+const float kCursor[4] = {1.0f, 0.84f, 0.20f, 1};
+const float kProbe[4] = {0.20f, 0.95f, 0.45f, 1};
+// Curve colours: this case, then the others (side by side).
+const float kCurves[3][4] = {{1, 1, 1, 1}, {0.45f, 0.80f, 1.0f, 1}, {1.0f, 0.60f, 0.35f, 1}};
+
+}  // namespace
+
+Renderer::Impl::Layout Renderer::Impl::layout(const FrameState& frame) const {
+  Layout l;
+  const float W = static_cast<float>(settings.width), H = static_cast<float>(settings.height);
+  const float line = static_cast<float>(font->line_height());
+  l.margin = std::max(4.0f, std::round(0.012f * std::max(W, H * 16 / 9)));
+  l.pad = std::max(3.0f, std::round(0.3f * line));
+  if (settings.strip && frame.traces && !frame.traces->empty())
+    l.strip_h = settings.strip_height_px > 0 ? static_cast<float>(settings.strip_height_px)
+                                             : std::round(std::max(4.2f * line, 0.2f * H));
+  if (settings.inset && !frame.vehicles.empty()) {
+    l.inset_w = std::round(0.3f * W / 2) * 2;
+    l.inset_h = std::round(l.inset_w * 9 / 16 / 2) * 2;
+    l.inset_x = W - l.margin - l.inset_w;
+    l.inset_y = l.margin;
+  }
+  return l;
+}
+
+void Renderer::Impl::add_colour_bar(std::vector<OverlayVertex>& out, float x0, float y0, float x1,
+                                    float y1, bool vertical) const {
+  constexpr int kSteps = 32;
+  for (int k = 0; k < kSteps; ++k) {
+    const float a = static_cast<float>(k) / kSteps, b = static_cast<float>(k + 1) / kSteps;
+    // Vertical: warm (positive, up) at the top; horizontal: cool (negative) at the left.
+    const Rgb c = vertical ? cool_warm(1.0 - (k + 0.5) / kSteps) : cool_warm((k + 0.5) / kSteps);
+    const float colour[4] = {static_cast<float>(c[0]), static_cast<float>(c[1]),
+                             static_cast<float>(c[2]), 1};
+    if (vertical)
+      add_rectangle(out, x0, y0 + (y1 - y0) * a, x1, y0 + (y1 - y0) * b, colour);
+    else
+      add_rectangle(out, x0 + (x1 - x0) * a, y0, x0 + (x1 - x0) * b, y1, colour);
+  }
+}
+
+void Renderer::Impl::add_strip(std::vector<OverlayVertex>& out, const FrameState& frame,
+                               const Layout& l) const {
+  const float W = static_cast<float>(settings.width), H = static_cast<float>(settings.height);
+  const float line = static_cast<float>(font->line_height());
+  const float asc = static_cast<float>(font->ascender());
+  const double range = colour_range > 0 ? colour_range : 1e-3;
+  const auto& traces = *frame.traces;
+  const float top = H - l.strip_h;
+  const float panel[4] = {0.04f, 0.05f, 0.07f, 0.92f};
+  add_rectangle(out, 0, top, W, H, panel);
+  // Caption line, then the plot; the colour bar is the plot's vertical axis, so a colour
+  // on the deck and a height on the curve read off the same scale.
+  const std::string caption =
+      fmt::format("deck w at {} (mm)", frame.probe_name.empty() ? "the probe" : frame.probe_name);
+  font->add_text(out, caption, l.margin, top + l.pad + asc, kWhite);
+  const float plot_y0 = top + l.pad + 1.25f * line;
+  const float plot_y1 = H - l.pad - 1.1f * line;  // room for the time labels
+  const bool halves = plot_y1 - plot_y0 >= 3.2f * line;
+  const auto values = bar_values(range, halves);
+  float label_w = 0;
+  for (double v : values) label_w = std::max(label_w, font->text_width(format_mm(v)));
+  const float bar_w = std::max(5.0f, std::round(0.35f * line));
+  const float label_x1 = l.margin + label_w;     // labels right-aligned here
+  const float tick_x0 = label_x1 + 0.4f * line;  // a clear gap before the tick
+  const float bar_x0 = tick_x0 + 0.3f * line, bar_x1 = bar_x0 + bar_w;
+  auto y_of = [&](double v) {
+    const double t = std::clamp(v / range, -1.0, 1.0);
+    return static_cast<float>(0.5 * (plot_y0 + plot_y1) - 0.5 * t * (plot_y1 - plot_y0));
+  };
+  add_colour_bar(out, bar_x0, plot_y0, bar_x1, plot_y1, true);
+  for (double v : values) {
+    const float y = y_of(v);
+    add_rectangle(out, tick_x0, y - 0.5f, bar_x0, y + 0.5f, kTick);
+    const std::string s = format_mm(v);
+    font->add_text(out, s, label_x1 - font->text_width(s), y + 0.35f * asc, kSoft);
+  }
+  const float px0 = bar_x1 + 0.6f * line, px1 = W - l.margin;
+  const float grid[4] = {1, 1, 1, 0.18f};
+  for (double v : values) add_rectangle(out, px0, y_of(v) - 0.5f, px1, y_of(v) + 0.5f, grid);
+  const auto& first = traces.front();
+  if (first.time_s.size() < 2 || px1 - px0 < 8) return;
+  const double t0 = first.time_s.front(), t1 = first.time_s.back();
+  auto x_of = [&](double t) {
+    return static_cast<float>(px0 + (px1 - px0) * std::clamp((t - t0) / (t1 - t0), 0.0, 1.0));
+  };
+  // Time ticks every 1, 2, 5, 10 ... s, about one per 6 label widths.
+  const double per_px = (t1 - t0) / (px1 - px0);
+  const double want = per_px * 5 * font->text_width("00 s");
+  double step = std::pow(10.0, std::ceil(std::log10(std::max(want, 1e-3))));
+  if (step / 5 >= want)
+    step /= 5;
+  else if (step / 2 >= want)
+    step /= 2;
+  for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9; t += step) {
+    const float x = x_of(t);
+    add_rectangle(out, x - 0.5f, plot_y1, x + 0.5f, plot_y1 + 3, kTick);
+    const std::string s = fmt::format("{:g} s", t);
+    const float w = font->text_width(s);
+    font->add_text(out, s, std::clamp(x - 0.5f * w, px0, px1 - w), plot_y1 + 3 + asc, kSoft);
+  }
+  // Each curve as a min/max envelope per pixel column, joined to the previous column, so a
+  // history of any length costs one rectangle per column.
+  for (std::size_t c = traces.size(); c-- > 0;) {
+    const auto& tr = traces[c];
+    const float* colour = kCurves[std::min<std::size_t>(c, 2)];
+    const int columns = static_cast<int>(px1 - px0);
+    std::size_t i = 0;
+    float last = std::numeric_limits<float>::quiet_NaN();
+    for (int col = 0; col < columns; ++col) {
+      const double ta = t0 + (t1 - t0) * col / columns, tb = t0 + (t1 - t0) * (col + 1) / columns;
+      float lo = std::numeric_limits<float>::max(), hi = -lo;
+      while (i < tr.time_s.size() && tr.time_s[i] < tb) {
+        if (tr.time_s[i] >= ta) {
+          const float y = y_of(tr.deflection_m[i]);
+          lo = std::min(lo, y);
+          hi = std::max(hi, y);
+        }
+        ++i;
+      }
+      if (lo > hi) continue;
+      if (!std::isnan(last)) lo = std::min(lo, last), hi = std::max(hi, last);
+      last = 0.5f * (lo + hi);
+      const float x = px0 + static_cast<float>(col);
+      add_rectangle(out, x, lo - 0.6f, x + 1.2f, hi + 0.6f, colour);
+    }
+  }
+  // Legend for several curves, at the right of the caption line.
+  if (traces.size() > 1) {
+    float x = px1;
+    for (std::size_t c = traces.size(); c-- > 0;) {
+      const std::string s = traces[c].label;
+      x -= font->text_width(s);
+      font->add_text(out, s, x, top + l.pad + asc, kCurves[std::min<std::size_t>(c, 2)]);
+      x -= 1.2f * line;
+      add_rectangle(out, x + 0.2f * line, top + l.pad + 0.55f * asc - 1, x + 0.9f * line,
+                    top + l.pad + 0.55f * asc + 1, kCurves[std::min<std::size_t>(c, 2)]);
+      x -= 0.6f * line;
+    }
+  }
+  // The cursor, with the value of each curve now.
+  const float xc = x_of(frame.time_s);
+  add_rectangle(out, xc - 1, plot_y0, xc + 1, plot_y1, kCursor);
+  for (const auto& tr : traces) {
+    if (tr.time_s.empty()) continue;
+    const auto it = std::lower_bound(tr.time_s.begin(), tr.time_s.end(), frame.time_s);
+    const std::size_t k = std::min<std::size_t>(it - tr.time_s.begin(), tr.time_s.size() - 1);
+    const float y = y_of(tr.deflection_m[k]);
+    add_rectangle(out, xc - 3, y - 3, xc + 3, y + 3, kCursor);
+  }
+}
+
+void Renderer::Impl::add_overlay(DrawList& list, const FrameState& frame, const Layout& l,
+                                 const Eigen::Matrix4f& view_projection) const {
   auto& out = list.overlay;
   const float W = static_cast<float>(settings.width), H = static_cast<float>(settings.height);
   const float line = static_cast<float>(font->line_height());
-  const float pad = std::max(3.0f, std::round(0.3f * line));
-  const float margin = std::max(4.0f, std::round(0.012f * W));
-  const float white[4] = {1, 1, 1, 1};
-  const float soft[4] = {0.86f, 0.90f, 0.95f, 1};
-  const float panel[4] = {0.05f, 0.07f, 0.10f, 0.55f};
-
-  // Colour bar of the vertical deck displacement, fixed range, in metres.
+  const float asc = static_cast<float>(font->ascender());
+  const float margin = l.margin, pad = l.pad;
   const double range = colour_range > 0 ? colour_range : 1e-3;
-  const float bar_w = std::max(6.0f, std::round(0.018f * W));
-  const float bar_top = margin + pad + line * 1.4f;
-  const float bar_h = std::max(3 * line, std::round(0.42f * H));
-  const float bar_x1 = W - margin - pad, bar_x0 = bar_x1 - bar_w;
-  const int labels = bar_h >= 5.5f * line ? 5 : 3;
-  float label_w = 0;
-  std::vector<std::string> texts;
-  for (int k = 0; k < labels; ++k) {
-    const double value = range * (1.0 - 2.0 * k / (labels - 1));
-    texts.push_back(format_metres(value));
-    label_w = std::max(label_w, font->text_width(texts.back()));
-  }
-  const std::string caption = "deck w (m)";
-  const float caption_w = font->text_width(caption);
-  const float left = std::min(bar_x0 - 4 - label_w, bar_x1 - caption_w) - pad;
-  add_rectangle(out, left, margin, W - margin, bar_top + bar_h + pad + 0.5f * line, panel);
-  font->add_text(out, caption, bar_x1 - caption_w,
-                 margin + pad + static_cast<float>(font->ascender()), white);
-  std::vector<std::string> lines{
-      frame.title.empty() ? std::string("vbi") : frame.title,
-      fmt::format("t = {:.2f} s   v = {:.1f} m/s ({:.0f} km/h)", frame.time_s, frame.speed_m_s,
-                  frame.speed_m_s * 3.6),
-      fmt::format("deformation \u00D7 {}", format_factor(amplification))};
-  if (std::abs(vehicle_amplification - amplification) > 1e-12 * amplification)
-    lines.back() += fmt::format(", vehicle motion \u00D7 {}", format_factor(vehicle_amplification));
-  // Long titles are cut with an ellipsis so the panel never runs under the colour bar.
-  const float max_w = std::max(left - 2 * margin - 2 * pad, 4 * line);
-  for (auto& l : lines) {
-    if (font->text_width(l) <= max_w) continue;
-    std::u32string text = decode_utf8(l);
-    while (!text.empty() && font->text_width(encode_utf8(text) + "\u2026") > max_w) text.pop_back();
-    l = encode_utf8(text) + "\u2026";
-  }
-  float text_w = 0;
-  for (const auto& l : lines) text_w = std::max(text_w, font->text_width(l));
-  add_rectangle(out, margin, margin, margin + text_w + 2 * pad,
-                margin + 2 * pad + line * static_cast<float>(lines.size()), panel);
-  for (std::size_t k = 0; k < lines.size(); ++k)
-    font->add_text(
-        out, lines[k], margin + pad,
-        margin + pad + static_cast<float>(font->ascender()) + line * static_cast<float>(k),
-        k == 0 ? white : soft);
+  const float view_h = H - l.strip_h;
 
-  constexpr int kSteps = 32;
-  for (int k = 0; k < kSteps; ++k) {
-    const float y0 = bar_top + bar_h * static_cast<float>(k) / kSteps;
-    const float y1 = bar_top + bar_h * static_cast<float>(k + 1) / kSteps;
-    const Rgb c = cool_warm(1.0 - (k + 0.5) / kSteps);
-    const float colour[4] = {static_cast<float>(c[0]), static_cast<float>(c[1]),
-                             static_cast<float>(c[2]), 1};
-    add_rectangle(out, bar_x0, y0, bar_x1, y1, colour);
+  auto project = [&](const Eigen::Vector3d& p) -> std::optional<Eigen::Vector2f> {
+    const Eigen::Vector4f c =
+        view_projection * Eigen::Vector4f(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                          static_cast<float>(p.z()), 1.0f);
+    if (c.w() <= 1e-6f) return std::nullopt;
+    const float x = (c.x() / c.w() + 1) * 0.5f * W, y = (1 - c.y() / c.w()) * 0.5f * H;
+    if (x < 0 || x > W || y < 0 || y > view_h) return std::nullopt;
+    return Eigen::Vector2f(x, y);
+  };
+
+  // Probe: label beside the marker's head.
+  if (frame.probe_xy && !frame.probe_name.empty()) {
+    const Eigen::Vector3d head(frame.probe_xy->x(), frame.probe_xy->y(), probe_head_z);
+    if (auto p = project(head)) {
+      const float w = font->text_width(frame.probe_name);
+      const float x = std::min(p->x() + 0.4f * line, W - margin - w - pad);
+      const float y = p->y() - 0.3f * line;
+      add_rectangle(out, x - pad, y - asc - 0.4f * pad, x + w + pad, y + 0.6f * pad + 0.25f * line,
+                    kPanel);
+      font->add_text(out, frame.probe_name, x, y, kProbe);
+    }
   }
-  for (int k = 0; k < labels; ++k) {
-    const float y = bar_top + bar_h * static_cast<float>(k) / static_cast<float>(labels - 1);
-    const float tick[4] = {1, 1, 1, 0.9f};
-    add_rectangle(out, bar_x0 - 3, y - 0.5f, bar_x0, y + 0.5f, tick);
-    const float baseline = y + 0.35f * static_cast<float>(font->ascender());
-    font->add_text(out, texts[static_cast<std::size_t>(k)],
-                   bar_x0 - 4 - font->text_width(texts[static_cast<std::size_t>(k)]), baseline,
-                   soft);
+  // A chevron over a vehicle too small to find in a wide shot.
+  for (const auto& v : frame.vehicles) {
+    const double len = v.model ? vehicle_length(*v.model) : 10.0;
+    const Eigen::Vector3d front = v.reference_position + Eigen::Vector3d(0, 0, 4.0);
+    const Eigen::Vector3d back = front - Eigen::Vector3d(v.direction < 0 ? -len : len, 0, 0);
+    auto a = project(front), b = project(back);
+    if (!a || !b || (*a - *b).norm() > 3 * line) continue;
+    const Eigen::Vector2f mid = 0.5f * (*a + *b) - Eigen::Vector2f(0, 0.3f * line);
+    const float s = 0.45f * line;
+    add_triangle(out, mid + Eigen::Vector2f(-s, -1.6f * s), mid + Eigen::Vector2f(s, -1.6f * s),
+                 mid, kCursor);
+  }
+
+  // Title panel, top left (left of the inset and of a vertical colour bar).
+  std::string factors = fmt::format("deformation \u00D7 {}", format_factor(amplification));
+  if (std::abs(vehicle_amplification - amplification) > 1e-12 * amplification)
+    factors += fmt::format(", vehicle motion \u00D7 {}", format_factor(vehicle_amplification));
+  const bool side_bar = settings.colour_bar == "vertical" && l.strip_h == 0;
+  float right_free = W - margin;
+  if (l.inset_w > 0)
+    right_free = l.inset_x - margin;
+  else if (side_bar)
+    right_free = W - margin - 5.5f * line;
+  const float max_w = std::max(right_free - 2 * margin - 2 * pad, 6 * line);
+  std::vector<std::string> lines = wrap_text(
+      *font, frame.title.empty() ? std::string("vbi") : frame.title, max_w, settings.title_lines);
+  const std::size_t title_count = lines.size();
+  if (settings.details) {
+    lines.push_back(fmt::format("t = {:.2f} s   v = {:.1f} m/s ({:.0f} km/h)", frame.time_s,
+                                frame.speed_m_s, frame.speed_m_s * 3.6));
+    lines.push_back(factors);
+  }
+  if (frame.traces && !frame.traces->empty()) {
+    const auto& tr = frame.traces->front();
+    lines.push_back(
+        fmt::format("peak w = {} mm at t = {:.2f} s", format_mm(tr.peak_m), tr.peak_time_s));
+  }
+  if (!frame.note.empty()) lines.push_back(frame.note);
+  for (std::size_t k = title_count; k < lines.size(); ++k)
+    if (font->text_width(lines[k]) > max_w) lines[k] = wrap_text(*font, lines[k], max_w, 1)[0];
+  float text_w = 0;
+  for (const auto& s : lines) text_w = std::max(text_w, font->text_width(s));
+  add_rectangle(out, margin, margin, margin + text_w + 2 * pad,
+                margin + 2 * pad + line * static_cast<float>(lines.size()), kPanel);
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const bool note = !frame.note.empty() && k + 1 == lines.size();
+    font->add_text(out, lines[k], margin + pad, margin + pad + asc + line * static_cast<float>(k),
+                   k < title_count ? kWhite : (note ? kCursor : kSoft));
+  }
+
+  // Inset frame and caption (the picture itself is composited after read-back).
+  if (l.inset_w > 0) {
+    const float border[4] = {0.95f, 0.95f, 0.95f, 1};
+    add_rectangle(out, l.inset_x - 2, l.inset_y - 2, l.inset_x + l.inset_w + 2,
+                  l.inset_y + l.inset_h + 2, border);
+    const std::string cap =
+        fmt::format("truck close-up, motion \u00D7 {}", format_factor(vehicle_amplification));
+    const float w = std::min(font->text_width(cap), l.inset_w);
+    const float y = l.inset_y + l.inset_h + 2;
+    add_rectangle(out, l.inset_x + l.inset_w - w - 2 * pad, y, l.inset_x + l.inset_w + 2,
+                  y + line + pad, kPanel);
+    font->add_text(out, cap, l.inset_x + l.inset_w - w - pad, y + 0.5f * pad + asc, kSoft);
+  }
+
+  if (l.strip_h > 0) {
+    if (settings.colour_bar != "none") add_strip(out, frame, l);
+    return;
+  }
+  if (settings.colour_bar == "vertical") {
+    // Panel at the right edge (under the inset): caption, then labels | gap | tick | bar.
+    const float top = l.inset_w > 0 ? l.inset_y + l.inset_h + 2 * line : margin;
+    const float bar_w = std::max(6.0f, std::round(0.018f * W));
+    const float bar_top = top + pad + line * 1.3f;
+    const float bar_h = std::max(3 * line, std::round(0.36f * H));
+    const auto values = bar_values(range, bar_h >= 5.5f * line);
+    float label_w = 0;
+    for (double v : values) label_w = std::max(label_w, font->text_width(format_mm(v)));
+    const float bar_x1 = W - margin - pad, bar_x0 = bar_x1 - bar_w;
+    const float tick_x0 = bar_x0 - 0.3f * line, label_x1 = tick_x0 - 0.4f * line;
+    const std::string caption = "deck w (mm)";
+    const float left = std::min(label_x1 - label_w, bar_x1 - font->text_width(caption)) - pad;
+    add_rectangle(out, left, top, W - margin, bar_top + bar_h + pad + 0.5f * line, kPanel);
+    font->add_text(out, caption, bar_x1 - font->text_width(caption), top + pad + asc, kWhite);
+    add_colour_bar(out, bar_x0, bar_top, bar_x1, bar_top + bar_h, true);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const float y =
+          bar_top + bar_h * static_cast<float>(k) / static_cast<float>(values.size() - 1);
+      add_rectangle(out, tick_x0, y - 0.5f, bar_x0, y + 0.5f, kTick);
+      const std::string s = format_mm(values[k]);
+      font->add_text(out, s, label_x1 - font->text_width(s), y + 0.35f * asc, kSoft);
+    }
+  } else if (settings.colour_bar == "horizontal") {
+    // Bottom right, labels under the bar: the layout for wide, short panels.
+    const float bar_w = std::round(0.28f * W), bar_h = std::max(5.0f, std::round(0.35f * line));
+    const float x1 = W - margin - pad, x0 = x1 - bar_w;
+    const float y1 = H - margin - pad - line, y0 = y1 - bar_h;
+    const std::string caption = "deck w (mm)";
+    const float cw = font->text_width(caption);
+    add_rectangle(out, x0 - cw - 2.5f * pad, y0 - pad, W - margin, H - margin, kPanel);
+    font->add_text(out, caption, x0 - cw - 1.5f * pad, y1 + 0.35f * asc, kWhite);
+    add_colour_bar(out, x0, y0, x1, y1, false);
+    const auto values = bar_values(range, bar_w >= 14 * line);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const float x = x1 - bar_w * static_cast<float>(k) / static_cast<float>(values.size() - 1);
+      add_rectangle(out, x - 0.5f, y1, x + 0.5f, y1 + 0.25f * line, kTick);
+      const std::string s = format_mm(values[k]);
+      const float w = font->text_width(s);
+      font->add_text(out, s, std::clamp(x - 0.5f * w, x0 - 0.5f * w, x1 - w + 0.5f * w),
+                     y1 + 0.3f * line + asc, kSoft);
+    }
   }
 }
 
@@ -754,6 +1070,38 @@ void Renderer::Impl::check(const FrameState& frame) const {
   }
 }
 
+Camera Renderer::Impl::camera_for(const std::string& preset, const FrameState& frame,
+                                  double aspect) const {
+  std::optional<Eigen::Vector3d> focus;
+  int direction = 1;
+  if (!frame.vehicles.empty()) {
+    focus = frame.vehicles.front().reference_position;
+    direction = frame.vehicles.front().direction;
+  }
+  if (preset.empty() && !settings.camera_path.empty())
+    return camera_on_path(settings.camera_path, frame.time_s, extent, aspect, focus, direction);
+  return make_camera(preset.empty() ? settings.camera : preset, extent, aspect, focus, direction);
+}
+
+void Renderer::Impl::add_probe(Mesh& mesh, const FrameState& frame, const Camera& camera) {
+  if (!frame.probe_xy) return;
+  const double x = frame.probe_xy->x(), y = frame.probe_xy->y();
+  const double z =
+      surface_z0(x, y) + amplification * deck_vertical(x, y, frame.bridge_displacement);
+  // A pin of constant size on screen: about 6 % of the view height tall.
+  const double d = (camera.eye - Eigen::Vector3d(x, y, z)).norm();
+  const double view = 2 * d * std::tan(0.5 * camera.fov_y_deg * 3.14159265358979 / 180);
+  const double h = 0.06 * view, r = 0.006 * view;
+  const std::vector<Eigen::Vector3d> ys(2, Eigen::Vector3d::UnitY()),
+      zs(2, Eigen::Vector3d::UnitX());
+  const Colour green = rgba(kProbe[0], kProbe[1], kProbe[2], 0.3);
+  add_sweep(mesh, {Eigen::Vector3d(x, y, z), Eigen::Vector3d(x, y, z + h)}, ys, zs,
+            circle_profile(r, 8), green, true);
+  add_sweep(mesh, {Eigen::Vector3d(x, y, z + h), Eigen::Vector3d(x, y, z + h + 4 * r)}, ys, zs,
+            circle_profile(2 * r, 12), green, true);
+  probe_head_z = z + h + 4 * r;
+}
+
 DrawList Renderer::build(const FrameState& frame) {
   auto& m = *impl_;
   m.check(frame);
@@ -765,16 +1113,21 @@ DrawList Renderer::build(const FrameState& frame) {
   m.add_members(list.mesh, frame.bridge_displacement);
   for (const auto& v : frame.vehicles) m.add_vehicle(list.mesh, v, frame.bridge_displacement);
 
-  const double aspect = static_cast<double>(m.settings.width) / m.settings.height;
-  std::optional<Eigen::Vector3d> focus;
-  int direction = 1;
-  if (!frame.vehicles.empty()) {
-    focus = frame.vehicles.front().reference_position;
-    direction = frame.vehicles.front().direction;
-  }
-  const Camera camera = make_camera(m.settings.camera, m.extent, aspect, focus, direction);
+  const Impl::Layout layout = m.layout(frame);
+  const double W = m.settings.width, H = m.settings.height;
+  const double view_h = H - layout.strip_h;
+  const double aspect = W / view_h;
+  const Camera camera = m.camera_for("", frame, aspect);
+  m.mesh_without_probe = {list.mesh.vertices.size(), list.mesh.indices.size()};
+  m.add_probe(list.mesh, frame, camera);
   list.view = camera.view().cast<float>();
-  list.projection = camera.projection(aspect).cast<float>();
+  // The 3D view fills the frame above the strip: the projection for a W x view_h
+  // viewport, squeezed and shifted up in clip space (y' = a y + b w) so the sky shader,
+  // which inverts the same matrix, stays consistent.
+  Eigen::Matrix4d squeeze = Eigen::Matrix4d::Identity();
+  squeeze(1, 1) = view_h / H;
+  squeeze(1, 3) = layout.strip_h / H;
+  list.projection = (squeeze * camera.projection(aspect)).cast<float>();
   list.camera_position = camera.eye.cast<float>();
   list.lighting.sun_direction = Eigen::Vector3f(-0.35f, -0.55f, 0.76f).normalized();
   // Haze only beyond the structure, thick enough that the water's far edge melts
@@ -782,15 +1135,53 @@ DrawList Renderer::build(const FrameState& frame) {
   const double to_centre = (camera.eye - 0.5 * (m.extent.min + m.extent.max)).norm();
   list.lighting.fog_start = static_cast<float>(to_centre + 0.5 * m.size);
   list.lighting.fog_distance = static_cast<float>(1.2 * m.size);
-  m.add_overlay(list, frame);
+  m.add_overlay(list, frame, layout, list.projection * list.view);
   return list;
 }
 
-void Renderer::draw(const FrameState& frame) { impl_->engine->draw(build(frame)); }
+namespace {
+/// Points the draw list at the inset camera and drops the overlays and the probe
+/// marker (added last to the mesh), keeping the rest of the geometry.
+void aim_at_inset(DrawList& list, const Camera& c, double aspect,
+                  std::pair<std::size_t, std::size_t> keep) {
+  list.mesh.vertices.resize(keep.first);
+  list.mesh.indices.resize(keep.second);
+  list.view = c.view().cast<float>();
+  list.projection = c.projection(aspect).cast<float>();
+  list.camera_position = c.eye.cast<float>();
+  list.lighting.fog_start = static_cast<float>(4 * (c.eye - c.target).norm());
+  list.overlay.clear();
+}
+}  // namespace
+
+void Renderer::draw(const FrameState& frame) {
+  auto& m = *impl_;
+  DrawList list = build(frame);
+  m.engine->draw(list);
+  if (m.inset_engine && !frame.vehicles.empty()) {
+    const double aspect = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
+    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe);
+    m.inset_engine->draw(list);
+  }
+}
 Image Renderer::read_back() { return impl_->engine->read_back(); }
 Image Renderer::render(const FrameState& frame) {
-  draw(frame);
-  return read_back();
+  auto& m = *impl_;
+  DrawList list = build(frame);
+  m.engine->draw(list);
+  Image image = m.engine->read_back();
+  if (m.inset_engine && !frame.vehicles.empty()) {
+    const auto layout = m.layout(frame);
+    const double aspect = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
+    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe);
+    m.inset_engine->draw(list);
+    const Image inset = m.inset_engine->read_back();
+    const int x0 = static_cast<int>(layout.inset_x), y0 = static_cast<int>(layout.inset_y);
+    for (int y = 0; y < inset.height && y0 + y < image.height; ++y)
+      for (int x = 0; x < inset.width && x0 + x < image.width; ++x)
+        std::copy_n(inset.pixel(x, y), 4, image.pixel(x0 + x, y0 + y));
+  }
+  return image;
 }
 
 void Renderer::set_deck_colour_range(double range_m) {

@@ -40,6 +40,25 @@ void validate(const RenderSettings& s) {
   const auto& cams = known_cameras();
   require(std::find(cams.begin(), cams.end(), s.camera) != cams.end(), "camera",
           fmt::format("unknown camera preset '{}'; known presets: {}", s.camera, joined(cams)));
+  for (std::size_t k = 0; k < s.camera_path.size(); ++k) {
+    const auto& key = s.camera_path[k];
+    const std::string name = fmt::format("camera_path[{}]", k);
+    require(std::isfinite(key.time_s), name + ".t_s", "expected a finite time");
+    require(k == 0 || key.time_s > s.camera_path[k - 1].time_s, name + ".t_s",
+            "key frame times must increase strictly");
+    require(key.preset.empty() || std::find(cams.begin(), cams.end(), key.preset) != cams.end(),
+            name + ".preset",
+            fmt::format("unknown camera preset '{}'; known presets: {}", key.preset, joined(cams)));
+    require(!key.preset.empty() || (key.eye && key.target), name,
+            "give a preset, or both eye and target");
+    require(key.fov_y_deg == 0 || (key.fov_y_deg >= 1 && key.fov_y_deg <= 120), name + ".fov_deg",
+            fmt::format("expected 1..120 degrees, found {}", key.fov_y_deg));
+  }
+  static const std::vector<std::string> bars{"vertical", "horizontal", "none"};
+  require(std::find(bars.begin(), bars.end(), s.colour_bar) != bars.end(), "colour_bar",
+          fmt::format("unknown colour bar '{}'; known: {}", s.colour_bar, joined(bars)));
+  require(s.title_lines >= 1 && s.title_lines <= 3, "title_lines",
+          fmt::format("expected 1..3, found {}", s.title_lines));
   const auto& backs = known_backends();
   require(std::find(backs.begin(), backs.end(), s.backend) != backs.end(), "backend",
           fmt::format("unknown render backend '{}'; known backends: {}", s.backend, joined(backs)));

@@ -1,6 +1,7 @@
 #include "vbi/simulation/scene_input.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <functional>
@@ -194,7 +195,7 @@ RenderSpec read_render(const Table& root) {
   if (!opt) return r;
   const Table& t = *opt;
   static const std::vector<std::string> cameras{"elevation", "three-quarter", "follow",
-                                                "deck-close-up"};
+                                                "tracking",  "deck-close-up", "truck-close-up"};
   r.enabled = t.boolean("enabled", true);
   r.width = static_cast<int>(t.integer("width_px", 16, 7680, r.width));
   r.height = static_cast<int>(t.integer("height_px", 16, 4320, r.height));
@@ -210,9 +211,49 @@ RenderSpec read_render(const Table& root) {
     for (const auto& c : r.stills_cameras)
       if (std::find(cameras.begin(), cameras.end(), c) == cameras.end())
         t.fail("stills",
-               fmt::format(
-                   "unknown camera \"{}\"; known: elevation, three-quarter, follow, deck-close-up",
-                   c));
+               fmt::format("unknown camera \"{}\"; known: {}", c, fmt::join(cameras, ", ")));
+  }
+  r.inset = t.boolean("inset", r.inset);
+  r.strip = t.boolean("strip", r.strip);
+  r.slow_motion =
+      t.number("slow_motion", Range::closed(0.01, 10.0, "x real time"), r.slow_motion);
+  r.fast_forward =
+      t.number("fast_forward", Range::closed(0.01, 100.0, "x real time"), r.fast_forward);
+  r.slow_window_s = t.number("slow_window_s", Range::non_negative("s"), r.slow_window_s);
+  if (t.has("time_map")) {
+    for (const auto& k : t.tables("time_map")) {
+      const double sim = k.number("sim_s", Range::non_negative("s"));
+      const double video = k.number("video_s", Range::non_negative("s"));
+      if (!r.time_map.empty() &&
+          (sim <= r.time_map.back().first || video <= r.time_map.back().second))
+        k.fail("sim_s", "time map points must increase in both sim_s and video_s");
+      k.finish();
+      r.time_map.emplace_back(sim, video);
+    }
+    if (r.time_map.size() < 2) t.fail("time_map", "give at least two points");
+  }
+  if (t.has("camera_path")) {
+    for (const auto& k : t.tables("camera_path")) {
+      CameraKeySpec c;
+      c.time_s = k.number("t_s", Range::non_negative("s"));
+      if (!r.camera_path.empty() && c.time_s <= r.camera_path.back().time_s)
+        k.fail("t_s", "key frame times must increase");
+      if (k.has("preset")) c.preset = k.choice("preset", cameras);
+      auto point = [&](std::string_view key) -> std::optional<Eigen::Vector3d> {
+        if (!k.has(key)) return std::nullopt;
+        auto v = k.numbers(key, Range{}, 3, 3);
+        return Eigen::Vector3d(v[0], v[1], v[2]);
+      };
+      c.eye = point("eye_m");
+      c.target = point("target_m");
+      if (c.preset.empty() && (!c.eye || !c.target))
+        k.fail(c.eye ? "target_m" : "eye_m", "give a preset, or both eye_m and target_m");
+      if (!c.preset.empty() && (c.eye || c.target))
+        k.fail(c.eye ? "eye_m" : "target_m", "give a preset or eye_m and target_m, not both");
+      c.fov_deg = k.number("fov_deg", Range::closed(1.0, 120.0, "degrees"), 0.0);
+      k.finish();
+      r.camera_path.push_back(std::move(c));
+    }
   }
   t.finish();
   return r;

@@ -4,6 +4,9 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "vbi/render/settings.h"
 
 namespace vbi::render {
 
@@ -34,5 +37,10 @@ struct SceneExtent {
 /// middle of the deck. Throws vbi::InputError listing the presets for an unknown name.
 Camera make_camera(const std::string& preset, const SceneExtent& extent, double aspect,
                    std::optional<Eigen::Vector3d> focus, int direction = 1);
+
+/// The camera of a key-frame path at `time_s` (before the first key: the first; after
+/// the last: the last). Throws vbi::InputError for an empty path or an unknown preset.
+Camera camera_on_path(const std::vector<CameraKey>& keys, double time_s, const SceneExtent& extent,
+                      double aspect, std::optional<Eigen::Vector3d> focus, int direction = 1);
 
 }  // namespace vbi::render

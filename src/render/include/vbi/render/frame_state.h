@@ -1,6 +1,8 @@
 #pragma once
 // One instant of a simulation as the renderer needs it.
 #include <Eigen/Core>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,15 @@ struct VehicleFrame {
   Eigen::VectorXd dofs;
 };
 
+/// A deflection history at the probe for the strip under the 3D view.
+struct ProbeTrace {
+  std::string label;                 ///< legend text (case label in a side-by-side frame)
+  std::vector<double> time_s;        ///< s, increasing
+  std::vector<double> deflection_m;  ///< m, same length as time_s
+  double peak_m = 0;                 ///< m, the signed value of largest magnitude
+  double peak_time_s = 0;            ///< s
+};
+
 struct FrameState {
   double time_s = 0;     ///< s, printed on the frame
   std::string title;     ///< case label, printed on the frame
@@ -25,6 +36,13 @@ struct FrameState {
   /// Full bridge DOF vector (6 per node, m and rad); empty = undeformed.
   Eigen::VectorXd bridge_displacement;
   std::vector<VehicleFrame> vehicles;
+  /// The probe drawn as a marker: name and deck position (m, global x and y).
+  std::string probe_name;
+  std::optional<Eigen::Vector2d> probe_xy;
+  /// Histories for the strip: [0] this case (its peak is printed), then others.
+  std::shared_ptr<const std::vector<ProbeTrace>> traces;
+  /// One extra line under the title, e.g. "still at the peak deflection".
+  std::string note;
 };
 
 }  // namespace vbi::render

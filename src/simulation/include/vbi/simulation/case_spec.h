@@ -1,6 +1,7 @@
 #pragma once
 // A case as read from a scene: everything needed to run it, already checked.
 // A study is several cases compared against a baseline.
+#include <Eigen/Core>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -57,6 +58,14 @@ struct AnalysisSpec {
   bool quasi_static = true;        ///< compute deflection_static_min_m and daf
 };
 
+/// A camera key frame as read (vbi::render::CameraKey is made from it by vbi::media).
+struct CameraKeySpec {
+  double time_s = 0;                           ///< s
+  std::string preset;                          ///< a camera preset, or empty with eye and target
+  std::optional<Eigen::Vector3d> eye, target;  ///< m, global
+  double fov_deg = 0;                          ///< 0 = the preset's
+};
+
 struct RenderSpec {
   bool enabled = true;
   int width = 1280, height = 720;
@@ -68,7 +77,19 @@ struct RenderSpec {
   /// factor, which at x1000 would turn a truck's millimetre bounce into metres.
   double vehicle_amplification = 10.0;
   double duration_s = 0.0;  ///< 0 = the whole run
-  std::vector<std::string> stills_cameras{"three-quarter", "deck-close-up"};
+  std::vector<std::string> stills_cameras{"three-quarter", "tracking"};
+  /// Camera key frames (see CameraKeySpec); empty = the `camera` preset throughout.
+  std::vector<CameraKeySpec> camera_path;
+  bool inset = true;  ///< picture-in-picture close-up of the first vehicle
+  bool strip = true;  ///< deflection history at the first probe under the 3D view
+  /// Playback speed (simulated s per video s: 0.25 = a quarter of real time) over the slow
+  /// window and outside it.
+  double slow_motion = 0.25, fast_forward = 4.0;
+  /// s, length of the slow window, centred on the first vehicle over the first probe.
+  double slow_window_s = 2.0;
+  /// Explicit time map, pairs (simulated s, video s) increasing in both; overrides the
+  /// three keys above when not empty.
+  std::vector<std::pair<double, double>> time_map;
 };
 
 struct MonteCarloSpec {

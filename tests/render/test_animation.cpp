@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "vbi/core/error.h"
 #include "vbi/render/animation.h"
@@ -68,6 +69,46 @@ TEST(Animation, FfmpegMakesMp4AndPreviewFromOddSizedFrames) {
   for (const auto& e : fs::directory_iterator(dir / "out"))
     if (e.path().filename().string().front() == '.') ++leftovers;
   EXPECT_EQ(leftovers, 0);  // no temporaries or logs left behind
+}
+
+// Issue 17: an empty PATH entry means the current folder; a program planted there must
+// never be run.
+TEST(Animation, FindOnPathSkipsEmptyAndRelativeEntries) {
+  const auto dir = fs::path(VBI_TEST_BINARY_DIR) / "test-render-scratch" / "cwd-ffmpeg";
+  fs::create_directories(dir);
+  const auto fake = dir / "vbi-fake-tool";
+  { std::ofstream(fake) << "#!/bin/sh\nexit 0\n"; }
+  fs::permissions(fake, fs::perms::owner_all);
+  const auto saved = fs::current_path();
+  fs::current_path(dir);
+  {
+    PathGuard path(":/nonexistent-vbi-test:.:relative");
+    EXPECT_TRUE(find_on_path("vbi-fake-tool").empty());
+  }
+  {
+    const std::string absolute = "/nonexistent-vbi-test:" + dir.string();
+    PathGuard path(absolute.c_str());
+    EXPECT_EQ(find_on_path("vbi-fake-tool"), fake);
+  }
+  fs::current_path(saved);
+}
+
+TEST(Animation, FfmpegPathsHaveTheFilePrefixAndLiteralPercentDoubled) {
+  EXPECT_EQ(ffmpeg_path_argument("/r/100%/frames/c/frame_%05d.png", true),
+            "file:/r/100%%/frames/c/frame_%05d.png");
+  EXPECT_EQ(ffmpeg_path_argument("/r/a%d.mp4", false), "file:/r/a%d.mp4");
+  // Relative names become absolute, so "pipe:1" or "-y" cannot be read as anything else.
+  const std::string rel = ffmpeg_path_argument("pipe:1", false);
+  EXPECT_EQ(rel.rfind("file:/", 0), 0u) << rel;
+}
+
+TEST(Animation, FfmpegAssemblesFramesUnderAFolderWithPercentAndColon) {
+  if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not installed";
+  const auto dir = make_frames("odd%d name:x", 4, 16, 16);
+  const auto frames = dir / "frames" / "case-a";
+  const auto r = assemble_animation(frames, 10, dir / "out%s" / "a.mp4", {});
+  ASSERT_TRUE(r.made) << r.notice;
+  EXPECT_GT(fs::file_size(dir / "out%s" / "a.mp4"), 100u);
 }
 
 }  // namespace

@@ -33,12 +33,38 @@ fs::path find_on_path(const std::string& program) {
   while (true) {
     const auto colon = rest.find(':');
     const std::string_view dir = rest.substr(0, colon);
-    const fs::path candidate = fs::path(dir.empty() ? "." : std::string(dir)) / program;
-    if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate;
+    // An empty entry (or ".", or any relative one) means the current folder, which may
+    // be the user's download folder: never run a program found there.
+    if (!dir.empty() && dir.front() == '/') {
+      const fs::path candidate = fs::path(std::string(dir)) / program;
+      if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate))
+        return candidate;
+    }
     if (colon == std::string_view::npos) break;
     rest.remove_prefix(colon + 1);
   }
   return {};
+}
+
+std::string ffmpeg_path_argument(const fs::path& path, bool pattern) {
+  // "file:" stops ffmpeg reading a name such as "pipe:1" or "http:x" as a protocol, and
+  // a leading "-" as an option. In an image2 pattern every literal '%' is doubled so
+  // only the frame number's %05d is a directive (ffmpeg image2 demuxer, "pattern" type).
+  std::string text = fs::absolute(path).string();
+  if (pattern) {
+    std::string escaped;
+    const std::string directive = "frame_%05d.png";
+    const bool ends =
+        text.size() >= directive.size() &&
+        text.compare(text.size() - directive.size(), directive.size(), directive) == 0;
+    const std::size_t keep = ends ? text.size() - directive.size() : text.size();
+    for (std::size_t i = 0; i < keep; ++i) {
+      escaped += text[i];
+      if (text[i] == '%') escaped += '%';
+    }
+    text = escaped + text.substr(keep);
+  }
+  return "file:" + text;
 }
 
 namespace {
@@ -48,7 +74,7 @@ struct RunResult {
   std::string last_error_line;
 };
 
-/// Runs argv[0] (looked up on PATH) without a shell; stdin from /dev/null,
+/// Runs argv[0] (an absolute path, never searched for) without a shell; stdin from /dev/null,
 /// stdout and stderr to `log`.
 RunResult run(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<char*> argv;
@@ -60,7 +86,7 @@ RunResult run(const std::vector<std::string>& args, const fs::path& log) {
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   RunResult result;
   if (rc != 0) {
@@ -113,16 +139,17 @@ AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const
   if (count == 0)
     return {false, fmt::format("no frames (frame_NNNNN.png) in {}: animation not assembled",
                                frames_dir.string())};
-  if (find_on_path("ffmpeg").empty())
+  const fs::path ffmpeg = find_on_path("ffmpeg");
+  if (ffmpeg.empty())
     return {
         false,
         fmt::format("ffmpeg not found on PATH: animation not assembled; the {} frames stay in {}",
                     count, frames_dir.string())};
 
-  const std::string input = (frames_dir / "frame_%05d.png").string();
+  const std::string input = ffmpeg_path_argument(frames_dir / "frame_%05d.png", true);
   std::vector<std::string> common{
-      "ffmpeg",     "-nostdin",    "-hide_banner",  "-loglevel",           "error", "-y",
-      "-framerate", fps_text(fps), "-start_number", std::to_string(first), "-i",    input};
+      ffmpeg.string(), "-nostdin",    "-hide_banner",  "-loglevel",           "error", "-y",
+      "-framerate",    fps_text(fps), "-start_number", std::to_string(first), "-i",    input};
   for (const auto& out : {mp4, preview}) {
     if (out.empty()) continue;
     if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
@@ -149,7 +176,7 @@ AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const
           fps_text(std::min(fps, 10.0)));
       args.insert(args.end(), {"-vf", vf, "-loop", "0"});
     }
-    args.push_back(temp.string());
+    args.push_back(ffmpeg_path_argument(temp, false));
     const RunResult r = run(args, log);
     fs::remove(log, ec);
     if (!r.ok) {

@@ -24,7 +24,12 @@ AnimationResult assemble_animation(const std::filesystem::path& frames_dir, doub
                                    const std::filesystem::path& mp4,
                                    const std::filesystem::path& preview);
 
-/// Full path of an executable found on PATH, or empty.
+/// Full path of an executable found in an absolute PATH entry, or empty. Empty and
+/// relative entries (the current folder) are skipped.
 std::filesystem::path find_on_path(const std::string& program);
+
+/// How a path is handed to ffmpeg: absolute, with the "file:" protocol prefix; when
+/// `pattern` (an image2 input ending in frame_%05d.png), every other '%' is doubled.
+std::string ffmpeg_path_argument(const std::filesystem::path& path, bool pattern);
 
 }  // namespace vbi::render

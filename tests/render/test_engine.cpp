@@ -174,16 +174,23 @@ TEST(Renderer, LongTitlesStayClearOfTheColourBar) {
   FrameState f;
   f.title = std::string(300, 'W');
   const auto list = r.build(f);
-  // Overlays start with the colour-bar panel (six solid vertices), its caption
-  // (textured), then the text panel: the next six solid vertices.
-  float bar_left = 1e9f, text_right = 0;
-  for (std::size_t k = 0; k < 6; ++k) bar_left = std::min(bar_left, list.overlay[k].x);
+  // Without a probe or vehicles the overlays start with the text panel (six solid
+  // vertices), its text (textured), then the colour-bar panel: the next six solid ones.
+  float bar_left = 1e9f, text_right = 0, text_bottom = 0;
+  for (std::size_t k = 0; k < 6; ++k) {
+    text_right = std::max(text_right, list.overlay[k].x);
+    text_bottom = std::max(text_bottom, list.overlay[k].y);
+  }
   std::size_t first = 6;
   while (first < list.overlay.size() && list.overlay[first].u >= 0) ++first;
   ASSERT_LE(first + 6, list.overlay.size());
   for (std::size_t k = first; k < first + 6; ++k)
-    text_right = std::max(text_right, list.overlay[k].x);
+    bar_left = std::min(bar_left, list.overlay[k].x);
   EXPECT_LT(text_right, bar_left);
+  // The title wraps onto a second line (then is cut): title x2, time, factors = 4 lines
+  // of 360/32 ~ 11 px each, plus padding, well under the six a runaway wrap would take.
+  EXPECT_GT(text_bottom, 4 * 11.0f);
+  EXPECT_LT(text_bottom, 6 * 11.0f + 20);
   EXPECT_GT(text_right, 0.3f * 640);  // the title still uses the free width
 }
 

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "scenes.h"
+#include "vbi/render/layout.h"
 #include "vbi/render/png.h"
 #include "vbi/render/renderer.h"
 
@@ -149,6 +150,84 @@ TEST(Golden, UndeformedWithoutMultisampling) {
   f.title = "undeformed";
   const Image img = r.render(f);
   check_golden("arch_undeformed_160x90_nomsaa", img, {24, 0.01});
+}
+
+// A deflection history at midspan for the strip: the quasi-static influence line of a
+// load crossing at 20 m/s (a half-sine over the 2 s on the span) with a 2.5 Hz
+// free vibration after it; amplitude `sag` (m).
+std::shared_ptr<std::vector<ProbeTrace>> midspan_trace(const std::string& label, double sag) {
+  auto traces = std::make_shared<std::vector<ProbeTrace>>(1);
+  auto& t = traces->front();
+  t.label = label;
+  for (int k = 0; k <= 300; ++k) {
+    const double time = 0.01 * k;
+    const double w = time < 2.0 ? -sag * std::sin(3.14159265358979 * time / 2.0)
+                                : -0.2 * sag * std::sin(2 * 3.14159265358979 * 2.5 * (time - 2.0)) *
+                                      std::exp(-(time - 2.0));
+    t.time_s.push_back(time);
+    t.deflection_m.push_back(w);
+    if (std::abs(w) > std::abs(t.peak_m)) t.peak_m = w, t.peak_time_s = time;
+  }
+  return traces;
+}
+
+FrameState annotated_frame(const testing::ArchScene& scene, const testing::BoxVehicle& car,
+                           double x) {
+  FrameState f = make_frame(scene, car, x, -2, 1, 0.02, 0.01, car.dofs(-0.012, 0.002, 0.001));
+  f.probe_name = "midspan";
+  f.probe_xy = Eigen::Vector2d(20, 0);
+  f.traces = midspan_trace("test arch 40 m", 0.02);
+  return f;
+}
+
+// The new look of an animation frame: wide shot, probe marker, strip with cursor and
+// the mm colour bar as its axis, picture-in-picture truck, the case's peak printed.
+TEST(Golden, WideShotWithStripProbeAndInset) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  auto s = settings(320, 180, "three-quarter");
+  s.strip = true;
+  s.inset = true;
+  s.vehicle_amplification = 10;
+  Renderer r(scene.model, scene.deck, s, amplification(scene));
+  check_golden("arch_wide_strip_inset_320x180", r.render(annotated_frame(scene, car, 22)),
+               {24, 0.005});
+}
+
+TEST(Golden, TrackingCamera) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  auto s = settings(320, 180, "tracking");
+  s.vehicle_amplification = 10;
+  Renderer r(scene.model, scene.deck, s, amplification(scene));
+  auto f = annotated_frame(scene, car, 18);
+  f.note = "still at the peak deflection";
+  check_golden("arch_tracking_320x180", r.render(f), {24, 0.005});
+}
+
+// Side by side: two full-width panels stacked, one colour bar (the lower strip's axis),
+// both histories in the strip, long titles cut to one line.
+TEST(Golden, SideBySideStackedPanels) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  auto base = settings(320, 240, "three-quarter");
+  base.vehicle_amplification = 10;
+  const auto [top_s, bottom_s] = stacked_panel_settings(base);
+  Renderer top(scene.model, scene.deck, top_s, amplification(scene));
+  Renderer bottom(scene.model, scene.deck, bottom_s, amplification(scene));
+  auto a = annotated_frame(scene, car, 16);
+  a.title = "Original bridge with a long label that cannot fit on one line";
+  auto b = make_frame(scene, car, 16, -2, 1, 0.012, 0.006, car.dofs(-0.008, 0.001, 0.001));
+  b.title = "Reinforced bridge";
+  b.probe_name = "midspan";
+  b.probe_xy = Eigen::Vector2d(20, 0);
+  auto both = midspan_trace("Reinforced bridge", 0.012);
+  both->push_back(midspan_trace("Original bridge", 0.02)->front());
+  b.traces = both;
+  const Image img = stack_vertically(top.render(a), bottom.render(b));
+  ASSERT_EQ(img.width, 320);
+  ASSERT_EQ(img.height, 240);
+  check_golden("arch_side_by_side_320x240", img, {24, 0.005});
 }
 
 TEST(Golden, FramesAreDeterministic) {

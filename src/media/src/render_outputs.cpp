@@ -26,6 +26,7 @@
 #include "vbi/core/progress.h"
 #include "vbi/render/animation.h"
 #include "vbi/render/image.h"
+#include "vbi/render/layout.h"
 #include "vbi/render/png.h"
 #include "vbi/render/renderer.h"
 
@@ -246,15 +247,6 @@ void draw_frames(std::size_t n, const fs::path& dir, Make make, Progress& progre
   });
 }
 
-/// Two panels stacked, a thin dark rule between them.
-render::Image stacked(const render::Image& top, const render::Image& bottom) {
-  render::Image out(std::max(top.width, bottom.width), top.height + bottom.height, 8, 10, 14);
-  for (int y = 0; y < top.height; ++y) std::copy_n(top.pixel(0, y), 4 * top.width, out.pixel(0, y));
-  for (int y = 2; y < bottom.height; ++y)
-    std::copy_n(bottom.pixel(0, y), 4 * bottom.width, out.pixel(0, top.height + y));
-  return out;
-}
-
 /// The renderers of one case's animation, and how they draw frame i.
 struct CasePainter {
   std::unique_ptr<render::Renderer> r;
@@ -273,7 +265,7 @@ struct SidePainter {
     auto sa = state_at(*a, t);
     auto sb = state_at(*b, t);
     sb.traces = both;
-    return stacked(top->render(sa), bottom->render(sb));
+    return render::stack_vertically(top->render(sa), bottom->render(sb));
   }
 };
 
@@ -412,22 +404,9 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     // at full width; the lower panel carries the one colour bar, as the axis of a strip
     // with both deflection histories.
     const auto& rs = baseline->c->spec->render;
-    const int strip = std::max(48, static_cast<int>(std::lround(0.22 * rs.height / 2)) * 2);
-    const int top_h = std::max(16, (rs.height - strip) / 4 * 2);
-    const int bottom_h = rs.height - top_h;
-    auto top_settings = settings_for(rs, rs.camera, colour_range);
-    top_settings.height = top_h;
-    top_settings.strip = false;
-    top_settings.inset = false;
-    top_settings.colour_bar = "none";
-    top_settings.details = false;
-    top_settings.camera_path = camera_keys(rs);
-    auto bottom_settings = top_settings;
-    bottom_settings.height = bottom_h;
-    bottom_settings.strip = true;
-    bottom_settings.strip_height_px = strip;
-    bottom_settings.colour_bar = "vertical";
-    bottom_settings.details = true;
+    auto base = settings_for(rs, rs.camera, colour_range);
+    base.camera_path = camera_keys(rs);
+    const auto [top_settings, bottom_settings] = render::stacked_panel_settings(base);
     auto both = std::make_shared<std::vector<render::ProbeTrace>>();
     if (!partner->traces->empty()) both->push_back(partner->traces->front());
     if (!baseline->traces->empty()) both->push_back(baseline->traces->front());

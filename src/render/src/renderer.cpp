@@ -996,8 +996,11 @@ void Renderer::Impl::add_overlay(DrawList& list, const FrameState& frame, const 
     add_rectangle(out, l.inset_x - 2, l.inset_y - 2, l.inset_x + l.inset_w + 2,
                   l.inset_y + l.inset_h + 2, border);
     const std::string cap =
-        fmt::format("truck close-up, motion \u00D7 {}", format_factor(vehicle_amplification));
-    const float w = std::min(font->text_width(cap), l.inset_w);
+        wrap_text(*font,
+                  fmt::format("truck, motion \u00D7 {}", format_factor(vehicle_amplification)),
+                  l.inset_w - 2 * pad, 1)
+            .front();
+    const float w = font->text_width(cap);
     const float y = l.inset_y + l.inset_h + 2;
     add_rectangle(out, l.inset_x + l.inset_w - w - 2 * pad, y, l.inset_x + l.inset_w + 2,
                   y + line + pad, kPanel);

@@ -4,14 +4,20 @@
 // accessors, then read_case for a small simple beam.
 #include <gtest/gtest.h>
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "vbi/core/error.h"
 #include "vbi/scene/document.h"
 #include "vbi/simulation/scene_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace vbi::scene {
 namespace {
@@ -57,7 +63,9 @@ TEST(SceneFuzzRegression, CaseWithAHugeIntegerLengthIsRead) {
       "[bridge]\ntype = \"simple-beam\"\nlength_m = 9007199254740993\nE_Pa = 2.87e9\n"
       "I_m4 = 2.9\nmass_per_length_kg_m = 2303.0\nelements = 4\n"
       "[[vehicles]]\npreset = \"sprung-mass\"\nspeed_km_h = 100.0\n";
-  EXPECT_EQ(read_like_the_fuzzer(scene), "");
+  // The literal is read; a 9e15 m span is then refused by the beam's cross-checks, with
+  // its location, rather than crashing the reader.
+  EXPECT_EQ(read_like_the_fuzzer(scene).rfind("fuzz.toml:5:8: bridge.I_m4: ", 0), 0u);
 }
 
 // Debian's toml++ 3.3.0 recursed once per dotted-key segment and overflowed the stack on
@@ -131,6 +139,23 @@ TEST(SceneFuzzRegression, ExtendsChainIsBoundedAsAWhole) {
   }
   files["/m/b.toml"] = "x = 1\n";
   EXPECT_EQ(Document::load("/m/a.toml", source)->root().number("x", Range{}), 1.0);
+}
+
+// Every checked-in corpus input through the fuzz harness (fuzz/fuzz_scene.cpp), which
+// returns normally for anything read or rejected with an InputError.
+TEST(SceneFuzzRegression, CorpusRunsThroughTheHarness) {
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(VBI_FUZZ_CORPUS)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string s = text.str();
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(
+        LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()));
+    ++n;
+  }
+  EXPECT_GE(n, 20u);
 }
 
 }  // namespace

@@ -61,10 +61,22 @@ vbi_require(PNG_FOUND libpng-dev "libpng")
 find_package(Freetype QUIET)
 vbi_require(FREETYPE_FOUND libfreetype-dev "FreeType")
 
-if(PkgConfig_FOUND)
-  pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+# OSMesa: headers only. vbi opens libOSMesa.so.8 at run time when it draws a frame
+# (src/render/src/gl_api.cpp); without the headers it builds for numbers only, with the
+# null render backend, and a run asking for frames says what to install.
+option(VBI_WITH_OSMESA "Frames through OSMesa (its headers are needed to build)" ON)
+if(VBI_WITH_OSMESA)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(OSMESA QUIET osmesa)
+  endif()
+  find_path(VBI_OSMESA_INCLUDE_DIR GL/osmesa.h HINTS ${OSMESA_INCLUDE_DIRS})
+  find_path(VBI_GLEXT_INCLUDE_DIR GL/glext.h HINTS ${OSMESA_INCLUDE_DIRS})
+  if(NOT VBI_OSMESA_INCLUDE_DIR OR NOT VBI_GLEXT_INCLUDE_DIR)
+    message(STATUS "vbi: OSMesa headers not found (Debian libosmesa6-dev, libgl-dev): "
+      "building without frames (numbers only; the null render backend)")
+    set(VBI_WITH_OSMESA OFF)
+  endif()
 endif()
-vbi_require(OSMESA_FOUND libosmesa6-dev "OSMesa (off-screen Mesa)")
 
 # oneTBB: cases, realisations and frames spread over the cores (vbi run --jobs N).
 find_package(TBB CONFIG QUIET)

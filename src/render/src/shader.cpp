@@ -6,9 +6,13 @@
 #include <regex>
 #include <sstream>
 
-#include "gl_context.h"
 #include "vbi/core/data_paths.h"
 #include "vbi/core/error.h"
+#if VBI_WITH_OSMESA
+#include "gl_context.h"
+#else
+#include "osmesa_engine.h"
+#endif
 
 namespace vbi::render {
 
@@ -64,9 +68,15 @@ std::string format_shader_log(const std::string& file_name, const std::string& l
 }
 
 void check_shader_compiles(const ShaderSource& source, ShaderStage stage) {
+#if VBI_WITH_OSMESA
   GlContext context(16, 16);
   GLuint shader = compile_shader(context.gl(), source, stage);
   context.gl().glDeleteShader(shader);
+#else
+  (void)source;
+  (void)stage;
+  require_osmesa();  // throws: built without OSMesa
+#endif
 }
 
 }  // namespace vbi::render

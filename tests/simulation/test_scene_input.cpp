@@ -8,6 +8,7 @@
 #include <string>
 
 #include "vbi/core/error.h"
+#include "vbi/simulation/run_case.h"
 #include "vbi/simulation/scene_input.h"
 
 namespace vbi::simulation {
@@ -109,6 +110,103 @@ TEST_F(SceneFiles, TyreNameWithACommaIsRejected) {
       "position_m = [0.0, 0.0]\nkz_N_m = 1.0e5\n";
   std::string e = error_of(kBridge + vehicle);
   EXPECT_TRUE(has(e, "s.toml:18:8: vehicles[0].model.tyres[0].name: ")) << e;
+}
+
+// ---------------------------------------------------------------------------
+// Unbounded work (issue 17, item 3)
+
+TEST_F(SceneFiles, CrawlingVehicleIsRefusedWithTheEstimateAndTheOverridingKey) {
+  // speed_m_s = 1e-6 over 25 m: about 1e9 steps or more; the value sits at line 10, col 13.
+  const std::string slow =
+      "[[vehicles]]\npreset = \"sprung-mass\"\nspeed_m_s = 1e-6\n[render]\nenabled = false\n";
+  std::string e = error_of(kBridge + slow);
+  EXPECT_TRUE(has(e, "s.toml:10:13: vehicles[0].speed_m_s: case \"s\" would ")) << e;
+  EXPECT_TRUE(has(e, "time steps")) << e;
+  EXPECT_TRUE(has(e, "analysis.max_stored_values")) << e;
+  // With history rows thinned out, the step count itself is refused (1e-8 m/s: 1.9e11 steps
+  // at least).
+  std::string slower = slow;
+  slower.replace(slower.find("1e-6"), 4, "1e-8");
+  e = error_of(kBridge + slower + "[analysis]\noutput_every = 100000\n");
+  EXPECT_TRUE(has(e, "DOF-steps")) << e;
+  EXPECT_TRUE(has(e, "raise analysis.max_work")) << e;
+  // The limits are the user's to raise.
+  EXPECT_EQ(error_of(kBridge + slow + "[analysis]\nmax_work = 1e30\nmax_stored_values = 1e30\n"),
+            "");
+}
+
+TEST_F(SceneFiles, TinyTimeStepIsRefusedAtDtS) {
+  std::string e = error_of(kBridge + kVehicle + "[analysis]\ndt_s = 1e-10\n");
+  EXPECT_TRUE(has(e, "s.toml:12:8: analysis.dt_s: ")) << e;
+}
+
+TEST_F(SceneFiles, StudySpeedOverrideIsCheckedWhereItIsSet) {
+  std::string e =
+      error_of(kBridge + kVehicle + "[[cases]]\nname = \"a\"\nvehicle_speed_m_s = 1e-7\n");
+  EXPECT_TRUE(has(e, "s.toml:13:21: cases[0].vehicle_speed_m_s: ")) << e;
+}
+
+TEST_F(SceneFiles, MovingForceIsRefusedOnceTheModesFixTheStep) {
+  // A moving force has no frequency of its own, so the scene alone bounds nothing; the
+  // modal analysis gives the step, and the case is refused before any step is solved.
+  const std::string slow =
+      "[[vehicles]]\npreset = \"moving-force\"\nspeed_m_s = 1e-6\n[render]\nenabled = false\n";
+  StudySpec s = load_study(write("mf.toml", kBridge + slow));
+  try {
+    PreparedCase prepared(s.cases.front());
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(has(e.what(), "mf.toml:10:13: vehicles[0].speed_m_s: case \"mf\" would hold "))
+        << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Nonsense that used to run with exit code 0 (issue 17, item 4)
+
+// kBridge with one line replaced; `key` starts the line.
+std::string bridge_with(const std::string& key, const std::string& line) {
+  std::string b = kBridge;
+  auto pos = b.find(key);
+  if (pos == std::string::npos) return b + line + "\n";
+  b.replace(pos, b.find('\n', pos) - pos, line);
+  return b;
+}
+
+TEST_F(SceneFiles, NearMechanismAreaIsRejected) {
+  std::string e = error_of(bridge_with("elements", "elements = 4\narea_m2 = 1e-300") + kVehicle);
+  EXPECT_TRUE(has(e, "s.toml:8:11: bridge.area_m2: ")) << e;
+  EXPECT_TRUE(has(e, "radius of gyration")) << e;
+}
+
+TEST_F(SceneFiles, ValuesThatOverflowAreLocated) {
+  // E_Pa = 1e308 is finite, E I is not.
+  std::string e = error_of(bridge_with("E_Pa", "E_Pa = 1e308") + kVehicle);
+  EXPECT_TRUE(has(e, "s.toml:4:8: bridge.E_Pa: ")) << e;
+  e = error_of(bridge_with("mass_per_length", "mass_per_length_kg_m = 1e308") + kVehicle);
+  EXPECT_TRUE(has(e, "bridge.E_Pa: ")) << e;  // the frequency check names E_Pa first
+  e = error_of(kBridge + "[[probes]]\nname = \"far\"\nx_m = 1e308\n" + kVehicle);
+  EXPECT_TRUE(has(e, "s.toml:10:7: probes[0].x_m: x_m = 1e+308 m is off the deck")) << e;
+}
+
+TEST_F(SceneFiles, CrossingInOneStepIsRejected) {
+  // 25 m at 100 km/h take 0.9 s (plus the vehicle's length): dt_s = 1 is one step.
+  std::string e = error_of(kBridge + kVehicle + "[analysis]\ndt_s = 1\n");
+  EXPECT_TRUE(has(e, "s.toml:12:8: analysis.dt_s: dt_s = 1 s cuts the ")) << e;
+  EXPECT_EQ(error_of(kBridge + kVehicle + "[analysis]\ndt_s = 0.01\n"), "");
+}
+
+TEST_F(SceneFiles, StartPastTheDeckEndIsRejected) {
+  std::string e = error_of(kBridge + kVehicle + "start_m = 30.0\n");
+  EXPECT_TRUE(has(e,
+                  "s.toml:11:11: vehicles[0].start_m: start_m = 30 m puts every tyre past "
+                  "the end of the 25 m deck"))
+      << e;
+}
+
+TEST_F(SceneFiles, NulInAVehicleNameIsRejected) {
+  std::string e = error_of(kBridge + kVehicle + "name = \"a\\u0000b\"\n");
+  EXPECT_TRUE(has(e, "s.toml:11:8: vehicles[0].name: vehicle name \"a\\x00b\"")) << e;
 }
 
 }  // namespace

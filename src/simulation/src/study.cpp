@@ -11,7 +11,6 @@
 #include <complex>
 #include <exception>
 #include <iterator>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <unsupported/Eigen/FFT>
 
@@ -414,15 +413,12 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
     most_realisations = std::max(most_realisations, n);
     outcomes[i].realisations.resize(static_cast<std::size_t>(n));
   }
-  // Realisation-major order: the primaries (histories, frames) first, and neighbouring tasks
-  // belong to different cases.
+  // Realisation-major order: the primaries (histories, frames, the largest tasks) first.
+  // Realisations of one case may run at once: run_realisation reads the PreparedCase only.
   for (int k = 0; k < most_realisations; ++k)
     for (std::size_t i = 0; i < n_cases; ++i)
       if (k < static_cast<int>(outcomes[i].realisations.size())) tasks.push_back({i, k});
 
-  // Until run_realisation takes a const PreparedCase (the bridge prepared once, scratch per
-  // run), two realisations of one case must not share its bridge at the same time.
-  std::vector<std::mutex> case_locks(n_cases);
   std::vector<double> task_seconds(tasks.size());
   const auto t_integration = Clock::now();
   {
@@ -443,7 +439,6 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
         reported = step;
         progress.update(static_cast<double>(done.fetch_add(add) + add));
       };
-      std::lock_guard lock(case_locks[i]);
       const auto t_run = Clock::now();
       c.realisations[static_cast<std::size_t>(k)] =
           run_realisation(*c.prepared, seed0 + static_cast<unsigned>(k), ro);

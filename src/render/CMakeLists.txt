@@ -11,7 +11,7 @@ endif()
 vbi_add_module(render
   SOURCES src/image.cpp src/png.cpp src/colour_map.cpp src/shader.cpp ${_osmesa_sources}
           src/engine.cpp src/camera.cpp src/settings.cpp src/font_atlas.cpp src/mesh_builder.cpp
-          src/renderer.cpp src/animation.cpp
+          src/renderer.cpp src/animation.cpp src/layout.cpp
   PUBLIC_DEPS vbi::core vbi::fem vbi::vehicle Eigen3::Eigen
   PRIVATE_DEPS PNG::PNG Freetype::Freetype fmt::fmt ${CMAKE_DL_LIBS})
 if(VBI_WITH_OSMESA)

@@ -1,15 +1,23 @@
-// Time steps per second of the coupled vehicle-bridge integration (Newmark average
-// acceleration) with one 12-DOF truck on the deck of a coarsened CFST arch bridge
-// (about 10,000 reduced DOFs), for the modal bridge (modes below 20 Hz) and the
-// full-FE bridge. Both use the same time step, road and truck. Each benchmark runs
-// 5 repetitions of one crossing segment (2000 modal / 200 full steps); e.g.
+// Time per coupled step of the vehicle-bridge integration (Newmark average
+// acceleration): one 12-DOF truck on the deck of a coarsened CFST arch bridge
+// (about 10,000 reduced DOFs), in the modal form with ~1,400 modes (the size of
+// the default study's modal basis, 1,387 modes below 45 Hz) and in the full-FE
+// form. Both use the same time step, road (grade B, tabulated as PreparedCase
+// does) and truck, every tyre on the deck. E.g.
 //   bench_coupling --benchmark_report_aggregates_only=true
-// The factorizations (effective matrix, mass matrix) are done once before timing:
-// what is timed is the per-step cost of a run, not its set-up.
+// VBI_BENCH_MODES=N changes the number of modes. The factorisations and the road
+// tabulation are done before timing: what is timed is the per-step cost of a run.
+//
+// The file uses only the interface that the coupled solver has had since its start
+// (VbiSystem, integrate, ModalBridge, FullBridge), so the same source can be built
+// against an older checkout to measure before and after side by side.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
 #include <memory>
 
 #include "vbi/bridges/cfst_arch.h"
@@ -21,17 +29,22 @@
 #include "vbi/fem/modal.h"
 #include "vbi/integration/newmark.h"
 #include "vbi/road/profile.h"
+#include "vbi/road/sampled.h"
 #include "vbi/simulation/vehicle_input.h"
 
 namespace {
 
 using namespace vbi;
 
-constexpr double kModalCutoffHz = 20.0;
 constexpr double kDampingRatio = 0.02;  // as scenes/shenyang-arch (analysis.damping_ratio)
 constexpr double kSpeed = 60.0 / 3.6;   // m/s, the paper's 60 km/h
 constexpr long kModalSteps = 2000;
 constexpr long kFullSteps = 200;
+
+int modes_requested() {
+  const char* env = std::getenv("VBI_BENCH_MODES");
+  return env ? std::max(10, std::atoi(env)) : 1400;
+}
 
 struct Fixture {
   bridges::GeneratedBridge bridge;
@@ -72,8 +85,7 @@ Fixture& fixture() {
   f->system = fem::assemble(f->bridge.model);
 
   fem::ModalRequest req;
-  req.count = 2000;
-  req.max_frequency_hz = kModalCutoffHz;
+  req.count = modes_requested();
   fem::ModalResult modes = fem::modal_analysis(f->bridge.model, f->system, req);
   f->modes = static_cast<int>(modes.omega.size());
   const double f_high = modes.frequency_hz[f->modes - 1];
@@ -94,9 +106,13 @@ Fixture& fixture() {
   // Reference point at the start of the main span: every tyre is on the deck throughout.
   t.start_x = f->bridge.deck.x_start + 130.0;
 
-  road::RoughnessSpec grade_b;  // grade B geometric mean, 1000 harmonics (the study's road)
-  f->road = std::make_shared<road::RoadSurface>(std::make_shared<road::HarmonicProfile>(grade_b),
-                                                std::vector<road::Feature>{}, 0.0);
+  // Grade B geometric mean, 1000 harmonics (the study's road), tabulated at 2 cm over the
+  // stretch the tyres cover, as PreparedCase::road does.
+  road::RoughnessSpec grade_b;
+  auto tabulated = std::make_shared<road::SampledProfile>(
+      std::make_shared<road::HarmonicProfile>(grade_b), t.start_x - 20.0, t.start_x + 100.0,
+      0.02);
+  f->road = std::make_shared<road::RoadSurface>(tabulated, std::vector<road::Feature>{}, 0.0);
 
   // The time step rule of run_case.cpp: 20 steps per period of the highest frequency to resolve.
   coupling::VbiSystem probe(f->bridge.model, f->bridge.deck, *f->modal, {t}, f->road);
@@ -104,27 +120,40 @@ Fixture& fixture() {
 
   warm_up(*f, *f->modal);
   warm_up(*f, *f->full);
-  fmt::print(stderr,
-             "arch: {} reduced DOFs, {} modes below {:g} Hz (highest {:.2f} Hz), dt = {:.4g} s\n",
-             f->system.reduced_size(), f->modes, kModalCutoffHz, f_high, f->dt);
+  fmt::print(stderr, "arch: {} reduced DOFs, {} modes (highest {:.2f} Hz), dt = {:.4g} s\n",
+             f->system.reduced_size(), f->modes, f_high, f->dt);
   cached = std::move(f);
   return *cached;
 }
 
 void run_steps(benchmark::State& state, coupling::BridgeRepresentation& bridge, long steps) {
   Fixture& f = fixture();
+  double seconds = 0, cpu_seconds = 0;
+  auto thread_cpu = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
   for (auto _ : state) {
     state.PauseTiming();
     coupling::VbiSystem sys(f.bridge.model, f.bridge.deck, bridge, {f.truck}, f.road);
     Eigen::VectorXd d0 = Eigen::VectorXd::Zero(sys.size()), v0 = d0;
     d0.tail(f.truck.assembled.size()) = sys.equilibrium_state(0.0);
     state.ResumeTiming();
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = thread_cpu();
     integration::integrate(sys, integration::NewmarkParameters::average_acceleration(),
                            {0.0, f.dt, steps}, d0, v0, {});
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cpu_seconds += thread_cpu() - cpu_start;
     benchmark::DoNotOptimize(sys.tyre_states());
   }
-  state.counters["steps_per_s"] = benchmark::Counter(
-      static_cast<double>(steps * state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["us_per_step"] =
+      1e6 * seconds / static_cast<double>(steps * static_cast<long>(state.iterations()));
+  // On a shared machine the wall time includes waiting for a core; this thread's CPU
+  // time per step does not (the modal step is single-threaded).
+  state.counters["cpu_us_per_step"] =
+      1e6 * cpu_seconds / static_cast<double>(steps * static_cast<long>(state.iterations()));
   state.counters["bridge_coords"] = bridge.size();
   state.counters["fe_dofs"] = f.system.reduced_size();
 }
@@ -134,8 +163,7 @@ void BM_StepsFull(benchmark::State& state) { run_steps(state, *fixture().full, k
 
 }  // namespace
 
-// steps_per_s is per wall second; the CPU column is the whole process, so the
-// threads of CHOLMOD (OpenMP) and OpenBLAS count too.
+// Wall time per step (us_per_step); the CPU column is the whole process.
 BENCHMARK(BM_StepsModal)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()

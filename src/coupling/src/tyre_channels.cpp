@@ -1,6 +1,7 @@
 #include "vbi/coupling/tyre_channels.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 namespace vbi::coupling {
@@ -79,7 +80,9 @@ TyreChannels::TyreChannels(const fem::Model& model, const fem::Deck& deck,
   U_ = Matrix::Zero(nb, nc);
   dU_ = Matrix::Zero(nb, nc);
   interval_.resize(channels_.size());
-  for (auto& iv : interval_) iv.coeff = Matrix::Zero(nb, 4);
+  coeff_ = Matrix::Zero(nb, 4 * nc);
+  powers_ = Vector::Zero(4 * nc);
+  moved_.assign(channels_.size(), 1);
 }
 
 void TyreChannels::locate(std::size_t i) {
@@ -91,25 +94,39 @@ void TyreChannels::locate(std::size_t i) {
     return ch.vertical ? w.vertical : w.lateral;
   };
   const fem::DeckInterval d = fem::deck_point_interval(model_, deck_, ch.x, ch.y);
-  iv.coeff.setZero();
+  auto coeff = coeff_.middleCols(4 * static_cast<Eigen::Index>(i), 4);
+  coeff.setZero();
+  moved_[i] = 1;
   if (d.x_hi > d.x_lo && ch.x >= d.x_lo && ch.x <= d.x_hi) {
     static const Eigen::Matrix4d kToMonomial = monomial_from_samples();
-    for (int k = 0; k < 4; ++k) {
-      const fem::DofWeights w = weights_at(d.x_lo + kSamples[k] * (d.x_hi - d.x_lo));
-      for (int p = 0; p < 4; ++p)
-        bridge_.add_projection(w, sign * kToMonomial(k, p), iv.coeff.col(p));
-    }
+    // Each DOF's weight is a cubic in s: fit its four coefficients first, then project
+    // one row per DOF and power (a few dozen axpys instead of one per sample and power).
+    std::vector<std::pair<int, Eigen::Vector4d>> poly;
+    for (int k = 0; k < 4; ++k)
+      for (const auto& [dof, w] : weights_at(d.x_lo + kSamples[k] * (d.x_hi - d.x_lo))) {
+        auto it =
+            std::find_if(poly.begin(), poly.end(), [&](const auto& e) { return e.first == dof; });
+        if (it == poly.end()) it = poly.insert(poly.end(), {dof, Eigen::Vector4d::Zero()});
+        it->second += (sign * w) * kToMonomial.row(k).transpose();
+      }
+    fem::DofWeights one(1);
+    for (const auto& [dof, c] : poly)
+      for (int p = 0; p < 4; ++p) {
+        one[0] = {dof, c[p]};
+        bridge_.add_projection(one, 1.0, coeff.col(p));
+      }
     iv.x_lo = d.x_lo;
     iv.x_hi = d.x_hi;
   } else {
     // Beyond the flexible part of the end beams the weights are those of the beam end:
     // U is constant there. Only this point is covered, so the next step locates again.
-    bridge_.add_projection(weights_at(ch.x), sign, iv.coeff.col(0));
+    bridge_.add_projection(weights_at(ch.x), sign, coeff.col(0));
     iv.x_lo = iv.x_hi = ch.x;
   }
 }
 
-void TyreChannels::update(double t) {
+void TyreChannels::update(double t, bool with_slope) {
+  std::fill(moved_.begin(), moved_.end(), 0);
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     Channel& ch = channels_[i];
     const auto& v = vehicles_[ch.vehicle];
@@ -119,23 +136,30 @@ void TyreChannels::update(double t) {
     ch.x_rate = v.direction * speed;
     const bool on = !deck_.lines.empty() && ch.x >= deck_.x_start && ch.x <= deck_.x_end;
     const auto col = static_cast<Eigen::Index>(i);
+    auto pw = powers_.segment(4 * col, 4);
     if (on) {
       Interval& iv = interval_[i];
       if (!(ch.x >= iv.x_lo && ch.x <= iv.x_hi)) locate(i);
       const double h = iv.x_hi - iv.x_lo;
-      const auto& C = iv.coeff;
+      const auto C = coeff_.middleCols(4 * col, 4);
       if (h > 0) {
         const double s = (ch.x - iv.x_lo) / h;
+        pw << 1.0, s, s * s, s * s * s;
         // Horner's rule on U(s) = C0 + s C1 + s^2 C2 + s^3 C3 and its x derivative.
         U_.col(col) = C.col(0) + s * (C.col(1) + s * (C.col(2) + s * C.col(3)));
-        dU_.col(col) = (C.col(1) + s * (2.0 * C.col(2) + (3.0 * s) * C.col(3))) / h;
+        if (with_slope) dU_.col(col) = (C.col(1) + s * (2.0 * C.col(2) + (3.0 * s) * C.col(3))) / h;
       } else {
+        pw << 1.0, 0.0, 0.0, 0.0;
         U_.col(col) = C.col(0);
         dU_.col(col).setZero();
       }
     } else if (ch.on_deck) {
       U_.col(col).setZero();
       dU_.col(col).setZero();
+      pw.setZero();
+      coeff_.middleCols(4 * col, 4).setZero();
+      interval_[i] = Interval{};
+      moved_[i] = 1;
     }
     ch.on_deck = on;
     if (ch.vertical && road_) {

@@ -69,9 +69,13 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   const int nb = bridge_size_, nc = channels_.count();
   ib_.resize(nb);
   av0_ = Vector::Zero(nv);
-  ab_.resize(nb);
-  av_ = Vector::Zero(nv);
   R_.resize(nb, nc + 1);
+  X_.resize(nb, 3);
+  P_.resize(nc, 3);
+  DC_ = Matrix::Zero(nb, 4 * nc);
+  Q_ = Matrix::Zero(4 * nc, 4 * nc);
+  wf_ = Vector::Zero(nc);
+  Uwf_.resize(nb);
   G_.resize(nc, nc);
   for (Vector* w : {&Ud_, &Uv_, &Uslope_d_, &Bd_, &Bv_, &Uab0_, &Bav0_, &delta_, &rate_, &f0_, &s_,
                     &W_, &F_, &rhs_})
@@ -101,12 +105,14 @@ Vector VbiSystem::displacement_limits() const {
   return limits;
 }
 
-void VbiSystem::channel_kinematics(const Vector& d, const Vector& v) {
+void VbiSystem::channel_kinematics(const Vector& d, const Vector& v, bool bridge_projected) {
   const int nb = bridge_size_, nv = vehicle_dofs_;
   const Matrix& U = channels_.U();
   const Matrix& B = channels_.B();
-  Ud_.noalias() = U.transpose() * d.head(nb);
-  Uv_.noalias() = U.transpose() * v.head(nb);
+  if (!bridge_projected) {
+    Ud_.noalias() = U.transpose() * d.head(nb);
+    Uv_.noalias() = U.transpose() * v.head(nb);
+  }
   if (convective_) Uslope_d_.noalias() = channels_.U_slope().transpose() * d.head(nb);
   if (nv > 0) {
     Bd_.noalias() = B.transpose() * d.tail(nv);
@@ -154,8 +160,8 @@ double VbiSystem::highest_vehicle_frequency_hz() const {
 }
 
 void VbiSystem::initial_acceleration(double t0, const Vector& d0, const Vector& v0, Vector& a0) {
-  channels_.update(t0);
-  channel_kinematics(d0, v0);
+  channels_.update(t0, convective_);
+  channel_kinematics(d0, v0, false);
   const Matrix& U = channels_.U();
   Vector fb = Vector::Zero(bridge_size_), fv = Vector::Zero(vehicle_dofs_);
   for (int i = 0; i < channels_.count(); ++i) {
@@ -182,6 +188,7 @@ void VbiSystem::prepare_step(double beta_dt2, double gamma_dt) {
   factors_.bridge = bridge_.effective(beta_dt2, gamma_dt);
   factors_.beta_dt2 = beta_dt2;
   factors_.gamma_dt = gamma_dt;
+  q_valid_ = false;
   const int nv = vehicle_dofs_, nc = channels_.count();
   if (nv > 0) {
     Eigen::LDLT<Matrix> Av(Mv_ + gamma_dt * Cv_ + beta_dt2 * Kv_);
@@ -221,34 +228,76 @@ void VbiSystem::solve_forces(int na) {
   }
 }
 
+void VbiSystem::modal_influence(const Vector& dinv) {
+  const int nc = channels_.count();
+  const Matrix& C = channels_.coefficients();
+  // Q_ij = C_i^T A^-1 C_j changes only when channel i or j enters a new interval (every
+  // few hundred steps): G_ij = p_i^T Q_ij p_j then costs 16 products instead of a
+  // bridge-length dot product.
+  bool any = false;
+  for (int i = 0; i < nc; ++i)
+    if (!q_valid_ || channels_.moved(i)) {
+      DC_.middleCols(4 * i, 4) = dinv.asDiagonal() * C.middleCols(4 * i, 4);
+      any = true;
+    }
+  if (any)
+    for (int i = 0; i < nc; ++i)
+      if (!q_valid_ || channels_.moved(i)) {
+        Q_.middleRows(4 * i, 4).noalias() = C.middleCols(4 * i, 4).transpose() * DC_;
+        Q_.middleCols(4 * i, 4) = Q_.middleRows(4 * i, 4).transpose();
+      }
+  q_valid_ = true;
+  const Vector& pw = channels_.powers();
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double g = 0.0;
+      for (int p = 0; p < 4; ++p) {
+        double row = 0.0;
+        for (int q = 0; q < 4; ++q) row += Q_(4 * i + p, 4 * j + q) * pw[4 * j + q];
+        g += pw[4 * i + p] * row;
+      }
+      G_(i, j) = G_(j, i) = g;
+    }
+}
+
 void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients& c,
                                    const Vector& dp, const Vector& vp, Vector& a) {
   const double beta_dt2 = c.beta_dt2, gamma_dt = c.gamma_dt;
   prepare_step(beta_dt2, gamma_dt);
-  channels_.update(t);
+  channels_.update(t, convective_);
   const int nb = bridge_size_, nv = vehicle_dofs_, nc = channels_.count();
   const Matrix& U = channels_.U();
   const Matrix& B = channels_.B();
+  const Vector* dinv = factors_.bridge->inverse_diagonal();
 
-  // One bridge solve for the load-free acceleration and the influence of unit channel
-  // forces: [a_b0 | Y] = A_b^-1 [-(C v + K d) | U]. Off the deck U (and so Y) is zero.
+  // The load-free bridge acceleration a_b0 = A_b^-1 (-(C v + K d)) and the channels'
+  // influence G = U^T A_b^-1 U.
   bridge_.internal_force(dp.head(nb), vp.head(nb), ib_);
-  R_.col(0) = -ib_;
-  R_.rightCols(nc) = U;
-  factors_.bridge->solve_in_place(R_);
-  const auto ab0 = R_.col(0);
-  const auto Y = R_.rightCols(nc);
+  if (dinv) {
+    // Modal form: A_b is diagonal, so no solve; one product gives U^T [d | v | a_b0].
+    X_.col(0) = dp.head(nb);
+    X_.col(1) = vp.head(nb);
+    X_.col(2) = -(dinv->array() * ib_.array()).matrix();
+    P_.noalias() = U.transpose() * X_;
+    Ud_ = P_.col(0);
+    Uv_ = P_.col(1);
+    Uab0_ = P_.col(2);
+    modal_influence(*dinv);
+  } else {
+    // One multi-right-hand-side solve: [a_b0 | Y] = A_b^-1 [-(C v + K d) | U].
+    R_.col(0) = -ib_;
+    R_.rightCols(nc) = U;
+    factors_.bridge->solve_in_place(R_);
+    G_.noalias() = U.transpose() * R_.rightCols(nc);  // U_i . A_b^-1 U_j
+    Uab0_.noalias() = U.transpose() * R_.col(0);
+  }
+  channel_kinematics(dp, vp, dinv != nullptr);
   if (nv > 0) {
     av0_.noalias() = -factors_.AvC * vp.tail(nv);
     av0_.noalias() -= factors_.AvK * dp.tail(nv);
+    Bav0_.noalias() = B.transpose() * av0_;
   }
-  const Matrix& Z = factors_.Z;
-  const Matrix& H = factors_.H;
-  G_.noalias() = U.transpose() * Y;  // U_i . A_b^-1 U_j
-
-  channel_kinematics(dp, vp);
-  Uab0_.noalias() = U.transpose() * ab0;
-  if (nv > 0) Bav0_.noalias() = B.transpose() * av0_;
+  const Matrix& H = factors_.H;  // B_i . A_v^-1 B_j
   for (int i = 0; i < nc; ++i) {
     const auto& ch = channels_.channel(i);
     f0_[i] = ch.k * delta_[i] + ch.c * rate_[i];
@@ -282,15 +331,11 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
       solve_forces(na);
       for (int p = 0; p < na; ++p) F_[active_list_[p]] = rhs_[p];
     }
-    ab_ = ab0;
-    for (int j = 0; j < nc; ++j)
-      if (act_[j]) ab_ -= Y.col(j) * (W_[j] + F_[j]);
-    if (nv > 0) {
-      av_.noalias() = Z * F_;
-      av_ += av0_;
-    }
+    for (int j = 0; j < nc; ++j) wf_[j] = act_[j] ? W_[j] + F_[j] : 0.0;
 
-    // Unilateral contact: release tyres that would pull, land those that touch again.
+    // Unilateral contact: release tyres that would pull, land those that touch again. The
+    // penetration of a tyre in the air needs only channel quantities:
+    // U.a_b = U.a_b0 - G wf and B.a_v = B.a_v0 + H F.
     settled = true;
     for (int i = 0; i < nc; ++i) {
       const auto& ch = channels_.channel(i);
@@ -299,8 +344,9 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
         channels_.set_active(i, false);
         settled = false;
       } else if (!channels_.active(i)) {
-        double pen = ch.k * (U.col(i).dot(dp.head(nb) + beta_dt2 * ab_) + ch.r -
-                             (nv > 0 ? B.col(i).dot(dp.tail(nv) + beta_dt2 * av_) : 0.0));
+        const double Uab = Uab0_[i] - G_.row(i).dot(wf_);
+        const double Bav = nv > 0 ? Bav0_[i] + H.row(i).dot(F_) : 0.0;
+        const double pen = ch.k * (Ud_[i] + beta_dt2 * Uab + ch.r - (Bd_[i] + beta_dt2 * Bav));
         if (W_[i] + pen > 0.0) {
           channels_.set_active(i, true);
           settled = false;
@@ -310,8 +356,19 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
   }
   if (!settled) ++unsettled_steps_;
   last_force_ = F_;
-  a.head(nb) = ab_;
-  if (nv > 0) a.tail(nv) = av_;
+
+  // a_b = a_b0 - A_b^-1 U wf, a_v = a_v0 + A_v^-1 B F.
+  if (dinv) {
+    Uwf_.noalias() = U * wf_;
+    a.head(nb) = X_.col(2) - (dinv->array() * Uwf_.array()).matrix();
+  } else {
+    a.head(nb) = R_.col(0);
+    a.head(nb).noalias() -= R_.rightCols(nc) * wf_;
+  }
+  if (nv > 0) {
+    a.tail(nv) = av0_;
+    a.tail(nv).noalias() += factors_.Z * F_;
+  }
 }
 
 void VbiSystem::accept_step(double t, const Vector&, const Vector&, const Vector&) {

@@ -83,11 +83,17 @@ class TyreChannels {
   const Matrix& U() const { return U_; }
   /// d U / d x (per m) at the last update: the deck slope under each contact point.
   const Matrix& U_slope() const { return dU_; }
+  /// U of channel i is coefficients().middleCols(4 i, 4) * powers().segment(4 i, 4).
+  const Matrix& coefficients() const { return coeff_; }
+  const Vector& powers() const { return powers_; }
+  /// Whether channel i's coefficients changed in the last update (it entered a new interval).
+  bool moved(int i) const { return moved_[static_cast<std::size_t>(i)] != 0; }
   /// Vehicle rows of the channels (vehicle DOFs x count), constant.
   const Matrix& B() const { return B_; }
 
-  /// Moves every channel to time t: contact point, U, dU/dx, road height and rate.
-  void update(double t);
+  /// Moves every channel to time t: contact point, U, road height and rate, and dU/dx
+  /// if `with_slope`.
+  void update(double t, bool with_slope);
 
   /// Active set: a tyre is on the road (both of its channels follow its vertical one).
   bool active(int channel) const { return active_[channels_[channel].flat_tyre] != 0; }
@@ -102,7 +108,6 @@ class TyreChannels {
  private:
   struct Interval {
     double x_lo = 1, x_hi = 0;  ///< empty until first used
-    Matrix coeff;               ///< bridge size x 4: U(x) = sum_p coeff_p s^p
   };
   void locate(std::size_t i);
 
@@ -113,6 +118,9 @@ class TyreChannels {
   std::shared_ptr<const road::Profile> road_;
   std::vector<Channel> channels_;
   std::vector<Interval> interval_;
+  Matrix coeff_;   ///< bridge size x 4 count: columns 4i..4i+3 are channel i's C_0..C_3
+  Vector powers_;  ///< 4 count: 1, s, s^2, s^3 of each channel (zero off the deck)
+  std::vector<char> moved_;
   Matrix U_, dU_, B_;
   std::vector<char> active_;  ///< per flat tyre
   std::vector<int> open_loss_;

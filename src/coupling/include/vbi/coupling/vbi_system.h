@@ -73,8 +73,12 @@ class VbiSystem : public integration::SecondOrderSystem {
     Matrix H;         ///< B^T A_v^-1 B
   };
   void prepare_step(double beta_dt2, double gamma_dt);
-  /// Relative displacement and rate of every channel for the state (d, v) into delta_, rate_.
-  void channel_kinematics(const Vector& d, const Vector& v);
+  /// Relative displacement and rate of every channel for the state (d, v) into delta_,
+  /// rate_; U^T d and U^T v are taken from Ud_, Uv_ when `bridge_projected`.
+  void channel_kinematics(const Vector& d, const Vector& v, bool bridge_projected);
+  /// Modal form: G = U^T A^-1 U from the cached products of the channels' coefficient
+  /// vectors (recomputed only for channels that entered a new deck interval).
+  void modal_influence(const Vector& inverse_diagonal);
   void solve_forces(int na);
 
   const fem::Model& model_;
@@ -92,9 +96,15 @@ class VbiSystem : public integration::SecondOrderSystem {
   long unsettled_steps_ = 0;
 
   // Work arrays of one step, sized in the constructor.
-  Vector ib_, av0_, ab_, av_;
-  Matrix R_;  ///< [-internal force | U], solved in place to [a_b0 | Y]
-  Matrix G_;  ///< U^T A_b^-1 U
+  Vector ib_, av0_;
+  Matrix R_;   ///< full form: [-internal force | U], solved in place to [a_b0 | Y]
+  Matrix X_;   ///< modal form: [d | v | a_b0]
+  Matrix P_;   ///< modal form: U^T X_
+  Matrix DC_;  ///< modal form: A^-1 times the channels' coefficient vectors
+  Matrix Q_;   ///< modal form: coefficients^T A^-1 coefficients (4 count square)
+  bool q_valid_ = false;
+  Vector wf_, Uwf_;  ///< per channel W + F of active channels; bridge load U wf
+  Matrix G_;         ///< U^T A_b^-1 U
   Vector Ud_, Uv_, Uslope_d_, Bd_, Bv_, Uab0_, Bav0_, delta_, rate_;
   Vector f0_, s_, W_, F_, last_force_;
   std::vector<char> act_;

@@ -9,6 +9,7 @@
 
 #include "vbi/core/error.h"
 #include "vbi/road/profile.h"
+#include "vbi/road/sampled.h"
 
 namespace vbi::road {
 namespace {
@@ -76,9 +77,12 @@ struct Record {
   static constexpr double kDx = 0.1;
   RoughnessSpec spec;
   std::vector<double> left;
+  std::vector<double> tabulated;  ///< the same record read from its FFT tabulation (as a run does)
   Record() {
     spec.gd_n0 = iso8608_gd_n0('B', Level::kGeometricMean);
-    left = sample(HarmonicProfile(spec), 0, kN, kDx);
+    auto source = std::make_shared<HarmonicProfile>(spec);
+    left = sample(*source, 0, kN, kDx);
+    tabulated = sample(*tabulate_by_fft(source, 0.0, kN * kDx, 0.02), 0, kN, kDx);
   }
 };
 
@@ -107,10 +111,10 @@ TEST(HarmonicProfile, PaperConventionDoublesTheVariance) {
   EXPECT_NEAR(variance(rb), 2.0 * variance(ra), 1e-9 * variance(ra));
 }
 
-TEST(HarmonicProfile, PeriodogramMatchesThePsdAcrossTheBand) {
+void expect_periodogram_matches_psd(const std::vector<double>& record_heights) {
   const auto& rec = record();
   const std::size_t n = Record::kN;
-  std::vector<std::complex<double>> x(rec.left.begin(), rec.left.end());
+  std::vector<std::complex<double>> x(record_heights.begin(), record_heights.end());
   fft(x);
   const double length = static_cast<double>(n) * Record::kDx;
   // One-sided periodogram G(n_j) = 2 |X_j|^2 dx / N at n_j = j / L.
@@ -134,6 +138,23 @@ TEST(HarmonicProfile, PeriodogramMatchesThePsdAcrossTheBand) {
     const double expected = psd_integral_w2(s.gd_n0, a, b);
     EXPECT_NEAR(measured, expected, 0.05 * expected) << "band " << a << ".." << b << " cycles/m";
   }
+}
+
+TEST(HarmonicProfile, PeriodogramMatchesThePsdAcrossTheBand) {
+  expect_periodogram_matches_psd(record().left);
+}
+
+TEST(TabulatedByFft, PeriodogramMatchesThePsdAcrossTheBand) {
+  // The profile a run actually reads (FFT tabulation, Hermite interpolation) keeps the
+  // ISO 8608 spectrum it was made from, and its variance.
+  const auto& rec = record();
+  expect_periodogram_matches_psd(rec.tabulated);
+  const double expected = psd_integral_w2(rec.spec.gd_n0, rec.spec.n1, rec.spec.n2);
+  EXPECT_NEAR(variance(rec.tabulated), expected, 0.03 * expected);
+  double worst = 0;
+  for (std::size_t i = 0; i < rec.left.size(); ++i)
+    worst = std::max(worst, std::abs(rec.tabulated[i] - rec.left[i]));
+  EXPECT_LT(worst, 1e-8);  // m, against the direct harmonic sum over all 26 km
 }
 
 TEST(HarmonicProfile, IsDeterministicForASeed) {

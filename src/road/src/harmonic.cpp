@@ -70,6 +70,12 @@ HarmonicProfile::HarmonicProfile(const RoughnessSpec& spec) : spec_(spec) {
   weight_right_ = {0.0, std::sqrt(std::max(0.0, 1.0 - c * c))};
 }
 
+std::complex<double> HarmonicProfile::amplitude(std::size_t k, int track) const {
+  const auto t = static_cast<std::size_t>(track != 0);
+  return amp_[k] * (weight_left_[t] * std::polar(1.0, phase_left_[k]) +
+                    weight_right_[t] * std::polar(1.0, phase_right_[k]));
+}
+
 double HarmonicProfile::psd(double n) const {
   // paper Eq. 39, ISO 8608 Eq. (5)
   return spec_.gd_n0 * std::pow(n / kN0, -spec_.waviness);

@@ -178,7 +178,7 @@ std::shared_ptr<const road::Profile> PreparedCase::road(unsigned seed) const {
   } else if (r.roughness) {
     road::RoughnessSpec rs = *r.roughness;
     rs.seed = seed;
-    // Tabulated over the stretch the tyres travel (a few metres beyond), read cheaply every step.
+    // Over the stretch the tyres travel (a few metres beyond).
     double x0 = 1e300, x1 = -1e300;
     for (const auto& v : vehicles_)
       for (std::size_t k = 0; k < v.model.tyres.size(); ++k)
@@ -186,8 +186,10 @@ std::shared_ptr<const road::Profile> PreparedCase::road(unsigned seed) const {
           x0 = std::min(x0, v.tyre_x(k, t));
           x1 = std::max(x1, v.tyre_x(k, t));
         }
-    rough = std::make_shared<road::SampledProfile>(std::make_shared<road::HarmonicProfile>(rs),
-                                                   x0 - 5.0, x1 + 5.0, 0.02);
+    // Tabulated once per realisation by inverse FFTs (exact samples at <= 2 cm), then
+    // read by Hermite interpolation: no harmonic sums in the time loop.
+    rough = road::tabulate_by_fft(std::make_shared<road::HarmonicProfile>(rs), x0 - 5.0, x1 + 5.0,
+                                  0.02);
   }
   if (!rough && r.features.empty()) return nullptr;
   return std::make_shared<road::RoadSurface>(rough, r.features, r.patch_length_m);

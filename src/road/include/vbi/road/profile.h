@@ -1,6 +1,9 @@
 #pragma once
-// The road as a function of station (m along the travel path, 0 at the start of
-// the approach) and wheel track (0 left, 1 right). Heights in m, upward positive.
+// The road as a function of station and wheel track (0 left, 1 right). The station
+// is the global X of the contact point (m), the coordinate the deck and the
+// vehicles use, not a distance from the start of the approach. Heights in m, upward
+// positive.
+#include <complex>
 #include <memory>
 #include <random>
 #include <string>
@@ -54,6 +57,10 @@ class HarmonicProfile : public Profile {
   /// One-sided PSD the profile was made from (m^3).
   double psd(double n) const;
   const RoughnessSpec& spec() const { return spec_; }
+  /// Spatial frequency of harmonic k (cycles/m): n1 + (k + 1/2) dn.
+  double frequency(std::size_t k) const { return n_[k]; }
+  /// Complex amplitude of harmonic k on a track: height = Re sum_k A_k exp(2 pi i n_k x).
+  std::complex<double> amplitude(std::size_t k, int track) const;
 
  private:
   RoughnessSpec spec_;

@@ -1,5 +1,6 @@
 #include "vbi/linsolve/eigen.h"
 
+#include <Spectra/MatOp/SparseGenMatProd.h>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <fmt/format.h>
@@ -12,7 +13,6 @@
 #include <numeric>
 #include <vector>
 
-#include "block_lanczos.h"
 #include "vbi/core/error.h"
 #include "vbi/linsolve/cholmod_factor.h"
 #include "vbi/linsolve/ldlt_factor.h"
@@ -103,6 +103,32 @@ void check_shapes(const SpMat& K, const SpMat& M) {
                                   K.rows(), K.cols(), M.rows(), M.cols()));
 }
 
+/// y = (K - sigma M)^{-1} x by L D L^T (K - sigma M may be indefinite), optionally
+/// followed by the M-orthogonal projection away from already found modes V, so the
+/// Lanczos run sees only the rest of the spectrum (deflation).
+class LdltShiftInvert {
+ public:
+  using Scalar = double;
+  LdltShiftInvert(const SpMat& K, const SpMat& M, CholmodLdlt& f, const Eigen::MatrixXd* V)
+      : K_(K), M_(M), f_(f), V_(V) {}
+  Eigen::Index rows() const { return K_.rows(); }
+  Eigen::Index cols() const { return K_.cols(); }
+  void set_shift(double) {}  // factored by the caller, which also reads the inertia
+  void perform_op(const double* x_in, double* y_out) const {
+    f_.solve(x_in, y_out);
+    if (V_ == nullptr || V_->cols() == 0) return;
+    Eigen::Map<Eigen::VectorXd> y(y_out, rows());
+    const Eigen::VectorXd c = V_->transpose() * (M_ * y);
+    y.noalias() -= *V_ * c;
+  }
+
+ private:
+  const SpMat& K_;
+  const SpMat& M_;
+  CholmodLdlt& f_;
+  const Eigen::MatrixXd* V_;
+};
+
 /// Eigenpairs found around one shift. Every eigenvalue with |lambda - sigma| < radius
 /// is among `values` (Lanczos nearest-to-sigma selection), which is what the Sturm
 /// checks then confirm.
@@ -152,22 +178,31 @@ class Slicer {
         sigma += step;  // exactly on an eigenvalue: any nearby shift serves
       }
     }
-    // Block Lanczos: the solves and the orthogonalisation are matrix-matrix work.
-    detail::NearestPairs pairs;
-    const int want = std::min<int>(nev, static_cast<int>(n));
-    if (detail::nearest_pairs(M_, f_, sigma, want, deflate, 1e-10, 200, pairs)) {
-      EigenPairs r{std::move(pairs.values), std::move(pairs.vectors)};
-      normalise(r, M_);
-      sort_ascending(r);
-      Window w;
-      w.sigma = sigma;
-      w.values = std::move(r.values);
-      w.vectors = std::move(r.vectors);
-      w.radius = (w.values.array() - sigma).abs().maxCoeff();
-      return w;
+    LdltShiftInvert op(K_, M_, f_, deflate);
+    Spectra::SparseGenMatProd<double> bop(M_);
+    Eigen::Index ncv = std::min<Eigen::Index>(n, 2 * static_cast<Eigen::Index>(nev) + 1);
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      Spectra::SymGEigsShiftSolver<LdltShiftInvert, Spectra::SparseGenMatProd<double>,
+                                   Spectra::GEigsMode::ShiftInvert>
+          solver(op, bop, nev, ncv, sigma);
+      solver.init();
+      solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10, Spectra::SortRule::SmallestAlge);
+      if (solver.info() == Spectra::CompInfo::Successful) {
+        EigenPairs r{solver.eigenvalues(), solver.eigenvectors()};
+        normalise(r, M_);
+        sort_ascending(r);
+        Window w;
+        w.sigma = sigma;
+        w.values = std::move(r.values);
+        w.vectors = std::move(r.vectors);
+        w.radius = (w.values.array() - sigma).abs().maxCoeff();
+        return w;
+      }
+      ncv = std::min<Eigen::Index>(n, 2 * ncv);
+      if (ncv <= nev) break;
     }
     throw SolverError(fmt::format(
-        "block shift-invert Lanczos did not converge for {} eigenpairs at shift {:g} (n = {})", nev,
+        "shift-invert Lanczos did not converge for {} eigenpairs at shift {:g} (n = {})", nev,
         sigma, n));
   }
 

@@ -23,12 +23,6 @@ class CholmodLdlt {
   /// Solves A x = b for raw arrays of rows() values (b and x may not alias). Not
   /// thread-safe: the solve workspace lives in the object.
   void solve(const double* b, double* x) const;
-  /// Solves A X = B for the column-major rows() x ncols blocks B and X (may alias) with
-  /// the factor copied out of CHOLMOD: each entry of L is read once per block and
-  /// applied to all ncols right-hand sides (stored row-major inside), so the solve is
-  /// bound by arithmetic rather than by reading L, unlike ncols single solves. The
-  /// result does not depend on ncols or on how a block is split. Not thread-safe.
-  void solve_block(const double* B, double* X, int ncols) const;
   int rows() const;
 
  private:

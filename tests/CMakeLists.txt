@@ -15,7 +15,9 @@ function(vbi_add_test name)
   # A list of labels must reach set_tests_properties as one escaped argument.
   string(REPLACE ";" "\\;" _labels "${ARG_LABELS}")
   gtest_discover_tests(${name}
+    # A run-local mode cache: tests never read or fill the user's (docs/mode-cache.md).
     PROPERTIES LABELS "${_labels}" TIMEOUT ${ARG_TIMEOUT}
+               ENVIRONMENT "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "mode_cache_options.h"
 #include "vbi/core/log.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
@@ -13,11 +14,12 @@ namespace {
 struct ModalArgs {
   std::string scene;
   std::filesystem::path out = "vbi-out";
+  ModeCacheArgs cache;
 };
 
 int run(const ModalArgs& args) {
   auto study = simulation::load_study(args.scene);
-  simulation::run_modal(study, args.out);
+  simulation::run_modal(study, args.out, 10, args.cache.dir());
   log::info("modes written to {}", (args.out / "modes.json").string());
   return 0;
 }
@@ -32,6 +34,7 @@ Command add_modal_command(CLI::App& parent) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--out", args->out, "output folder")->capture_default_str();
+  add_mode_cache_options(*cmd, args->cache);
   return {cmd, [args] { return run(*args); }};
 }
 

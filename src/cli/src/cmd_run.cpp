@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "mode_cache_options.h"
 #include "vbi/core/log.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
@@ -21,6 +22,7 @@ struct RunArgs {
   bool report = true;
   int realisations = 0;
   std::string representation;
+  ModeCacheArgs cache;
 };
 
 int run(const RunArgs& args) {
@@ -34,6 +36,7 @@ int run(const RunArgs& args) {
   options.report = args.report;
   options.realisations_override = args.realisations;
   options.representation_override = args.representation;
+  options.mode_cache = args.cache.dir();
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
@@ -61,6 +64,7 @@ Command add_run_command(CLI::App& parent) {
   cmd->add_option("--representation", args->representation,
                   "bridge representation (overrides the scene)")
       ->check(CLI::IsMember({"modal", "full"}));
+  add_mode_cache_options(*cmd, args->cache);
   return {cmd, [args] { return run(*args); }};
 }
 

@@ -9,6 +9,8 @@
 
 #include "dof_map.h"
 #include "vbi/core/error.h"
+#include "vbi/core/log.h"
+#include "vbi/fem/mode_cache.h"
 #include "vbi/linsolve/eigen.h"
 
 namespace vbi::fem {
@@ -19,8 +21,8 @@ namespace {
 // lowest flexible eigenvalue of any bridge (0.16 Hz would be lambda = 1).
 constexpr double kShift = -1.0;
 
-linsolve::EigenPairs solve_pairs(const Model& model, const AssembledModel& sys, int nev,
-                                 double lambda_max) {
+linsolve::EigenPairs solve_pairs_uncached(const Model& model, const AssembledModel& sys, int nev,
+                                          double lambda_max) {
   try {
     if (lambda_max > 0.0) return linsolve::sliced_eigenpairs(sys.K, sys.M, kShift, lambda_max, nev);
     return linsolve::lowest_eigenpairs(sys.K, sys.M, nev, kShift);
@@ -29,6 +31,26 @@ linsolve::EigenPairs solve_pairs(const Model& model, const AssembledModel& sys, 
         model, sys, detail::build_dof_map(model), -1,
         fmt::format("modal analysis failed ({}): K - sigma M is singular", e.what()));
   }
+}
+
+linsolve::EigenPairs solve_pairs(const Model& model, const AssembledModel& sys, int nev,
+                                 double lambda_max, const ModeCache* cache) {
+  // Every parameter the solver sees is in the key; the solver's version too, so a
+  // change to it invalidates old entries.
+  const std::string request =
+      fmt::format("sliced-lanczos-1 count={} lambda_max={:a} shift={:a}", nev, lambda_max, kShift);
+  std::string key;
+  if (cache) {
+    key = ModeCache::key(sys.K, sys.M, request);
+    if (auto hit = cache->load(key);
+        hit && hit->vectors.rows() == sys.reduced_size() && hit->values.size() <= nev) {
+      log::verbose("modes read from the cache ({})", cache->path_of(key).string());
+      return {std::move(hit->values), std::move(hit->vectors)};
+    }
+  }
+  linsolve::EigenPairs ep = solve_pairs_uncached(model, sys, nev, lambda_max);
+  if (cache) cache->store(key, {ep.values, ep.vectors});
+  return ep;
 }
 
 /// Rigid-body influence vectors on the reduced DOFs for X, Y, Z and rotations about
@@ -55,7 +77,8 @@ Eigen::MatrixXd influence(const Model& model, const detail::DofMap& map) {
 
 }  // namespace
 
-ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const ModalRequest& req) {
+ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const ModalRequest& req,
+                           const ModeCache* cache) {
   if (req.count < 1)
     throw InputError(SourceLocation{}, "modal.count",
                      fmt::format("must be >= 1, got {}", req.count));
@@ -69,9 +92,9 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
     // All modes below f_max in one sliced solve: the Sturm count at lambda_max says how
     // many there are, so no growing of the request is needed.
     const double lambda_max = std::pow(2.0 * std::numbers::pi * req.max_frequency_hz, 2);
-    ep = solve_pairs(model, sys, cap, lambda_max);
+    ep = solve_pairs(model, sys, cap, lambda_max, cache);
   } else {
-    ep = solve_pairs(model, sys, cap, 0.0);
+    ep = solve_pairs(model, sys, cap, 0.0, cache);
   }
 
   const Eigen::Index nm = ep.values.size();
@@ -111,6 +134,52 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
     static const char* const kNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
     r.dominant_direction.emplace_back(kNames[std::max_element(e, e + 4) - e]);
   }
+  return r;
+}
+
+ModalResult selected_modes(const Model& model, const AssembledModel& sys,
+                           const ModalSelection& selection, const ModeCache* cache) {
+  ModalRequest request;
+  if (selection.modes > 0) {
+    request.count = std::max(selection.modes, 10);
+  } else {
+    // A cap well above any bridge's count below a useful f_max; the Sturm count at the
+    // limit decides how many are actually solved for.
+    request.count = 2000;
+    request.max_frequency_hz = selection.max_frequency_hz;
+  }
+  ModalResult modes = modal_analysis(model, sys, request, cache);
+  if (modes.omega.size() < 10 && modes.omega.size() < sys.reduced_size()) {
+    ModalRequest ten;
+    ten.count = std::min(10, sys.reduced_size());
+    modes = modal_analysis(model, sys, ten, cache);
+  }
+  return modes;
+}
+
+int retained_mode_count(const ModalResult& modes, const ModalSelection& selection) {
+  const auto found = static_cast<int>(modes.omega.size());
+  if (selection.modes > 0) return std::min(selection.modes, found);
+  int used = 0;
+  while (used < found && modes.frequency_hz[used] <= selection.max_frequency_hz) ++used;
+  if (used == 0)
+    throw InputError(
+        fmt::format("analysis.max_frequency_hz = {} Hz is below the first mode ({:.3f} Hz)",
+                    selection.max_frequency_hz, found > 0 ? modes.frequency_hz[0] : 0.0));
+  return used;
+}
+
+ModalResult leading_modes(const ModalResult& modes, int count) {
+  const int k = std::clamp(count, 0, static_cast<int>(modes.omega.size()));
+  ModalResult r;
+  r.omega = modes.omega.head(k);
+  r.frequency_hz = modes.frequency_hz.head(k);
+  r.shapes = modes.shapes.leftCols(k);
+  r.shapes_full = modes.shapes_full.leftCols(k);
+  r.effective_mass = modes.effective_mass.topRows(k);
+  r.total_mass = modes.total_mass;
+  r.dominant_direction.assign(modes.dominant_direction.begin(),
+                              modes.dominant_direction.begin() + k);
   return r;
 }
 

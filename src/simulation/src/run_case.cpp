@@ -4,12 +4,14 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
 #include "vbi/coupling/full_bridge.h"
 #include "vbi/coupling/modal_bridge.h"
 #include "vbi/coupling/quasi_static.h"
+#include "vbi/fem/mode_cache.h"
 #include "vbi/road/sampled.h"
 
 namespace vbi::simulation {
@@ -62,46 +64,22 @@ double pass_time(const coupling::VehicleInstance& v, const fem::Deck& deck) {
 
 }  // namespace
 
-PreparedCase::PreparedCase(const CaseSpec& spec) : spec_(spec) {
+PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache)
+    : spec_(spec) {
   const auto& bridge = *spec.bridge;
   fem::validate_deck(bridge.model, bridge.deck);
   system_ = fem::assemble(bridge.model);
   const auto& a = spec.analysis;
 
-  fem::ModalRequest request;
-  if (a.modes > 0) {
-    request.count = std::max(a.modes, 10);
-  } else {
-    request.count = 2000;
-    request.max_frequency_hz = a.max_frequency_hz;
-  }
-  modes_ = fem::modal_analysis(bridge.model, system_, request);
-  if (modes_.omega.size() < 10 && modes_.omega.size() < system_.reduced_size()) {
-    // Always report at least ten frequencies (results contract), even if fewer are retained.
-    fem::ModalRequest ten;
-    ten.count = std::min(10, system_.reduced_size());
-    modes_ = fem::modal_analysis(bridge.model, system_, ten);
-  }
-  if (a.modes > 0) {
-    modes_used_ = std::min<int>(a.modes, static_cast<int>(modes_.omega.size()));
-  } else {
-    modes_used_ = 0;
-    while (modes_used_ < modes_.omega.size() &&
-           modes_.frequency_hz[modes_used_] <= a.max_frequency_hz)
-      ++modes_used_;
-    if (modes_used_ == 0)
-      throw InputError(
-          fmt::format("analysis.max_frequency_hz = {} Hz is below the first mode ({:.3f} Hz)",
-                      a.max_frequency_hz, modes_.frequency_hz[0]));
-  }
+  const fem::ModalSelection selection{a.modes, a.max_frequency_hz};
+  std::optional<fem::ModeCache> cache;
+  if (!mode_cache.empty()) cache.emplace(mode_cache);
+  modes_ = fem::selected_modes(bridge.model, system_, selection, cache ? &*cache : nullptr);
+  modes_used_ = fem::retained_mode_count(modes_, selection);
   Damping damping = resolve_damping(a, modes_, modes_used_);
   double f_high = modes_.frequency_hz[modes_used_ - 1];
   if (a.representation == Representation::kModal) {
-    fem::ModalResult kept = modes_;
-    kept.omega = modes_.omega.head(modes_used_);
-    kept.frequency_hz = modes_.frequency_hz.head(modes_used_);
-    kept.shapes = modes_.shapes.leftCols(modes_used_);
-    kept.shapes_full = modes_.shapes_full.leftCols(modes_used_);
+    const fem::ModalResult kept = fem::leading_modes(modes_, modes_used_);
     Eigen::VectorXd zeta =
         damping.rayleigh ? coupling::rayleigh_modal_damping(kept.omega, damping.a0, damping.a1)
                          : Eigen::VectorXd::Constant(modes_used_, damping.ratio);

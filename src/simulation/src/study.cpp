@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <unsupported/Eigen/FFT>
 
@@ -14,6 +15,7 @@
 #include "vbi/core/log.h"
 #include "vbi/core/progress.h"
 #include "vbi/core/version.h"
+#include "vbi/fem/mode_cache.h"
 #include "vbi/fem/vtk.h"
 #include "vbi/simulation/comparison.h"
 #include "vbi/simulation/outputs.h"
@@ -261,7 +263,7 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
     c.spec = s;
     log::verbose("{}: assembling and analysing the bridge", s->name);
     const auto t_modal = Clock::now();
-    c.prepared = std::make_unique<PreparedCase>(*s);
+    c.prepared = std::make_unique<PreparedCase>(*s, options.mode_cache);
     times[i].modal = seconds_since(t_modal);
     log::verbose("{}: {} DOFs, {} modes retained (up to {:.2f} Hz), dt = {:.4g} s, {} steps",
                  s->name, c.prepared->system().reduced_size(), c.prepared->modes_used(),
@@ -380,24 +382,17 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
   return outcomes;
 }
 
-void run_modal(const StudySpec& study, const fs::path& out, int vtk_modes) {
+void run_modal(const StudySpec& study, const fs::path& out, int vtk_modes,
+               const fs::path& mode_cache) {
   json modes_json;
   json cases = json::array();
+  std::optional<fem::ModeCache> cache;
+  if (!mode_cache.empty()) cache.emplace(mode_cache);
   for (const auto& s : study.cases) {
     auto system = fem::assemble(s.bridge->model);
-    fem::ModalRequest req;
-    if (s.analysis.modes > 0)
-      req.count = std::max(10, s.analysis.modes);
-    else {
-      req.count = 2000;
-      req.max_frequency_hz = s.analysis.max_frequency_hz;
-    }
-    auto modes = fem::modal_analysis(s.bridge->model, system, req);
-    if (modes.omega.size() < 10 && modes.omega.size() < system.reduced_size()) {
-      req = {};
-      req.count = std::min(10, system.reduced_size());
-      modes = fem::modal_analysis(s.bridge->model, system, req);
-    }
+    const auto modes = fem::selected_modes(s.bridge->model, system,
+                                           {s.analysis.modes, s.analysis.max_frequency_hz},
+                                           cache ? &*cache : nullptr);
     fmt::print("{} ({} DOFs)\n{:>5} {:>12} {:>14} {:>12} {:>12} {:>12}\n", s.name,
                system.reduced_size(), "mode", "f [Hz]", "direction", "m_eff,X [%]", "m_eff,Y [%]",
                "m_eff,Z [%]");
@@ -421,13 +416,7 @@ void run_modal(const StudySpec& study, const fs::path& out, int vtk_modes) {
                      {"dominant_direction", modes.dominant_direction},
                      {"effective_mass_kg_xyz", em},
                      {"dofs", system.reduced_size()}});
-    fem::ModalResult shown = modes;
-    int k = std::min<int>(vtk_modes, static_cast<int>(modes.omega.size()));
-    shown.omega = modes.omega.head(k);
-    shown.frequency_hz = modes.frequency_hz.head(k);
-    shown.shapes = modes.shapes.leftCols(k);
-    shown.shapes_full = modes.shapes_full.leftCols(k);
-    shown.effective_mass = modes.effective_mass.topRows(k);
+    const fem::ModalResult shown = fem::leading_modes(modes, vtk_modes);
     fem::write_mode_shapes_vtk(out / "modes", s.name, s.bridge->model, shown);
   }
   modes_json["vbi_version"] = kVersion;

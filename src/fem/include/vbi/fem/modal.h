@@ -27,7 +27,30 @@ struct ModalResult {
   std::vector<std::string> dominant_direction;
 };
 
+class ModeCache;
+
+/// With a cache, the eigenpairs of an identical earlier solve (same K, M and request)
+/// are read instead of computed, and a fresh solve is stored.
 ModalResult modal_analysis(const Model& model, const AssembledModel& system,
-                           const ModalRequest& request);
+                           const ModalRequest& request, const ModeCache* cache = nullptr);
+
+/// A case's modal selection (analysis.modes / analysis.max_frequency_hz), written once
+/// for the runs and for `vbi modal`.
+struct ModalSelection {
+  int modes = 0;                  ///< > 0: retain this many modes ...
+  double max_frequency_hz = 0.0;  ///< ... else every mode up to this frequency (Hz, > 0)
+};
+
+/// The modes a case reports: the selection's modes, and at least ten (results contract:
+/// ten frequencies are always reported) or every mode of a smaller model.
+ModalResult selected_modes(const Model& model, const AssembledModel& system,
+                           const ModalSelection& selection, const ModeCache* cache = nullptr);
+
+/// How many of `modes` the selection retains (a prefix). Throws InputError when a
+/// frequency limit lies below the first mode.
+int retained_mode_count(const ModalResult& modes, const ModalSelection& selection);
+
+/// The first `count` modes, every per-mode field sliced alike.
+ModalResult leading_modes(const ModalResult& modes, int count);
 
 }  // namespace vbi::fem

@@ -1,6 +1,7 @@
 #pragma once
 // Running one case: assemble and analyse the bridge once, then integrate the
 // coupled system for each roughness realisation.
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -57,7 +58,8 @@ struct RealisationResult {
 /// Bridge analysis shared by every realisation of a case.
 class PreparedCase {
  public:
-  explicit PreparedCase(const CaseSpec& spec);
+  /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
+  explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {});
   const CaseSpec& spec() const { return spec_; }
   const fem::AssembledModel& system() const { return system_; }
   const fem::ModalResult& modes() const { return modes_; }

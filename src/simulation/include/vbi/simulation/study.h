@@ -18,6 +18,7 @@ struct StudyOptions {
   int realisations_override = 0;        ///< > 0 replaces every case's Monte Carlo count
   std::string representation_override;  ///< "modal" / "full" / "" (as in the scene)
   std::string scene_display;            ///< how the scene path is written into summary.json
+  std::filesystem::path mode_cache;     ///< mode cache folder (vbi/fem/mode_cache.h); empty: none
 };
 
 struct CaseOutcome {
@@ -31,6 +32,8 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const std::filesystem
                                    const StudyOptions& options);
 
 /// Modal analysis of every case: prints the table, writes DIR/modes.json and VTK mode shapes.
-void run_modal(const StudySpec& study, const std::filesystem::path& out_dir, int vtk_modes = 10);
+/// `mode_cache`: as StudyOptions::mode_cache.
+void run_modal(const StudySpec& study, const std::filesystem::path& out_dir, int vtk_modes = 10,
+               const std::filesystem::path& mode_cache = {});
 
 }  // namespace vbi::simulation

@@ -1,3 +1,3 @@
 # Assembly, factorization and 50-mode extraction for generated space frames, and
 # many-mode extraction (single shift vs spectrum slicing) for the CFST arch bridge.
-vbi_add_bench(bench_fem SOURCES bench_fem.cpp DEPS vbi::fem vbi::linsolve vbi::bridges)
+vbi_add_bench(bench_fem SOURCES bench_fem.cpp DEPS vbi::fem vbi::linsolve vbi::bridges fmt::fmt)

@@ -2,14 +2,18 @@
 // base fixed) at about 1,000, 10,000 and 50,000 DOFs. Run, e.g.:
 //   bench_fem --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "vbi/bridges/cfst_arch.h"
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/modal.h"
+#include "vbi/fem/mode_cache.h"
 #include "vbi/linsolve/cholmod_factor.h"
 #include "vbi/linsolve/eigen.h"
 
@@ -119,6 +123,31 @@ void BM_ArchModesBelow(benchmark::State& state) {
   state.counters["dofs"] = sys.reduced_size();
 }
 
+// All modes below f_max of the arch through fem::modal_analysis: arg 1 = 0 solves, 1
+// reads the eigenpairs from a mode cache filled beforehand (the warm start of a study).
+void BM_ArchModalAnalysis(benchmark::State& state) {
+  static const vbi::bridges::GeneratedBridge bridge =
+      vbi::bridges::generate_cfst_arch(vbi::bridges::CfstArchParameters{});
+  const AssembledModel& sys = arch_system();
+  ModalRequest req;
+  req.count = 2000;
+  req.max_frequency_hz = static_cast<double>(state.range(0));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("vbi-bench-mode-cache-{}", ::getpid());
+  const ModeCache cache(dir);
+  const bool warm = state.range(1) == 1;
+  if (warm) modal_analysis(bridge.model, sys, req, &cache);
+  Eigen::Index modes = 0;
+  for (auto _ : state) {
+    const ModalResult r = modal_analysis(bridge.model, sys, req, warm ? &cache : nullptr);
+    modes = r.omega.size();
+    benchmark::DoNotOptimize(r);
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  state.counters["modes"] = static_cast<double>(modes);
+}
+
 // Fixed iteration counts keep the whole run to about two minutes on two cores.
 BENCHMARK(BM_Assemble)->Unit(benchmark::kMillisecond)->Arg(0)->Iterations(50);
 BENCHMARK(BM_Assemble)->Unit(benchmark::kMillisecond)->Arg(1)->Iterations(10);
@@ -137,6 +166,12 @@ BENCHMARK(BM_ArchModesBelow)
     ->Args({12, 1})
     ->Args({30, 1})
     ->Args({30, 0})
+    ->Iterations(1);
+BENCHMARK(BM_ArchModalAnalysis)
+    ->Unit(benchmark::kSecond)
+    ->ArgNames({"f_max_hz", "cached"})
+    ->Args({12, 0})
+    ->Args({12, 1})
     ->Iterations(1);
 
 }  // namespace

@@ -4,7 +4,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
+#include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 
 #include "vbi/core/error.h"
@@ -150,6 +152,54 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
       sliced_eigenpairs(K, M, -0.1, std::numeric_limits<double>::infinity(), 90, o);
   ASSERT_EQ(lo.values.size(), 90);
   for (int k = 0; k < 90; ++k) EXPECT_NEAR(lo.values[k], lam[k], 1e-8 * lam[k]) << k;
+}
+
+TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
+  // Six uncoupled fixed-fixed spring chains of N unit masses: five identical (every
+  // eigenvalue exactly five-fold) and one 1e-7 stiffer (a cluster 1e-7 wide around
+  // each). Closed form: lambda_j = 2 k (1 - cos(j pi / (N + 1))), j = 1..N (Gantmacher
+  // and Krein, Oscillation Matrices and Kernels, 1950; any text on the discrete string).
+  // Single-vector Lanczos sees one direction per eigenvalue; the Sturm counts must
+  // bring back the other copies.
+  const int N = 60, copies = 6;
+  const double k_cluster = 1.0 + 1e-7;
+  std::vector<Eigen::Triplet<double>> t;
+  SparseMatrix M(N * copies, N * copies);
+  for (int c = 0; c < copies; ++c) {
+    const double k = c == copies - 1 ? k_cluster : 1.0;
+    for (int i = 0; i < N; ++i) {
+      const int r = c * N + i;
+      t.emplace_back(r, r, 2.0 * k);
+      if (i + 1 < N) {
+        t.emplace_back(r, r + 1, -k);
+        t.emplace_back(r + 1, r, -k);
+      }
+      M.insert(r, r) = 1.0;
+    }
+  }
+  SparseMatrix K(N * copies, N * copies);
+  K.setFromTriplets(t.begin(), t.end());
+  auto lambda = [&](int j, double k) {
+    return 2.0 * k * (1.0 - std::cos(j * std::numbers::pi / (N + 1)));
+  };
+  const int levels = 25;  // eigenvalue levels below the limit
+  const double upper = 0.5 * (lambda(levels, k_cluster) + lambda(levels + 1, 1.0));
+  SliceOptions o;
+  o.window_modes = 16;  // smaller than one level's six copies times three: many windows
+  const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
+  ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
+  for (int j = 1; j <= levels; ++j)
+    for (int c = 0; c < copies; ++c) {
+      const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one
+      const double ref = lambda(j, c == copies - 1 ? k_cluster : 1.0);
+      EXPECT_NEAR(ep.values[idx], ref, 1e-10 * ref) << "level " << j << " copy " << c;
+    }
+  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+  EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-8);
+  for (Eigen::Index m = 0; m < ep.values.size(); ++m) {
+    const Eigen::VectorXd v = ep.vectors.col(m);
+    EXPECT_LT((K * v - ep.values[m] * (M * v)).norm(), 1e-8 * (K * v).norm()) << m;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ const std::vector<AddCommand>& all_commands() {
       add_modal_command,
       add_validate_command,
       add_report_command,
+      add_export_command,
   };
   return commands;
 }

@@ -80,6 +80,7 @@ struct Term {
 };
 
 struct SectionSplit {
+  double a;           ///< thin-to-thick ratio used
   double bV, hV, EV;  ///< V rectangle: width along local y, height along local z, modulus
   double bL, hL, EL;  ///< L rectangle
   double rT, tT, GT;  ///< T tube outer radius, wall and shear modulus
@@ -96,6 +97,7 @@ SectionSplit split_section(const Section& s, std::vector<std::string>& notes) {
   const double a2 = a * a, det = 1.0 - a2 * a2;
   const double eiy_v = (eiy - a2 * eiz) / det, eiz_l = (eiz - a2 * eiy) / det;
   SectionSplit p{};
+  p.a = a;
   const double ea_half = 0.5 * s.EA;
   p.hV = std::sqrt(12.0 * eiy_v / ea_half);
   p.bV = a * p.hV;
@@ -163,7 +165,7 @@ class DeckWriter {
   struct StiffElement {
     std::array<int, 3> nodes;
     Vector3d n1;  // a direction normal to the element
-    double side;  // m, square section side
+    double side;  // m, the element length until emit() turns it into the square side
   };
 
   [[noreturn]] static void unsupported(const std::string& what) {
@@ -322,6 +324,17 @@ class DeckWriter {
   }
 
   void collect_masses() {
+    bool trusses = false;
+    for (const Truss& t : m_.trusses) {
+      const int i = ccx(t.node_i), j = ccx(t.node_j);
+      const double ml = m_.sections[static_cast<std::size_t>(t.section)].mass_per_length *
+                        (pos_[idx(j)] - pos_[idx(i)]).norm();
+      mass_[idx(i)] += 0.5 * ml;
+      mass_[idx(j)] += 0.5 * ml;
+      trusses = trusses || ml > 0.0;
+    }
+    if (trusses)
+      note("truss mass is lumped half on each end (vbi: consistent, m L / 6 [2 1; 1 2])");
     for (const PointMass& p : m_.masses) {
       mass_[idx(ccx(p.node))] += p.mass;
       rot_[idx(ccx(p.node))] += p.rotary_inertia.asDiagonal().toDenseMatrix();
@@ -460,12 +473,22 @@ class DeckWriter {
       fmt::print(out, "*ELEMENT, TYPE=B32R, ELSET=R{}\n{}, {}, {}, {}\n", k, ++el, e[0], e[1],
                  e[2]);
     }
-    // Trusses: T3D2, one set per section.
-    std::map<int, std::vector<std::pair<int, int>>> trusses;
-    for (const Truss& t : m_.trusses) trusses[t.section].push_back({ccx(t.node_i), ccx(t.node_j)});
-    for (const auto& [sec, list] : trusses) {
-      fmt::print(out, "*ELEMENT, TYPE=T3D2, ELSET=T{}\n", sec);
+    // Trusses: SPRINGA (axial spring EA / L along the member) with the member mass lumped
+    // on its ends. CalculiX's T3D2 is expanded into a brick that bends, which gives every
+    // suspender local bending modes that vbi's two-node truss does not have.
+    std::map<std::string, std::vector<std::pair<int, int>>> trusses;
+    for (const Truss& t : m_.trusses) {
+      const int i = ccx(t.node_i), j = ccx(t.node_j);
+      const double L = (pos_[idx(j)] - pos_[idx(i)]).norm();
+      trusses[num(m_.sections[static_cast<std::size_t>(t.section)].EA / L)].push_back({i, j});
+    }
+    int truss_set = 0;
+    std::vector<std::pair<std::string, std::string>> truss_cards;
+    for (const auto& [k, list] : trusses) {
+      const std::string set = fmt::format("A{}", truss_set++);
+      fmt::print(out, "*ELEMENT, TYPE=SPRINGA, ELSET={}\n", set);
       for (const auto& [i, j] : list) fmt::print(out, "{}, {}, {}\n", ++el, i, j);
+      truss_cards.push_back({set, k});
     }
     // Springs: SPRING1 (to ground) or SPRING2 (node to node) per DOF, one set per value
     // (each *SPRING card is a CalculiX material).
@@ -519,10 +542,12 @@ class DeckWriter {
       // V: stiff in the x-z shear of its vertical bending; soft in x-y shear, which is what
       // its twist works against where CalculiX holds the section rigid at the nodes (the
       // knots), and which its negligible lateral bending does not need. L the other way.
-      ortho(fmt::format("S{}V", i), p.EV, p.EV, kSoftShear * p.EV, kShearFactor * p.EV, p.EV,
-            p.brick_density_V);
-      ortho(fmt::format("S{}L", i), p.EL, p.EL, kShearFactor * p.EL, kSoftShear * p.EL, p.EL,
-            p.brick_density_L);
+      // In-plane moduli (E2, E3, G23) only keep the thin section from distorting: scaled by
+      // kAspect so the stiffness across the thin side stays of the member's order.
+      ortho(fmt::format("S{}V", i), p.EV, p.a * p.EV, kSoftShear * p.EV, kShearFactor * p.EV,
+            p.a * p.EV, p.brick_density_V);
+      ortho(fmt::format("S{}L", i), p.EL, p.a * p.EL, kShearFactor * p.EL, kSoftShear * p.EL,
+            p.a * p.EL, p.brick_density_L);
       // The tube is stiff in its own plane (E2, E3) so its cross-section cannot distort.
       ortho(fmt::format("S{}T", i), kTorsionAxialFraction * p.EV, p.GT, p.GT, p.GT, p.GT,
             p.brick_density_T);
@@ -550,13 +575,15 @@ class DeckWriter {
                  g, bg.section, num(p.rT), num(p.tT), n1);
     }
     if (!stiff_.empty()) {
-      // One material for all stiff arms, sized on the shortest: its axial, bending and
-      // torsional stiffness are then at least kStiffFactor times the stiffest member's.
-      double e_rigid = 0.0;
-      for (const StiffElement& s : stiff_) {
-        const double d = s.side;
-        e_rigid = std::max(
-            {e_rigid, kStiffFactor * k_trans_ / d, kStiffFactor * 12.0 * k_rot_ / (d * d * d)});
+      // One modulus for all stiff arms, E = kStiffFactor k_trans (Pa for N/m per metre);
+      // each arm's square side s then gives it at least kStiffFactor times the stiffest
+      // member's axial (E s^2 / d), transverse (E s^4 / d^3) and rotational (E s^4 / 3d)
+      // stiffness, so long arms are not needlessly stiffer (conditioning).
+      const double e_rigid = kStiffFactor * k_trans_;
+      for (StiffElement& st : stiff_) {
+        const double d = st.side;
+        st.side = std::max({std::sqrt(d), std::pow(d * d * d, 0.25),
+                            std::pow(3.0 * (k_rot_ / k_trans_) * d, 0.25)});
       }
       fmt::print(out, "*MATERIAL, NAME=RIGID\n*ELASTIC\n{}, 0.\n*DENSITY\n{}\n", num(e_rigid),
                  num(kTokenDensity));
@@ -567,13 +594,7 @@ class DeckWriter {
                    k, num(s.side), num(s.side), num(s.n1[0]), num(s.n1[1]), num(s.n1[2]));
       }
     }
-    for (const auto& [sec, list] : trusses) {
-      const Section& s = m_.sections[static_cast<std::size_t>(sec)];
-      const double area = s.area > 0.0 ? s.area : 0.01;
-      fmt::print(out, "*MATERIAL, NAME=TM{0}\n*ELASTIC\n{1}, 0.\n*DENSITY\n{2}\n", sec,
-                 num(s.EA / area), num(std::max(s.mass_per_length, 1e-6) / area));
-      fmt::print(out, "*SOLID SECTION, ELSET=T{}, MATERIAL=TM{}\n{}\n", sec, sec, num(area));
-    }
+    for (const auto& [set, k] : truss_cards) fmt::print(out, "*SPRING, ELSET={}\n\n{}\n", set, k);
     for (const auto& [set, card] : spring_cards)
       fmt::print(out, "*SPRING, ELSET={}\n{}", set, card);
     for (const auto& [set, value] : mass_cards)

@@ -491,3 +491,39 @@ TEST(CfstArchDynamics, FrequenciesAndTruckDeflectionArePlausible) {
 
 }  // namespace
 }  // namespace vbi::bridges
+
+namespace vbi::bridges {
+namespace {
+
+bool any_contains(const std::vector<std::string>& v, const std::string& what) {
+  for (const auto& s : v)
+    if (s.find(what) != std::string::npos) return true;
+  return false;
+}
+
+// The written assumptions follow the parameters (issue 16 item 4): lane count and width
+// from lane_y_m, the main span's depth ratio from the spans and the rib depth, and the
+// steel grade from the rib's material.
+TEST(CfstArchAssumptions, FollowTheParameters) {
+  CfstArchParameters p;
+  p.deck.lane_y_m = {-3.5, 0.0, 3.5};
+  p.ribs.height_m = 3.7;  // 148 / 3.7 = 40
+  const auto a = generate_cfst_arch(p).assumptions;
+  EXPECT_TRUE(any_contains(a, "3 lanes of 3.5 m"));
+  EXPECT_FALSE(any_contains(a, "four 3.75 m lanes"));
+  EXPECT_TRUE(any_contains(a, "about span/40 for the main span, within the 1/40-1/70"));
+  EXPECT_TRUE(any_contains(a, "Q345 steel and C50 core"));
+  p.ribs.height_m = 1.48;  // span/100: outside the typical range, and the text says so
+  p.deck.lane_y_m = {-2.0, 3.0};
+  p.ribs.concrete = "C40";
+  const auto b = generate_cfst_arch(p).assumptions;
+  EXPECT_TRUE(any_contains(b, "about span/100 for the main span, outside the 1/40-1/70"));
+  EXPECT_TRUE(any_contains(b, "2 lanes of 5 m"));
+  EXPECT_TRUE(any_contains(b, "Q345 steel and C40 core"));
+  const auto d = generate_cfst_arch(CfstArchParameters{}).assumptions;
+  EXPECT_TRUE(any_contains(d, "4 lanes of 3.75 m"));
+  EXPECT_TRUE(any_contains(d, "about span/57"));  // 148 / 2.6 = 56.9
+}
+
+}  // namespace
+}  // namespace vbi::bridges

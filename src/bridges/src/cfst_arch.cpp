@@ -560,15 +560,17 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
       "rise (half-through layout of the paper's Fig. 6a); the ribs spring from the piers and the "
       "abutments, hingeless (fixed), as usual for Chinese CFST arches.",
       p.springing_below_deck_m));
-  say(
-      fmt::format("Twin ribs {} m apart; {} CFST rib, tubes {} x {} m, Q345 steel and {} core, "
-                  "section depth {} m (about "
-                  "span/55 for the main span, within the 1/40-1/70 typical of truss-rib CFST "
-                  "arches of 100-200 m); bending "
-                  "stiffness Es Is + 0.6 Ec Ic (GB 50923-2013); lacing adds {} kg/m per rib.",
-                  B, p.ribs.section == RibSection::kFourTube ? "four-tube truss" : "dumbbell",
-                  p.ribs.tube_diameter_m, p.ribs.tube_wall_m, p.ribs.concrete, p.ribs.height_m,
-                  p.ribs.lacing_mass_kg_m));
+  // Depth-to-span ratio of the main span, against the 1/40-1/70 range the sentence cites.
+  const double span_over_depth = p.spans_m[main_span] / p.ribs.height_m;
+  say(fmt::format(
+      "Twin ribs {} m apart; {} CFST rib, tubes {} x {} m, {} steel and {} core, section depth {} "
+      "m (about span/{:.0f} for the main span, {} the 1/40-1/70 typical of truss-rib CFST arches "
+      "of 100-200 m); bending stiffness Es Is + 0.6 Ec Ic (GB 50923-2013); lacing adds {} kg/m "
+      "per rib.",
+      B, p.ribs.section == RibSection::kFourTube ? "four-tube truss" : "dumbbell",
+      p.ribs.tube_diameter_m, p.ribs.tube_wall_m, p.ribs.steel, p.ribs.concrete, p.ribs.height_m,
+      span_over_depth, span_over_depth >= 40.0 && span_over_depth <= 70.0 ? "within" : "outside",
+      p.ribs.lacing_mass_kg_m));
   say(fmt::format(
       "Rib bracing: {} steel tubes {} x {} m at every {} stations where the rib is at least {} m "
       "above "
@@ -615,10 +617,22 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
       "Non-structural mass: {} m asphalt at {} kg/m^3 over the slab width and {} kg/m per edge for "
       "railings, kerbs and services.",
       p.deck.pavement_thickness_m, p.deck.pavement_density_kg_m3, p.deck.edge_mass_kg_m));
-  say(fmt::format(
-      "Carriageway {} m (four 3.75 m lanes), centred between the ribs; lanes lane-1.. at y = {} m "
-      "(lane-1: the inner lane for traffic towards +X).",
-      p.deck.carriageway_width_m, fmt::join(p.deck.lane_y_m, ", ")));
+  {
+    // Lane count and width from the lane centres: the width is the spacing of neighbouring
+    // centres when they are evenly spaced.
+    std::vector<double> ys = p.deck.lane_y_m;
+    std::sort(ys.begin(), ys.end());
+    std::string lanes = fmt::format("{} lane{}", ys.size(), ys.size() == 1 ? "" : "s");
+    if (ys.size() >= 2) {
+      const double w = ys[1] - ys[0];
+      bool even = w > 0.0;
+      for (std::size_t i = 1; i + 1 < ys.size(); ++i)
+        even = even && std::abs(ys[i + 1] - ys[i] - w) < 1e-6;
+      if (even) lanes = fmt::format("{} lanes of {} m", ys.size(), w);
+    }
+    say(fmt::format("Carriageway {} m ({}), centred between the ribs; lanes lane-1.. at y = {} m.",
+                    p.deck.carriageway_width_m, lanes, fmt::join(p.deck.lane_y_m, ", ")));
+  }
   say(fmt::format(
       "Near the springings, where the rib is below the deck, reinforced concrete columns {} x {} m "
       "carry the cross beams; where the rib is within {} m of the deck plane the cross beam is "
@@ -646,9 +660,20 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
         "slab strip, the strip being the effective flange (transformed section, full shear "
         "connection), continuous over the cross beams.",
         gp.height_m));
-  say("Materials: Q345 steel (GB 50017), concrete grades by GB 50010 moduli; no cracking, creep or "
-      "dead-load "
-      "geometric stiffness (linear model about the unloaded geometry).");
+  {
+    // The steel grades actually used (ribs, bracing, and the longitudinal beams if any).
+    std::vector<std::string> steels{p.ribs.steel};
+    auto add = [&](const std::string& g) {
+      if (std::find(steels.begin(), steels.end(), g) == steels.end()) steels.push_back(g);
+    };
+    add(p.bracing.steel);
+    if (lb != LongitudinalBeams::kNone) add(p.longitudinal_beams.steel);
+    say(
+        fmt::format("Materials: {} steel (GB 50017), concrete grades by GB 50010 moduli; no "
+                    "cracking, creep or dead-load geometric stiffness (linear model about the "
+                    "unloaded geometry).",
+                    fmt::join(steels, ", ")));
+  }
   return o;
 }
 

@@ -2,6 +2,7 @@
 // connectivity and static solvability, mass against a hand sum of the parts, the
 // paper's Table 3 variants changing only what they should, and plausibility of the
 // frequencies and of the static deflection under a truck-sized load.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -523,6 +524,66 @@ TEST(CfstArchAssumptions, FollowTheParameters) {
   const auto d = generate_cfst_arch(CfstArchParameters{}).assumptions;
   EXPECT_TRUE(any_contains(d, "4 lanes of 3.75 m"));
   EXPECT_TRUE(any_contains(d, "about span/57"));  // 148 / 2.6 = 56.9
+}
+
+}  // namespace
+}  // namespace vbi::bridges
+
+namespace vbi::bridges {
+namespace {
+
+double figure(const GeneratedBridge& b, const std::string& name) {
+  for (const auto& f : b.figures)
+    if (f.name == name) return f.value;
+  ADD_FAILURE() << "no figure " << name;
+  return 0.0;
+}
+
+std::vector<double> lowest_frequencies(const GeneratedBridge& b, int n) {
+  const fem::AssembledModel sys = fem::assemble(b.model);
+  fem::ModalRequest r;
+  r.count = n;
+  const fem::ModalResult m = fem::modal_analysis(b.model, sys, r);
+  return {m.frequency_hz.data(), m.frequency_hz.data() + m.frequency_hz.size()};
+}
+
+// Mesh convergence on a cheap pair (docs/mesh-convergence.md): the bridge of
+// tests/simulation/data/arch-coarse.toml (cross beams 10 m apart) meshed with 3 strip lines,
+// 5 m slab and 5 m rib elements, and again with 5 lines, 2.5 m and 2.5 m. Mesh keys must
+// not change the structure (same cross beams, suspenders, columns, mass). The lowest ten
+// frequencies of the coarse mesh lie above the finer one's (a displacement FE model with
+// consistent mass converges from above on a refined mesh; 0.2 % allowed for the grillage,
+// whose 3-line and 5-line forms are not nested) and within 4 % of them (measured: up to
+// 3.4 %, on the rib modes, whose 5 m chords cut the catenary short).
+TEST(CfstArchMesh, LowestFrequenciesConvergeAndTheStructureStays) {
+  CfstArchParameters coarse;
+  coarse.cross_beams.spacing_m = 10.0;
+  coarse.deck.strip_lines = 3;
+  coarse.deck.element_length_m = 5.0;
+  coarse.mesh.rib_element_m = 5.0;
+  CfstArchParameters fine = coarse;
+  fine.deck.strip_lines = 5;
+  fine.deck.element_length_m = 2.5;
+  fine.mesh.rib_element_m = 2.5;
+  const GeneratedBridge a = generate_cfst_arch(coarse), b = generate_cfst_arch(fine);
+  for (const char* f :
+       {"cross beams", "suspenders", "columns on the ribs", "bracing members", "bearings"})
+    EXPECT_EQ(figure(a, f), figure(b, f)) << f;
+  // Only the rib's chords change: 5 m chords are shorter than the 2.5 m ones (measured
+  // 0.18 t of 15,495 t).
+  EXPECT_NEAR(figure(a, "total mass"), figure(b, "total mass"), 2e-5 * figure(b, "total mass"));
+  EXPECT_LT(figure(a, "total mass"), figure(b, "total mass"));
+  EXPECT_GT(b.model.dof_count(), 2 * a.model.dof_count());
+  const auto fa = lowest_frequencies(a, 10), fb = lowest_frequencies(b, 10);
+  ASSERT_EQ(fa.size(), 10u);
+  ASSERT_EQ(fb.size(), 10u);
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    const double rel = (fa[i] - fb[i]) / fb[i];
+    RecordProperty(fmt::format("mode{}_coarse_minus_fine_pct", i + 1),
+                   fmt::format("{:+.3f}", 100 * rel));
+    EXPECT_GT(rel, -0.002) << "mode " << i + 1 << ": " << fa[i] << " Hz against " << fb[i];
+    EXPECT_LT(rel, 0.04) << "mode " << i + 1 << ": " << fa[i] << " Hz against " << fb[i];
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // paper's Table 3 variants changing only what they should, and plausibility of the
 // frequencies and of the static deflection under a truck-sized load.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -469,10 +470,13 @@ TEST(CfstArchDynamics, FrequenciesAndTruckDeflectionArePlausible) {
   std::vector<Response> res;
   for (const auto& c : cases) {
     res.push_back(analyse(generate_cfst_arch(c.p)));
-    std::printf("%-30s truck %.2f mm, 300 kN point %.2f mm; f (Hz):", c.name,
-                res.back().w_truck * 1e3, res.back().w_point * 1e3);
-    for (double f : res.back().f) std::printf(" %.3f", f);
-    std::printf("\n");
+    // Recorded in the gtest output (XML/JSON properties), not printed.
+    RecordProperty(fmt::format("{}_w_truck_mm", c.name),
+                   fmt::format("{:.3f}", res.back().w_truck * 1e3));
+    RecordProperty(fmt::format("{}_w_point_mm", c.name),
+                   fmt::format("{:.3f}", res.back().w_point * 1e3));
+    RecordProperty(fmt::format("{}_f_hz", c.name),
+                   fmt::format("{:.3f}", fmt::join(res.back().f, " ")));
   }
   const Response& o = res[0];
   ASSERT_EQ(o.f.size(), 10u);

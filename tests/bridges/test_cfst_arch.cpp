@@ -2,6 +2,8 @@
 // connectivity and static solvability, mass against a hand sum of the parts, the
 // paper's Table 3 variants changing only what they should, and plausibility of the
 // frequencies and of the static deflection under a truck-sized load.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -468,10 +470,13 @@ TEST(CfstArchDynamics, FrequenciesAndTruckDeflectionArePlausible) {
   std::vector<Response> res;
   for (const auto& c : cases) {
     res.push_back(analyse(generate_cfst_arch(c.p)));
-    std::printf("%-30s truck %.2f mm, 300 kN point %.2f mm; f (Hz):", c.name,
-                res.back().w_truck * 1e3, res.back().w_point * 1e3);
-    for (double f : res.back().f) std::printf(" %.3f", f);
-    std::printf("\n");
+    // Recorded in the gtest output (XML/JSON properties), not printed.
+    RecordProperty(fmt::format("{}_w_truck_mm", c.name),
+                   fmt::format("{:.3f}", res.back().w_truck * 1e3));
+    RecordProperty(fmt::format("{}_w_point_mm", c.name),
+                   fmt::format("{:.3f}", res.back().w_point * 1e3));
+    RecordProperty(fmt::format("{}_f_hz", c.name),
+                   fmt::format("{:.3f}", fmt::join(res.back().f, " ")));
   }
   const Response& o = res[0];
   ASSERT_EQ(o.f.size(), 10u);
@@ -487,6 +492,102 @@ TEST(CfstArchDynamics, FrequenciesAndTruckDeflectionArePlausible) {
   // Every variant stiffens the deck: the static deflection drops.
   for (std::size_t k = 1; k < res.size(); ++k)
     EXPECT_GT(res[k].w_truck, o.w_truck) << cases[k].name;
+}
+
+}  // namespace
+}  // namespace vbi::bridges
+
+namespace vbi::bridges {
+namespace {
+
+bool any_contains(const std::vector<std::string>& v, const std::string& what) {
+  for (const auto& s : v)
+    if (s.find(what) != std::string::npos) return true;
+  return false;
+}
+
+// The written assumptions follow the parameters (issue 16 item 4): lane count and width
+// from lane_y_m, the main span's depth ratio from the spans and the rib depth, and the
+// steel grade from the rib's material.
+TEST(CfstArchAssumptions, FollowTheParameters) {
+  CfstArchParameters p;
+  p.deck.lane_y_m = {-3.5, 0.0, 3.5};
+  p.ribs.height_m = 3.7;  // 148 / 3.7 = 40
+  const auto a = generate_cfst_arch(p).assumptions;
+  EXPECT_TRUE(any_contains(a, "3 lanes of 3.5 m"));
+  EXPECT_FALSE(any_contains(a, "four 3.75 m lanes"));
+  EXPECT_TRUE(any_contains(a, "about span/40 for the main span, within the 1/40-1/70"));
+  EXPECT_TRUE(any_contains(a, "Q345 steel and C50 core"));
+  p.ribs.height_m = 1.48;  // span/100: outside the typical range, and the text says so
+  p.deck.lane_y_m = {-2.0, 3.0};
+  p.ribs.concrete = "C40";
+  const auto b = generate_cfst_arch(p).assumptions;
+  EXPECT_TRUE(any_contains(b, "about span/100 for the main span, outside the 1/40-1/70"));
+  EXPECT_TRUE(any_contains(b, "2 lanes of 5 m"));
+  EXPECT_TRUE(any_contains(b, "Q345 steel and C40 core"));
+  const auto d = generate_cfst_arch(CfstArchParameters{}).assumptions;
+  EXPECT_TRUE(any_contains(d, "4 lanes of 3.75 m"));
+  EXPECT_TRUE(any_contains(d, "about span/57"));  // 148 / 2.6 = 56.9
+}
+
+}  // namespace
+}  // namespace vbi::bridges
+
+namespace vbi::bridges {
+namespace {
+
+double figure(const GeneratedBridge& b, const std::string& name) {
+  for (const auto& f : b.figures)
+    if (f.name == name) return f.value;
+  ADD_FAILURE() << "no figure " << name;
+  return 0.0;
+}
+
+std::vector<double> lowest_frequencies(const GeneratedBridge& b, int n) {
+  const fem::AssembledModel sys = fem::assemble(b.model);
+  fem::ModalRequest r;
+  r.count = n;
+  const fem::ModalResult m = fem::modal_analysis(b.model, sys, r);
+  return {m.frequency_hz.data(), m.frequency_hz.data() + m.frequency_hz.size()};
+}
+
+// Mesh convergence on a cheap pair (docs/mesh-convergence.md): the bridge of
+// tests/simulation/data/arch-coarse.toml (cross beams 10 m apart) meshed with 3 strip lines,
+// 5 m slab and 5 m rib elements, and again with 5 lines, 2.5 m and 2.5 m. Mesh keys must
+// not change the structure (same cross beams, suspenders, columns, mass). The lowest ten
+// frequencies of the coarse mesh lie above the finer one's (a displacement FE model with
+// consistent mass converges from above on a refined mesh; 0.2 % allowed for the grillage,
+// whose 3-line and 5-line forms are not nested) and within 4 % of them (measured: up to
+// 3.4 %, on the rib modes, whose 5 m chords cut the catenary short).
+TEST(CfstArchMesh, LowestFrequenciesConvergeAndTheStructureStays) {
+  CfstArchParameters coarse;
+  coarse.cross_beams.spacing_m = 10.0;
+  coarse.deck.strip_lines = 3;
+  coarse.deck.element_length_m = 5.0;
+  coarse.mesh.rib_element_m = 5.0;
+  CfstArchParameters fine = coarse;
+  fine.deck.strip_lines = 5;
+  fine.deck.element_length_m = 2.5;
+  fine.mesh.rib_element_m = 2.5;
+  const GeneratedBridge a = generate_cfst_arch(coarse), b = generate_cfst_arch(fine);
+  for (const char* f :
+       {"cross beams", "suspenders", "columns on the ribs", "bracing members", "bearings"})
+    EXPECT_EQ(figure(a, f), figure(b, f)) << f;
+  // Only the rib's chords change: 5 m chords are shorter than the 2.5 m ones (measured
+  // 0.18 t of 15,495 t).
+  EXPECT_NEAR(figure(a, "total mass"), figure(b, "total mass"), 2e-5 * figure(b, "total mass"));
+  EXPECT_LT(figure(a, "total mass"), figure(b, "total mass"));
+  EXPECT_GT(b.model.dof_count(), 2 * a.model.dof_count());
+  const auto fa = lowest_frequencies(a, 10), fb = lowest_frequencies(b, 10);
+  ASSERT_EQ(fa.size(), 10u);
+  ASSERT_EQ(fb.size(), 10u);
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    const double rel = (fa[i] - fb[i]) / fb[i];
+    RecordProperty(fmt::format("mode{}_coarse_minus_fine_pct", i + 1),
+                   fmt::format("{:+.3f}", 100 * rel));
+    EXPECT_GT(rel, -0.002) << "mode " << i + 1 << ": " << fa[i] << " Hz against " << fb[i];
+    EXPECT_LT(rel, 0.04) << "mode " << i + 1 << ": " << fa[i] << " Hz against " << fb[i];
+  }
 }
 
 }  // namespace

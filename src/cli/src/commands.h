@@ -20,6 +20,7 @@ Command add_run_command(CLI::App& parent);
 Command add_modal_command(CLI::App& parent);
 Command add_validate_command(CLI::App& parent);
 Command add_report_command(CLI::App& parent);
+Command add_compare_command(CLI::App& parent);
 
 /// Every subcommand, in the order `vbi --help` lists them.
 const std::vector<AddCommand>& all_commands();

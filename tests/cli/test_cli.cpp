@@ -4,9 +4,11 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -326,6 +328,189 @@ TEST(CliRun, SprungMassWritesTheContractFiles) {
   // Files are written atomically: no temporary file may survive a successful run.
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_FALSE(contains(e.path().filename().string(), ".tmp")) << e.path();
+}
+
+// ---------------------------------------------------------------------------
+// Nothing written or deleted outside --out (issue 17, item 1)
+
+// The test scene with rendering on at a tiny size, so frames and an animation are made.
+std::vector<std::string> rendering_scene_lines() {
+  auto lines = valid_scene_lines();
+  replace_line(lines, "enabled = false", "width_px = 32\nheight_px = 18\nfps = 2\nmsaa = 1");
+  return lines;
+}
+
+std::size_t files_in(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.is_regular_file() ? 1 : 0;
+  return n;
+}
+
+TEST(CliSafety, AbsoluteSceneNameIsBadInputAndLeavesThatFolderAlone) {
+  TempDir dir;
+  const fs::path victim = dir.path() / "victim";
+  fs::create_directories(victim);
+  std::ofstream(victim / "keep.txt") << "precious\n";
+  auto lines = rendering_scene_lines();
+  lines.insert(lines.begin(), "name = \"" + victim.string() + "\"");
+  fs::path scene = dir.write("n.toml", joined(lines));
+
+  Result v = run_vbi({"validate", scene.string()});
+  EXPECT_EQ(v.exit_code, 2) << v.out << v.err;
+  EXPECT_TRUE(contains(v.err, scene.string() + ":1:8: name: ")) << v.err;
+
+  Result r = run_vbi({"run", scene.string(), "--out", (dir.path() / "out").string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(victim / "keep.txt"));
+  EXPECT_EQ(files_in(victim), 1u);
+}
+
+TEST(CliSafety, StudyCaseNamedDotDotIsBadInputAndCannotEmptyOut) {
+  TempDir dir;
+  auto lines = rendering_scene_lines();
+  lines.push_back("[[cases]]");
+  lines.push_back("name = \"..\"");
+  const std::string text = joined(lines);
+  fs::path scene = dir.write("study.toml", text);
+  const int line = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+
+  Result v = run_vbi({"validate", scene.string()});
+  EXPECT_EQ(v.exit_code, 2) << v.out << v.err;
+  EXPECT_TRUE(contains(v.err, scene.string() + ":" + std::to_string(line) + ":8: cases[0].name: "))
+      << v.err;
+
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "mine.txt") << "not vbi's\n";
+  for (int run = 0; run < 2; ++run) {
+    Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--quiet"});
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_TRUE(fs::exists(out / "mine.txt")) << "run " << run;
+  }
+}
+
+TEST(CliSafety, RerunRemovesOnlyVbisOwnFrames) {
+  TempDir dir;
+  auto lines = rendering_scene_lines();
+  lines.insert(lines.begin(), "name = \"frames-test\"");
+  fs::path scene = dir.write("f.toml", joined(lines));
+  const fs::path out = dir.path() / "out";
+  const fs::path frames = out / "frames" / "frames-test";
+  fs::create_directories(frames);
+  std::ofstream(frames / "notes.txt") << "mine\n";
+  std::ofstream(frames / "frame_99999.png") << "stale\n";
+  Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--no-report", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(frames / "notes.txt"));
+  EXPECT_FALSE(fs::exists(frames / "frame_99999.png"));
+  EXPECT_TRUE(fs::exists(frames / "frame_00000.png"));
+}
+
+// ---------------------------------------------------------------------------
+// Nonsense that used to pass with exit code 0 (issue 17, item 4)
+
+TEST(CliValidate, NonsenseValuesAreLocatedBadInput) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"elements", "elements = 10\narea_m2 = 1e-300"},             // a near-mechanism
+      {"E_Pa", "E_Pa = 1e308"},                                    // E I overflows to inf
+      {"modes", "modes = 4\ndt_s = 1"},                            // the crossing is one step
+      {"speed_km_h", "speed_km_h = 100.0\nstart_m = 40.0"},        // past the deck end
+      {"speed_km_h", "speed_km_h = 100.0\nname = \"a\\u0000b\""},  // NUL in a name
+  };
+  for (const auto& [prefix, replacement] : cases) {
+    auto lines = valid_scene_lines();
+    replace_line(lines, prefix, replacement);
+    fs::path scene = dir.write("nonsense.toml", joined(lines));
+    Result r = run_vbi({"validate", scene.string()});
+    EXPECT_EQ(r.exit_code, 2) << replacement << ": " << r.out << r.err;
+    EXPECT_TRUE(contains(r.err, scene.string() + ":")) << replacement << ": " << r.err;
+  }
+}
+
+TEST(CliValidate, VehicleStartingOnTheDeckIsAWarning) {
+  TempDir dir;
+  auto lines = valid_scene_lines();
+  int line = replace_line(lines, "speed_km_h", "speed_km_h = 100.0\nstart_m = 5.0") + 1;
+  fs::path scene = dir.write("on-deck.toml", joined(lines));
+  Result r = run_vbi({"validate", scene.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, scene.string() + ":" + std::to_string(line) +
+                                  ":11: vehicles[0].start_m: the vehicle starts on the deck"))
+      << r.err;
+}
+
+// ---------------------------------------------------------------------------
+// The results folder as a whole (issue 17, items 5 and 6)
+
+TEST(CliRun, OutThatIsAFileIsBadInputBeforeSolving) {
+  TempDir dir;
+  fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
+  fs::path file = dir.write("taken", "a file\n");
+  Result r = run_vbi({"run", scene.string(), "--out", file.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "exists and is not a folder")) << r.err;
+  EXPECT_FALSE(contains(r.out, "w_min")) << "solved before checking --out:\n" << r.out;
+  EXPECT_EQ(slurp(file), "a file\n");
+}
+
+TEST(CliRun, LockedOutIsBadInput) {
+  TempDir dir;
+  fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  // Another run holds the folder's lock.
+  int fd = ::open((out / ".vbi-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--quiet"});
+  ::close(fd);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "another vbi run is writing there")) << r.err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+TEST(CliRun, FailedRerunLeavesThePreviousResultsWhole) {
+  TempDir dir;
+  fs::path scene = dir.write("case.toml", joined(valid_scene_lines()));
+  const fs::path out = dir.path() / "out";
+  Result first = run_vbi({"run", scene.string(), "--out", out.string(), "--no-report", "--quiet"});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string summary = slurp(out / "summary.json");
+  const std::string history = slurp(out / "histories" / "case.csv");
+  // The same case, now too long for the work limit once its modes fix the time step: it
+  // fails after the output folder was opened.
+  auto lines = valid_scene_lines();
+  replace_line(lines, "preset", "preset = \"moving-force\"");
+  replace_line(lines, "speed_km_h", "speed_m_s = 1e-6");
+  dir.write("case.toml", joined(lines));
+  Result second = run_vbi({"run", scene.string(), "--out", out.string(), "--quiet"});
+  EXPECT_EQ(second.exit_code, 2) << second.err;
+  EXPECT_EQ(slurp(out / "summary.json"), summary);
+  EXPECT_EQ(slurp(out / "histories" / "case.csv"), history);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string().rfind(".vbi-staging-", 0), 0u) << e.path();
+}
+
+TEST(CliRun, LeftoversOfAKilledRunAreRemovedAndNothingElse) {
+  TempDir dir;
+  fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out / ".vbi-staging-99999" / "histories");
+  std::ofstream(out / ".vbi-staging-99999" / "histories" / "x.csv") << "half\n";
+  fs::create_directories(out / "histories");
+  std::ofstream(out / "histories" / ".ok.tmp4242-0.csv") << "half\n";
+  std::ofstream(out / ".summary.tmp4242-1.json") << "{";
+  std::ofstream(out / ".mine") << "user's\n";
+  std::ofstream(out / "notes.tmp") << "user's\n";
+  Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--no-report", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / ".vbi-staging-99999"));
+  EXPECT_FALSE(fs::exists(out / "histories" / ".ok.tmp4242-0.csv"));
+  EXPECT_FALSE(fs::exists(out / ".summary.tmp4242-1.json"));
+  EXPECT_TRUE(fs::exists(out / ".mine"));
+  EXPECT_TRUE(fs::exists(out / "notes.tmp"));
+  EXPECT_TRUE(fs::exists(out / "histories" / "ok.csv"));
 }
 
 }  // namespace

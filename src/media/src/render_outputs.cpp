@@ -14,15 +14,18 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "vbi/core/atomic_file.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_paths.h"
 #include "vbi/core/progress.h"
 #include "vbi/render/animation.h"
 #include "vbi/render/image.h"
@@ -219,6 +222,19 @@ std::vector<render::CameraKey> camera_keys(const RenderSpec& r) {
   return keys;
 }
 
+// What vbi itself puts in a frames folder: frame_NNNNN.png and, from a killed run, the
+// hidden temporaries of those (see temp_name_for). Nothing else there is ever deleted.
+bool is_frame_file(const std::string& name) {
+  auto frame = [](std::string_view s) {
+    if (s.size() != 15 || s.substr(0, 6) != "frame_" || s.substr(11) != ".png") return false;
+    return std::all_of(s.begin() + 6, s.begin() + 11, [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (frame(name)) return true;
+  // ".frame_NNNNN.tmpPID-K.png"
+  return name.size() > 16 && name.rfind(".frame_", 0) == 0 && name.find(".tmp", 12) == 12 &&
+         name.size() >= 4 && name.substr(name.size() - 4) == ".png";
+}
+
 std::string peak_note(const CaseDraw& d) {
   if (d.traces->empty()) return "still at the first vehicle over mid-deck";
   const double mm = 1e3 * d.traces->front().peak_m;
@@ -354,7 +370,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
       auto settings = settings_for(spec.render, camera, colour_range);
       render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
       fs::path rel = fs::path("stills") / fmt::format("{}-{}.png", spec.name, camera);
-      render::write_png(out / rel, r.render(peak_state()));
+      render::write_png(path_inside(out, rel), r.render(peak_state()));
       stills.push_back(rel.string());
     }
     if (cj) (*cj)["stills"] = stills;
@@ -362,8 +378,9 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     // The frame sequence, its poster (the peak in the animation's own camera) and video.
     auto settings = settings_for(spec.render, spec.render.camera, colour_range);
     settings.camera_path = camera_keys(spec.render);
-    const fs::path dir = out / "frames" / spec.name;
-    fs::remove_all(dir);  // a shorter rerun must not leave stale frames behind
+    const fs::path dir = path_inside(out, fs::path("frames") / spec.name);
+    // A shorter rerun must not leave stale frames behind; only vbi's own files go.
+    remove_outputs_in(out, fs::path("frames") / spec.name, is_frame_file);
     fs::create_directories(dir);
     const auto& t = times[k];
     draw_frames(
@@ -377,14 +394,14 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     fs::path poster = fs::path("animation") / (spec.name + "-poster.png");
     {
       render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
-      render::write_png(out / poster, r.render(peak_state()));
+      render::write_png(path_inside(out, poster), r.render(peak_state()));
     }
     const bool want_preview = &d == baseline || cases.size() == 1;
     fs::path mp4 = fs::path("animation") / (spec.name + ".mp4");
     fs::path preview = want_preview ? fs::path("animation") / (spec.name + ".webp") : fs::path();
     fs::create_directories(out / "animation");
-    auto anim = render::assemble_animation(dir, spec.render.fps, out / mp4,
-                                           preview.empty() ? fs::path() : out / preview);
+    auto anim = render::assemble_animation(dir, spec.render.fps, path_inside(out, mp4),
+                                           preview.empty() ? fs::path() : path_inside(out, preview));
     if (cj) {
       (*cj)["frames"] = {{"folder", (fs::path("frames") / spec.name).string()},
                          {"count", t.size()},
@@ -423,7 +440,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
                          both};
     };
     const fs::path dir = out / "frames" / "side-by-side";
-    fs::remove_all(dir);
+    remove_outputs_in(out, fs::path("frames") / "side-by-side", is_frame_file);
     fs::create_directories(dir);
     draw_frames(side_times.size(), dir, make, progress, done);
     {

@@ -146,7 +146,7 @@ CompareReport compare_results(const fs::path& ref, const fs::path& fresh, const 
   const std::string html = fmt::format(
       "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
       "<title>vbi compare</title><style>body{{font-family:sans-serif;margin:1.5em}}"
-      "td{{vertical-align:top;padding:4px}}img{{max-width:32vw}}</style></head><body>\n"
+      "td{{vertical-align:top;padding:4px}}img{{max-width:30vw}}</style></head><body>\n"
       "<h1>vbi compare</h1><p>{} of {} images outside tolerance (a pixel fails when a "
       "channel differs by more than {}; an image fails when more than {:.3g} % of its pixels "
       "fail).</p><p>reference: {}<br>new: {}</p>\n"

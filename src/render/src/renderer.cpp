@@ -1080,6 +1080,9 @@ Camera Renderer::Impl::camera_for(const std::string& preset, const FrameState& f
   if (!frame.vehicles.empty()) {
     focus = frame.vehicles.front().reference_position;
     direction = frame.vehicles.front().direction;
+    // Ride with the amplified deck under the vehicle, so a close camera keeps the truck
+    // in frame however far the deck is drawn to sag.
+    focus->z() += amplification * deck_vertical(focus->x(), focus->y(), frame.bridge_displacement);
   }
   if (preset.empty() && !settings.camera_path.empty())
     return camera_on_path(settings.camera_path, frame.time_s, extent, aspect, focus, direction);

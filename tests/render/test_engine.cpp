@@ -184,8 +184,7 @@ TEST(Renderer, LongTitlesStayClearOfTheColourBar) {
   std::size_t first = 6;
   while (first < list.overlay.size() && list.overlay[first].u >= 0) ++first;
   ASSERT_LE(first + 6, list.overlay.size());
-  for (std::size_t k = first; k < first + 6; ++k)
-    bar_left = std::min(bar_left, list.overlay[k].x);
+  for (std::size_t k = first; k < first + 6; ++k) bar_left = std::min(bar_left, list.overlay[k].x);
   EXPECT_LT(text_right, bar_left);
   // The title wraps onto a second line (then is cut): title x2, time, factors = 4 lines
   // of 360/32 ~ 11 px each, plus padding, well under the six a runaway wrap would take.
@@ -217,6 +216,47 @@ TEST(Camera, PresetsLookAtTheBridgeAndUnknownNamesAreRejected) {
     EXPECT_NE(std::string(err.what()).find("did you mean 'three-quarter'"), std::string::npos)
         << err.what();
   }
+}
+
+}  // namespace
+}  // namespace vbi::render
+
+namespace vbi::render {
+namespace {
+
+// Key frames blend with a smoothstep: at the middle of a segment w = 0.5 (the mean of
+// the two keys), at a quarter w = 3u^2 - 2u^3 = 0.15625 (u = 1/4); before
+// the first and after the last key the camera holds.
+TEST(Camera, PathBlendsKeysWithASmoothstepAndHoldsAtTheEnds) {
+  SceneExtent e;
+  e.min = Eigen::Vector3d(0, -5, 0);
+  e.max = Eigen::Vector3d(40, 5, 12);
+  e.deck_x_end = 40;
+  CameraKey a, b;
+  a.time_s = 1;
+  a.eye = Eigen::Vector3d(0, -50, 10);
+  a.target = Eigen::Vector3d(0, 0, 0);
+  a.fov_y_deg = 20;
+  b.time_s = 3;
+  b.eye = Eigen::Vector3d(40, -50, 30);
+  b.target = Eigen::Vector3d(40, 0, 0);
+  b.fov_y_deg = 40;
+  const std::vector<CameraKey> path{a, b};
+  const Camera mid = camera_on_path(path, 2.0, e, 16.0 / 9.0, std::nullopt);
+  EXPECT_NEAR(mid.eye.x(), 20.0, 1e-9);
+  EXPECT_NEAR(mid.eye.z(), 20.0, 1e-9);
+  EXPECT_NEAR(mid.fov_y_deg, 30.0, 1e-9);
+  const Camera quarter = camera_on_path(path, 1.5, e, 16.0 / 9.0, std::nullopt);
+  EXPECT_NEAR(quarter.eye.x(), 40.0 * 0.15625, 1e-9);
+  EXPECT_NEAR(camera_on_path(path, 0.0, e, 1.0, std::nullopt).eye.x(), 0.0, 1e-12);
+  EXPECT_NEAR(camera_on_path(path, 9.0, e, 1.0, std::nullopt).target.x(), 40.0, 1e-12);
+  // A preset key follows the vehicle: two instants, two different eyes.
+  CameraKey t;
+  t.preset = "tracking";
+  const std::vector<CameraKey> follow{t};
+  const Camera c1 = camera_on_path(follow, 0, e, 1.0, Eigen::Vector3d(10, 0, 3));
+  const Camera c2 = camera_on_path(follow, 0, e, 1.0, Eigen::Vector3d(20, 0, 3));
+  EXPECT_NEAR(c2.eye.x() - c1.eye.x(), 10.0, 1e-9);
 }
 
 }  // namespace

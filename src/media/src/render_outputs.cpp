@@ -208,6 +208,19 @@ render::RenderSettings settings_for(const RenderSpec& r, const std::string& came
   return s;
 }
 
+// What vbi itself puts in a frames folder: frame_NNNNN.png and, from a killed run, the
+// hidden temporaries of those (see temp_name_for). Nothing else there is ever deleted.
+bool is_frame_file(const std::string& name) {
+  auto frame = [](std::string_view s) {
+    if (s.size() != 15 || s.substr(0, 6) != "frame_" || s.substr(11) != ".png") return false;
+    return std::all_of(s.begin() + 6, s.begin() + 11, [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (frame(name)) return true;
+  // ".frame_NNNNN.tmpPID-K.png"
+  return name.size() > 16 && name.rfind(".frame_", 0) == 0 && name.find(".tmp", 12) == 12 &&
+         name.size() >= 4 && name.substr(name.size() - 4) == ".png";
+}
+
 std::vector<render::CameraKey> camera_keys(const RenderSpec& r) {
   std::vector<render::CameraKey> keys;
   for (const auto& k : r.camera_path) {
@@ -220,19 +233,6 @@ std::vector<render::CameraKey> camera_keys(const RenderSpec& r) {
     keys.push_back(std::move(c));
   }
   return keys;
-}
-
-// What vbi itself puts in a frames folder: frame_NNNNN.png and, from a killed run, the
-// hidden temporaries of those (see temp_name_for). Nothing else there is ever deleted.
-bool is_frame_file(const std::string& name) {
-  auto frame = [](std::string_view s) {
-    if (s.size() != 15 || s.substr(0, 6) != "frame_" || s.substr(11) != ".png") return false;
-    return std::all_of(s.begin() + 6, s.begin() + 11, [](char c) { return c >= '0' && c <= '9'; });
-  };
-  if (frame(name)) return true;
-  // ".frame_NNNNN.tmpPID-K.png"
-  return name.size() > 16 && name.rfind(".frame_", 0) == 0 && name.find(".tmp", 12) == 12 &&
-         name.size() >= 4 && name.substr(name.size() - 4) == ".png";
 }
 
 std::string peak_note(const CaseDraw& d) {
@@ -400,8 +400,9 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     fs::path mp4 = fs::path("animation") / (spec.name + ".mp4");
     fs::path preview = want_preview ? fs::path("animation") / (spec.name + ".webp") : fs::path();
     fs::create_directories(out / "animation");
-    auto anim = render::assemble_animation(dir, spec.render.fps, path_inside(out, mp4),
-                                           preview.empty() ? fs::path() : path_inside(out, preview));
+    auto anim =
+        render::assemble_animation(dir, spec.render.fps, path_inside(out, mp4),
+                                   preview.empty() ? fs::path() : path_inside(out, preview));
     if (cj) {
       (*cj)["frames"] = {{"folder", (fs::path("frames") / spec.name).string()},
                          {"count", t.size()},
@@ -439,7 +440,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
                          &side_times,
                          both};
     };
-    const fs::path dir = out / "frames" / "side-by-side";
+    const fs::path dir = path_inside(out, fs::path("frames") / "side-by-side");
     remove_outputs_in(out, fs::path("frames") / "side-by-side", is_frame_file);
     fs::create_directories(dir);
     draw_frames(side_times.size(), dir, make, progress, done);
@@ -447,11 +448,12 @@ void render_outputs(const fs::path& out, const StudySpec& study,
       std::vector<double> at_peak{baseline->peak_time};
       auto painter = make();
       painter.times = &at_peak;
-      render::write_png(out / "animation" / "side-by-side-poster.png", painter(0));
+      render::write_png(path_inside(out, fs::path("animation") / "side-by-side-poster.png"),
+                        painter(0));
       summary["side_by_side_poster"] = "animation/side-by-side-poster.png";
     }
     fs::path mp4 = fs::path("animation") / "side-by-side.mp4";
-    auto anim = render::assemble_animation(dir, rs.fps, out / mp4, {});
+    auto anim = render::assemble_animation(dir, rs.fps, path_inside(out, mp4), {});
     if (anim.made) summary["side_by_side"] = mp4.string();
     summary["side_by_side_cases"] = {baseline->c->spec->name, partner->c->spec->name};
     show_notice(anim);

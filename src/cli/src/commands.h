@@ -21,6 +21,7 @@ Command add_modal_command(CLI::App& parent);
 Command add_validate_command(CLI::App& parent);
 Command add_report_command(CLI::App& parent);
 Command add_export_command(CLI::App& parent);
+Command add_compare_command(CLI::App& parent);
 
 /// Every subcommand, in the order `vbi --help` lists them.
 const std::vector<AddCommand>& all_commands();

@@ -9,6 +9,7 @@ const std::vector<AddCommand>& all_commands() {
       add_validate_command,
       add_report_command,
       add_export_command,
+      add_compare_command,
   };
   return commands;
 }

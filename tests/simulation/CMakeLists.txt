@@ -3,3 +3,4 @@ vbi_add_test(test_comparison SOURCES test_comparison.cpp DEPS vbi::simulation LA
 vbi_add_test(test_coupled SOURCES test_coupled.cpp DEPS vbi::simulation vbi::scene LABELS unit)
 vbi_add_test(test_verification SOURCES test_verification.cpp DEPS vbi::simulation vbi::fem LABELS verification TIMEOUT 1200)
 vbi_add_test(test_arch_truncation SOURCES test_arch_truncation.cpp DEPS vbi::simulation LABELS verification TIMEOUT 1200)
+vbi_add_test(test_accelerating SOURCES test_accelerating.cpp DEPS vbi::simulation LABELS verification TIMEOUT 600)

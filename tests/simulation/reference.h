@@ -5,6 +5,7 @@
 // linear springs, classical fourth-order Runge-Kutta (not Newmark), and
 // Fryba's closed-form series for the moving constant force.
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <vector>
 
@@ -45,6 +46,7 @@ struct ReferenceAxle {
   double offset = 0.0;  ///< m behind the front axle (>= 0)
   double lever = 0.0;   ///< m, signed distance ahead of the centre of mass
   double k = 0.0;       ///< N/m
+  double c = 0.0;       ///< N s/m (tyre damper)
 };
 
 struct ReferenceVehicle {
@@ -64,10 +66,33 @@ struct ReferenceResult {
   std::vector<double> t, w_mid, body_acc;
 };
 
+/// Front-axle motion: x(t) = v0 t + a t^2 / 2 (a >= 0 here: the accelerating case), and a
+/// road r(x) with slope r'(x) under every axle (x in beam coordinates, support at 0).
+struct ReferenceMotion {
+  double v0 = 0.0;                                 ///< m/s
+  double a = 0.0;                                  ///< m/s^2, >= 0
+  std::function<double(double)> road, road_slope;  ///< m, -; empty = smooth
+  /// Tyre damper rate includes the convective deck term v dw/dx (the full time derivative of
+  /// the deck height under the moving wheel).
+  bool deck_slope_in_damper = true;
+};
+
+inline ReferenceResult modal_series_reference(const ReferenceBeam& beam,
+                                              const ReferenceVehicle& veh,
+                                              const ReferenceMotion& motion, double dt);
+
 /// The vehicle starts in static equilibrium on a rigid road with its front axle at
 /// x = 0; the run ends when the last axle leaves the beam.
 inline ReferenceResult modal_series_reference(const ReferenceBeam& beam,
                                               const ReferenceVehicle& veh, double v, double dt) {
+  return modal_series_reference(beam, veh, ReferenceMotion{v, 0.0, {}, {}, true}, dt);
+}
+
+/// The same with the motion law and road of `motion`. The tyre force is
+/// F = k (w + r - u) + c d/dt (w + r - u), d/dt w(x(t), t) = w_t + x' w_x, d/dt r = x' r'.
+inline ReferenceResult modal_series_reference(const ReferenceBeam& beam,
+                                              const ReferenceVehicle& veh,
+                                              const ReferenceMotion& motion, double dt) {
   const double pi = std::numbers::pi, g = 9.81;
   const int N = beam.modes;
   const bool pitch = veh.inertia > 0.0;
@@ -91,14 +116,24 @@ inline ReferenceResult modal_series_reference(const ReferenceBeam& beam,
     dy.assign(S, 0.0);
     double zdd = 0, thdd = 0;
     std::vector<double> force(N, 0.0);
+    const double xf = motion.v0 * t + 0.5 * motion.a * t * t, xd = motion.v0 + motion.a * t;
     for (std::size_t a = 0; a < na; ++a) {
-      double x = v * t - veh.axles[a].offset;
+      double x = xf - veh.axles[a].offset;
       bool on = x >= 0.0 && x <= beam.L;
-      double w = 0.0;
+      double w = 0.0, w_rate = 0.0;
       if (on)
-        for (int n = 0; n < N; ++n) w += y[n] * std::sin((n + 1) * pi * x / beam.L);
+        for (int n = 0; n < N; ++n) {
+          const double kn = (n + 1) * pi / beam.L;
+          w += y[n] * std::sin(kn * x);
+          w_rate += y[N + n] * std::sin(kn * x);
+          if (motion.deck_slope_in_damper) w_rate += xd * y[n] * kn * std::cos(kn * x);
+        }
+      const double r = motion.road ? motion.road(x) : 0.0;
+      const double r_rate = motion.road_slope ? xd * motion.road_slope(x) : 0.0;
       double u = y[2 * N] + veh.axles[a].lever * y[2 * N + 2];
-      double F = veh.axles[a].k * (w - u);  // compression positive, relative to static
+      double ud = y[2 * N + 1] + veh.axles[a].lever * y[2 * N + 3];
+      // Compression positive, relative to static.
+      double F = veh.axles[a].k * (w + r - u) + veh.axles[a].c * (w_rate + r_rate - ud);
       zdd += F / veh.mass;
       if (pitch) thdd += veh.axles[a].lever * F / veh.inertia;
       if (on)
@@ -117,7 +152,12 @@ inline ReferenceResult modal_series_reference(const ReferenceBeam& beam,
   };
   double last_offset = 0;
   for (const auto& a : veh.axles) last_offset = std::max(last_offset, a.offset);
-  const double t_end = (beam.L + last_offset) / v;
+  // Last axle leaves the beam: v0 t + a t^2 / 2 = L + offset.
+  const double s_end = beam.L + last_offset;
+  const double t_end =
+      motion.a > 0.0
+          ? 2.0 * s_end / (motion.v0 + std::sqrt(motion.v0 * motion.v0 + 2.0 * motion.a * s_end))
+          : s_end / motion.v0;
   const long steps = static_cast<long>(std::ceil(t_end / dt));
   const double h = t_end / static_cast<double>(steps);
   std::vector<double> y(S, 0.0), k1, k2, k3, k4, tmp(S);

@@ -28,9 +28,15 @@ std::vector<double> quasi_static_history(const InfluenceLine& line,
   out.reserve(times_s.size());
   for (double t : times_s) {
     double w = 0.0;
-    for (const auto& v : vehicles)
-      for (std::size_t k = 0; k < v.model.tyres.size(); ++k)
-        w += v.assembled.static_load[k] * line.at(v.tyre_x(k, t), v.tyre_y(k));
+    for (const auto& v : vehicles) {
+      // Static tyre loads re-balanced by the longitudinal inertia (docs/vehicle-motion.md).
+      const double a = v.acceleration_at(t);
+      for (std::size_t k = 0; k < v.model.tyres.size(); ++k) {
+        const double shift =
+            k < v.assembled.load_transfer.size() ? a * v.assembled.load_transfer[k] : 0.0;
+        w += (v.assembled.static_load[k] + shift) * line.at(v.tyre_x(k, t), v.tyre_y(k));
+      }
+    }
     out.push_back(w);
   }
   return out;

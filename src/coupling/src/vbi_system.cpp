@@ -10,7 +10,23 @@
 namespace vbi::coupling {
 
 double VehicleInstance::tyre_x(std::size_t tyre, double t) const {
-  return start_x + direction * (speed * t + model.tyres[tyre].position.x());
+  return reference_x(t) + direction * model.tyres[tyre].position.x();
+}
+
+double VehicleInstance::reference_x(double t) const {
+  return start_x + direction * (motion.empty() ? speed * t : motion.distance(t));
+}
+
+double VehicleInstance::speed_at(double t) const {
+  return motion.empty() ? speed : motion.speed(t);
+}
+
+double VehicleInstance::acceleration_at(double t) const {
+  return motion.empty() ? 0.0 : motion.acceleration(t);
+}
+
+double VehicleInstance::time_to_travel(double s) const {
+  return motion.empty() ? s / speed : motion.time_at(s);
 }
 
 double VehicleInstance::tyre_y(std::size_t tyre) const {
@@ -118,7 +134,7 @@ void VbiSystem::update_channels(double t) {
     if (ch.vertical && road_) {
       int track = v.tyre_track(ch.tyre);
       ch.r = road_->height(x, track);
-      ch.r_rate = road_->slope(x, track) * v.direction * v.speed;
+      ch.r_rate = road_->slope(x, track) * v.direction * v.speed_at(t);
     } else {
       ch.r = ch.r_rate = 0.0;
     }
@@ -134,16 +150,29 @@ double VbiSystem::channel_delta(const Channel& ch, const Vector& d, const Vector
   return delta;
 }
 
+Vector VbiSystem::inertia_load(double t) const {
+  Vector q = Vector::Zero(vehicle_dofs_);
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const auto& v = vehicles_[k];
+    const double a = v.acceleration_at(t);
+    if (a != 0.0 && v.assembled.size() > 0)
+      q.segment(vehicle_offset_[k] - bridge_size_, v.assembled.size()) =
+          a * v.assembled.inertia_load;
+  }
+  return q;
+}
+
 Vector VbiSystem::equilibrium_state(double t) const {
   Vector x = Vector::Zero(vehicle_dofs_);
-  if (vehicle_dofs_ == 0 || !road_) return x;
-  // (K_v + sum k B B^T) x = sum k B r: the vehicle resting on the rough, undeformed road.
+  if (vehicle_dofs_ == 0) return x;
+  // (K_v + sum k B B^T) x = sum k B r + Q_inertia: the vehicle resting on the rough, undeformed
+  // road, pitched by its longitudinal inertia if it accelerates at t.
   Matrix K = Kv_;
-  Vector f = Vector::Zero(vehicle_dofs_);
+  Vector f = inertia_load(t);
   for (const auto& ch : channels_) {
     if (!ch.vertical) continue;
     const auto& v = vehicles_[ch.vehicle];
-    double r = road_->height(v.tyre_x(ch.tyre, t), v.tyre_track(ch.tyre));
+    double r = road_ ? road_->height(v.tyre_x(ch.tyre, t), v.tyre_track(ch.tyre)) : 0.0;
     K += ch.k * ch.B * ch.B.transpose();
     f += ch.k * r * ch.B;
   }
@@ -178,7 +207,7 @@ void VbiSystem::initial_acceleration(double t0, const Vector& d0, const Vector& 
   a0.head(bridge_size_) =
       fb.squaredNorm() > 0 ? bridge_.solve_mass(fb) : Vector::Zero(bridge_size_);
   if (vehicle_dofs_ > 0) {
-    fv -= Cv_ * v0.tail(vehicle_dofs_) + Kv_ * d0.tail(vehicle_dofs_);
+    fv += inertia_load(t0) - Cv_ * v0.tail(vehicle_dofs_) - Kv_ * d0.tail(vehicle_dofs_);
     a0.tail(vehicle_dofs_) = Mv_.ldlt().solve(fv);
   }
 }
@@ -200,7 +229,7 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
   bridge_.internal_force(dp.head(nb), vp.head(nb), ib);
   Vector ab0 = bridge_.solve(-ib);
   Vector av0 = Vector::Zero(nv);
-  if (nv > 0) av0 = Av_factor_.solve(-(Cv_ * vp.tail(nv) + Kv_ * dp.tail(nv)));
+  if (nv > 0) av0 = Av_factor_.solve(inertia_load(t) - Cv_ * vp.tail(nv) - Kv_ * dp.tail(nv));
 
   // Influence of unit channel forces: Y = A_b^-1 U (bridge), Z = A_v^-1 B (vehicles).
   std::vector<int> deck_channels;

@@ -24,7 +24,7 @@ render::FrameState frame_state(const CaseOutcome& c, const FrameRecord& f) {
   render::FrameState s;
   s.time_s = f.t;
   s.title = c.spec->label;
-  s.speed_m_s = c.spec->vehicles.empty() ? 0.0 : c.spec->vehicles.front().speed_m_s;
+  s.speed_m_s = c.prepared->vehicles().empty() ? 0.0 : c.prepared->vehicles().front().speed_at(f.t);
   s.bridge_displacement = c.prepared->bridge().full_displacement(f.bridge);
   const auto& vehicles = c.prepared->vehicles();
   for (std::size_t k = 0; k < vehicles.size(); ++k) {
@@ -33,8 +33,8 @@ render::FrameState frame_state(const CaseOutcome& c, const FrameRecord& f) {
     vf.model = &v.model;
     vf.assembled = &v.assembled;
     vf.direction = v.direction;
-    vf.reference_position = Eigen::Vector3d(v.start_x + v.direction * v.speed * f.t, v.lane_y,
-                                            c.spec->bridge->deck.surface_z_offset);
+    vf.reference_position =
+        Eigen::Vector3d(v.reference_x(f.t), v.lane_y, c.spec->bridge->deck.surface_z_offset);
     vf.dofs = f.vehicles[k];
     s.vehicles.push_back(std::move(vf));
   }
@@ -67,7 +67,7 @@ std::size_t still_frame(const CaseOutcome& c) {
   double best_d = 1e300;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     // The truck's middle over the point: its reference (front axle) a few metres past it.
-    double d = std::abs(v.start_x + v.direction * (v.speed * frames[i].t) - x - 3.0 * v.direction);
+    double d = std::abs(v.reference_x(frames[i].t) - x - 3.0 * v.direction);
     if (d < best_d) best_d = d, best = i;
   }
   return best;

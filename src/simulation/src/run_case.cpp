@@ -11,6 +11,7 @@
 #include "vbi/coupling/modal_bridge.h"
 #include "vbi/coupling/quasi_static.h"
 #include "vbi/road/sampled.h"
+#include "vbi/simulation/motion_input.h"
 
 namespace vbi::simulation {
 
@@ -49,13 +50,18 @@ Damping resolve_damping(const AnalysisSpec& a, const fem::ModalResult& modes, in
   return d;
 }
 
-double pass_time(const coupling::VehicleInstance& v, const fem::Deck& deck) {
-  // Time for the vehicle's last tyre to leave the deck.
+// Time for the vehicle's last tyre to leave the deck. A vehicle that comes to rest before
+// that ends its part of the run `settle_s` after it stops (docs/vehicle-motion.md).
+double pass_time(const coupling::VehicleInstance& v, const fem::Deck& deck, double settle_s) {
   double t_max = 0;
   for (std::size_t k = 0; k < v.model.tyres.size(); ++k) {
     double x0 = v.tyre_x(k, 0.0);
     double exit = v.direction > 0 ? deck.x_end : deck.x_start;
-    t_max = std::max(t_max, (exit - x0) * v.direction / v.speed);
+    double need = (exit - x0) * v.direction;
+    if (need <= 0) continue;
+    double t = v.time_to_travel(need);
+    if (!std::isfinite(t)) return v.motion.stop_time() + settle_s;
+    t_max = std::max(t_max, t);
   }
   return t_max;
 }
@@ -116,6 +122,7 @@ PreparedCase::PreparedCase(const CaseSpec& spec) : spec_(spec) {
     vi.model = vs.model;
     vi.assembled = vehicle::assemble(vs.model);
     vi.speed = vs.speed_m_s;
+    vi.motion = motion_of(vs);
     vi.direction = vs.direction;
     vi.lane_y = vs.lane_y;
     vi.start_x =
@@ -141,8 +148,10 @@ PreparedCase::PreparedCase(const CaseSpec& spec) : spec_(spec) {
         "{}: Newmark beta = {:g}, gamma = {:g} is only conditionally stable and dt = {:g} s "
         "exceeds its limit",
         spec.name, a.newmark.beta, a.newmark.gamma, dt_);
+  // A vehicle stopping on the bridge: two periods of the first mode for the deck's rebound.
+  const double settle_s = 2.0 / modes_.frequency_hz[0];
   double t_end = 0;
-  for (const auto& v : vehicles_) t_end = std::max(t_end, pass_time(v, bridge.deck));
+  for (const auto& v : vehicles_) t_end = std::max(t_end, pass_time(v, bridge.deck, settle_s));
   if (!(t_end > 0))
     throw InputError("no vehicle reaches the end of the deck: check start_m and direction");
   t_end += a.tail_s;
@@ -153,7 +162,8 @@ PreparedCase::PreparedCase(const CaseSpec& spec) : spec_(spec) {
     // (a few cm of travel) that the minimum is not missed.
     std::vector<double> times;
     double v_max = 0;
-    for (const auto& v : vehicles_) v_max = std::max(v_max, v.speed);
+    for (const auto& v : vehicles_)
+      v_max = std::max(v_max, v.motion.empty() ? v.speed : v.motion.max_speed(end_time_s()));
     const double dt_qs = 0.02 / v_max;
     for (double t = 0; t <= end_time_s(); t += dt_qs) times.push_back(t);
     for (const auto& p : bridge.probes) {

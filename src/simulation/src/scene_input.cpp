@@ -11,6 +11,7 @@
 #include "vbi/core/data_paths.h"
 #include "vbi/core/error.h"
 #include "vbi/simulation/bridge_input.h"
+#include "vbi/simulation/motion_input.h"
 #include "vbi/simulation/road_input.h"
 #include "vbi/simulation/vehicle_input.h"
 
@@ -121,11 +122,6 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
         "expected a vehicle preset name (scenes/vehicles/NAME.toml) or a [vehicles.model] table");
   }
   v.name = t.string("name", v.model.name.empty() ? fmt::format("vehicle-{}", index) : v.model.name);
-  bool has_kmh = t.has("speed_km_h"), has_ms = t.has("speed_m_s");
-  if (has_kmh == has_ms)
-    t.fail(has_kmh ? "speed_m_s" : "speed_km_h", "give exactly one of speed_km_h and speed_m_s");
-  v.speed_m_s = has_kmh ? t.number("speed_km_h", {0.0, 500.0, true, false, "km/h"}) / 3.6
-                        : t.number("speed_m_s", {0.0, 1000.0, true, false, "m/s"});
   std::string dir = t.choice("direction", {"+x", "-x"}, "+x");
   v.direction = dir == "+x" ? 1 : -1;
   std::vector<std::string> lane_names;
@@ -135,6 +131,7 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
   for (const auto& l : bridge.lanes)
     if (l.name == v.lane) v.lane_y = l.y + offset;
   v.start_m = t.number("start_m", Range::closed(-10000.0, 10000.0, "m"), 0.0);
+  read_vehicle_motion(t, v);  // speed, acceleration_m_s2, speed_profile
   if (std::abs(v.lane_y) > 0.5 * bridge.deck.width + 1e-9 && bridge.deck.width > 0)
     t.fail("lane_offset_m",
            fmt::format("the vehicle centreline at y = {:g} m lies outside the {:g} m wide deck",

@@ -193,6 +193,8 @@ AssembledVehicle assemble(const VehicleModel& model) {
     av.bz.assign(model.tyres.size(), Eigen::VectorXd());
     av.by.assign(model.tyres.size(), Eigen::VectorXd());
     av.static_load = model.constant_load;
+    av.load_transfer.assign(model.tyres.size(),
+                            0.0);  // forces on the road: no inertia of their own
     return av;
   }
 
@@ -272,6 +274,22 @@ AssembledVehicle assemble(const VehicleModel& model) {
                        load));
     av.static_load.push_back(load);
   }
+
+  // Longitudinal inertia (docs/vehicle-motion.md). The model has no longitudinal DOF, so the
+  // d'Alembert force -m a at a body's centre of gravity and its reaction at the road (the
+  // tyres' braking/traction forces, at height 0) form the couple -m a h about +y (h = centre
+  // height above the road). It acts on the body's own pitch DOF or, for a body that cannot
+  // pitch (an axle), on the main body's, through which the axle's linkage carries it.
+  av.inertia_load = Eigen::VectorXd::Zero(n);
+  const int main_pitch = av.body_dof_index[0][dof_slot(BodyDof::kPitch)];
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+    const int own = av.body_dof_index[b][dof_slot(BodyDof::kPitch)];
+    const int i = own >= 0 ? own : main_pitch;
+    if (i >= 0) av.inertia_load(i) -= model.bodies[b].mass * model.bodies[b].centre.z();
+  }
+  const Eigen::VectorXd xa = ldlt.solve(av.inertia_load);
+  for (std::size_t t = 0; t < model.tyres.size(); ++t)
+    av.load_transfer.push_back(-model.tyres[t].kz * av.bz[t].dot(xa));
   return av;
 }
 

@@ -21,6 +21,7 @@
 #include "vbi/fem/deck.h"
 #include "vbi/integration/newmark.h"
 #include "vbi/road/profile.h"
+#include "vbi/vehicle/motion.h"
 #include "vbi/vehicle/vehicle.h"
 
 namespace vbi::coupling {
@@ -29,12 +30,20 @@ struct VehicleInstance {
   std::string name;
   vehicle::VehicleModel model;
   vehicle::AssembledVehicle assembled;
-  double speed = 0.0;    ///< m/s, > 0
+  double speed = 0.0;  ///< m/s, > 0: the start speed (the whole run's when `motion` is empty)
+  /// Longitudinal motion law (acceleration, braking, speed profile); empty = constant `speed`.
+  vehicle::Motion motion;
   int direction = 1;     ///< +1 travels along +X, -1 along -X
   double lane_y = 0.0;   ///< m, global Y of the vehicle centreline
   double start_x = 0.0;  ///< m, global X of the vehicle reference point at t = 0
   /// Global X of a tyre at time t.
   double tyre_x(std::size_t tyre, double t) const;
+  /// Global X of the reference point (front axle) at time t.
+  double reference_x(double t) const;
+  double speed_at(double t) const;         ///< m/s, along the travel direction
+  double acceleration_at(double t) const;  ///< m/s^2, along the travel direction
+  /// Time (s) the reference point has travelled s metres (+inf if the vehicle stops before).
+  double time_to_travel(double s) const;
   double tyre_y(std::size_t tyre) const;
   /// Road track of a tyre: 0 left of the vehicle centreline (or on it), 1 right.
   int tyre_track(std::size_t tyre) const;
@@ -95,6 +104,8 @@ class VbiSystem : public integration::SecondOrderSystem {
   void update_channels(double t);
   double channel_delta(const Channel& ch, const Vector& d, const Vector& v, double* rate) const;
   Vector vehicle_part(const Vector& full, std::size_t k) const;
+  /// Longitudinal inertia couples on the vehicle DOFs at t (docs/vehicle-motion.md).
+  Vector inertia_load(double t) const;
 
   const fem::Model& model_;
   const fem::Deck& deck_;

@@ -21,7 +21,10 @@ struct VehicleSpec {
   std::string name;
   std::string preset;  ///< preset name, or "" for an inline model
   vehicle::VehicleModel model;
-  double speed_m_s = 0.0;
+  double speed_m_s = 0.0;          ///< m/s, > 0: the start speed
+  double acceleration_m_s2 = 0.0;  ///< m/s^2, constant from the start (< 0 brakes to rest)
+  /// Speed profile: stations (m past the deck entry, as start_m) and speeds (m/s); empty = none.
+  std::vector<double> profile_station_m, profile_speed_m_s;
   int direction = 1;
   std::string lane;
   double lane_y = 0.0;  ///< m, resolved from the lane and the offset

@@ -62,7 +62,14 @@ struct AssembledVehicle {
   Eigen::MatrixXd M, C, K;  ///< n x n (n = number of vehicle DOFs)
   /// Per tyre: vertical displacement of the tyre's upper end = bz . x; lateral = by . x.
   std::vector<Eigen::VectorXd> bz, by;
-  std::vector<double> static_load;     ///< N, compressive tyre force at rest on a rigid level road
+  std::vector<double> static_load;  ///< N, compressive tyre force at rest on a rigid level road
+  /// Generalized force on the DOFs per unit forward acceleration (N m per m/s^2 on pitch DOFs):
+  /// the d'Alembert force -m a at each body's centre of gravity, reacted at the road, is the
+  /// couple -m a h (h = centre height above the road); docs/vehicle-motion.md.
+  Eigen::VectorXd inertia_load;
+  /// N per m/s^2, per tyre: static change of the tyre load under a unit forward acceleration
+  /// (K x = inertia_load on a rigid road); sums to zero, negative on the front axle.
+  std::vector<double> load_transfer;
   std::vector<std::string> dof_names;  ///< "body.vertical", ...
   int main_body_vertical_dof = -1;     ///< -1 if the main body has no vertical DOF
   /// Per body and BodyDof, the DOF index or -1.

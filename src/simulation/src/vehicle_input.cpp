@@ -8,6 +8,7 @@
 
 #include "vbi/core/data_paths.h"
 #include "vbi/core/error.h"
+#include "vbi/simulation/builder_input.h"
 
 namespace vbi::simulation {
 
@@ -198,6 +199,7 @@ vehicle::VehicleModel read_vehicle(const Table& table) {
     if (table.has("name")) vm.name = table.string("name");
     return vm;
   }
+  if (table.has("builder")) return read_built_vehicle(table);  // docs/vehicle-builder.md
   vm = read_model(table);
   try {
     (void)vehicle::assemble(vm);

@@ -17,6 +17,7 @@
 #include "vbi/fem/vtk.h"
 #include "vbi/simulation/comparison.h"
 #include "vbi/simulation/outputs.h"
+#include "vbi/simulation/weight_scaling.h"
 
 namespace vbi::simulation {
 
@@ -370,6 +371,8 @@ std::vector<CaseOutcome> run_study(const StudySpec& study, const fs::path& out,
         {"explanations", comparison::paper_explanations(study, outcomes)}};
   }
   if (!study.assumptions.empty()) summary["assumptions"] = study.assumptions;
+  if (auto w = comparison::truck_weight_scaling(study, outcomes))
+    summary["truck_weight_scaling"] = *w;
   write_file_atomic(out / "summary.json", summary.dump(2) + "\n");
   total.output = seconds_since(t_output);  // the per-case files and summary.json
   log::verbose("timing, all cases: {}", format_times(total));

@@ -366,6 +366,25 @@ std::string section_paper(Results& r) {
     for (std::size_t i = 0; i < why.size(); ++i) h += "<li>" + esc(why.at(i).text()) + "</li>\n";
     h += "</ul>\n";
   }
+  // summary.json truck_weight_scaling (docs/results-format.md): the baseline bridge under
+  // trucks of different weight, and the computed sentence on how far weight explains the gap.
+  JsonView ws = r.root["truck_weight_scaling"];
+  if (ws.exists() && ws["rows"].size() > 0) {
+    h += "<h3>Scaling with truck weight</h3>\n";
+    Table tw({"Case", "Vehicle", "Weight (kN)", "Deflection min (mm)", "|v| max (m/s)",
+              "|a| max (m/s^2)"});
+    for (std::size_t i = 0; i < ws["rows"].size(); ++i) {
+      JsonView row = ws["rows"].at(i);
+      tw.row({esc(row["case"].text()), esc(row["vehicle"].text()),
+              num(row["weight_kN"].number().value_or(0.0)),
+              num(1e3 * row["deflection_min_m"].number().value_or(0.0)),
+              num(row["velocity_absmax_m_s"].number().value_or(0.0)),
+              num(row["acceleration_absmax_m_s2"].number().value_or(0.0))},
+             {false, false, true, true, true, true});
+    }
+    h += tw.html();
+    if (auto e = ws["explanation"].string()) h += "<p>" + esc(*e) + "</p>\n";
+  }
   // The paper's claims are about reductions, so compare those as well.
   JsonView pbase = cases[r.baseline];
   if (r.is_study() && pbase.exists()) {

@@ -96,6 +96,14 @@ Design design(const TruckTargets& t) {
   const double za = t.axle_damping_ratio;
   d.ctf = std::max(0.0, 2.0 * za * whf * mu[0] - d.csf);
   d.ctr = std::max(0.0, 2.0 * za * whr * mur - d.csr);
+  // The tandem's own pitch (walking-beam) mode is damped by its tyre dampers alone: give it the
+  // axle damping ratio as well, c_theta = 2 z_a sqrt(k_theta I_t), k_theta = sum k_t,i d_i^2,
+  // with the tyre rates and dampers shared by axle load (share_i) as in make_model.
+  const double share2 = W[1] / (W[1] + W[2]);
+  const double d2 = x2 - d.xcu, d3 = x3 - d.xcu;
+  const double arm = share2 * d2 * d2 + (1.0 - share2) * d3 * d3;
+  const double It = mu[1] * d2 * d2 + mu[2] * d3 * d3;
+  d.ctr = std::max(d.ctr, 2.0 * za * std::sqrt(d.ktr * arm * It) / arm);
   return d;
 }
 

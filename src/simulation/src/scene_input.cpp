@@ -1,6 +1,7 @@
 #include "vbi/simulation/scene_input.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <functional>
@@ -10,11 +11,14 @@
 #include "vbi/bridges/simple_beam.h"
 #include "vbi/core/data_paths.h"
 #include "vbi/core/error.h"
+#include "vbi/core/log.h"
 #include "vbi/core/output_paths.h"
+#include "vbi/fem/model.h"
 #include "vbi/simulation/bridge_input.h"
 #include "vbi/simulation/motion_input.h"
 #include "vbi/simulation/road_input.h"
 #include "vbi/simulation/vehicle_input.h"
+#include "vbi/simulation/work_estimate.h"
 
 namespace vbi::simulation {
 
@@ -23,6 +27,9 @@ using scene::Range;
 using scene::Table;
 
 namespace {
+
+// Fewest time steps a crossing may be cut into with an explicit dt_s.
+constexpr int kMinCrossingSteps = 10;
 
 // A name as it can be shown in a one-line message: control bytes as \xNN.
 std::string printable(const std::string& s) {
@@ -54,6 +61,26 @@ bridges::GeneratedBridge read_simple_beam(const Table& t) {
     t.fail("elements",
            fmt::format("expected an even number (a node at midspan), got {}", elements));
   p.elements = static_cast<int>(elements);
+  // A beam whose radius of gyration sqrt(I / A) exceeds its span, or is below 1e-5 of it,
+  // is a near-mechanism in one direction (area_m2 = 1e-300 gave 24 modes at 0 Hz).
+  for (double factor : {1.0, p.lateral_stiffness_factor}) {
+    const double r = std::sqrt(p.I * factor / p.area);
+    if (!(r <= p.length && r >= 1e-5 * p.length))
+      t.fail(t.has("area_m2") ? "area_m2" : "I_m4",
+             fmt::format("I_m4 = {:g}{} and area_m2 = {:g} give a radius of gyration of {:.3g} m "
+                         "for a {:g} m span; a beam needs one between 1e-5 x span and the span",
+                         p.I, factor == 1.0 ? "" : fmt::format(" (x {:g} laterally)", factor),
+                         p.area, r, p.length));
+  }
+  // First bending frequency of the pinned beam, (pi / L)^2 sqrt(EI / m) / (2 pi) (Clough &
+  // Penzien, Dynamics of Structures, 2nd ed., eq. 18-19): outside [1e-3, 1e4] Hz the
+  // numbers are not a road bridge, and beyond it they overflow (E_Pa = 1e308: EI = inf).
+  const double f1 = M_PI / (2.0 * p.length * p.length) * std::sqrt(p.E * p.I / p.mass_per_length);
+  if (!(f1 >= 1e-3 && f1 <= 1e4))
+    t.fail("E_Pa", fmt::format("E_Pa = {:g}, I_m4 = {:g}, mass_per_length_kg_m = {:g} and "
+                               "length_m = {:g} give a first frequency of {:.3g} Hz; expected "
+                               "one in [0.001, 10000] Hz",
+                               p.E, p.I, p.mass_per_length, p.length, f1));
   t.finish();
   return bridges::generate_simple_beam(p);
 }
@@ -78,7 +105,17 @@ std::shared_ptr<const bridges::GeneratedBridge> read_bridge(
   Table t = root.table("bridge");
   std::string type = t.choice("type", bridge_types());
   *type_out = type;
-  auto bridge = std::make_shared<bridges::GeneratedBridge>(bridge_readers().at(type)(t));
+  std::shared_ptr<bridges::GeneratedBridge> bridge;
+  try {
+    bridge = std::make_shared<bridges::GeneratedBridge>(bridge_readers().at(type)(t));
+    // Every generated number is finite and in range, or the scene is told where.
+    fem::validate(bridge->model);
+    fem::validate_deck(bridge->model, bridge->deck);
+  } catch (const InputError& e) {
+    if (!e.where().file.empty()) throw;
+    throw InputError(t.location(), t.path(),
+                     fmt::format("the bridge these values generate is not valid: {}", e.what()));
+  }
   for (const auto& p : extra_probes) {
     auto same = [&](const bridges::ProbePoint& q) { return q.name == p.name; };
     auto it = std::find_if(bridge->probes.begin(), bridge->probes.end(), same);
@@ -146,6 +183,23 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
     if (l.name == v.lane) v.lane_y = l.y + offset;
   v.start_m = t.number("start_m", Range::closed(-10000.0, 10000.0, "m"), 0.0);
   read_vehicle_motion(t, v);  // speed, acceleration_m_s2, speed_profile
+  // Each tyre's distance past the deck entry at t = 0, along the direction of travel.
+  const double deck_length = bridge.deck.x_end - bridge.deck.x_start;
+  double last = v.start_m, first = v.start_m;
+  for (const auto& ty : v.model.tyres) {
+    last = std::min(last, v.start_m + ty.position.x());
+    first = std::max(first, v.start_m + ty.position.x());
+  }
+  if (!v.model.tyres.empty() && last >= deck_length)
+    t.fail("start_m", fmt::format("start_m = {:g} m puts every tyre past the end of the {:g} m "
+                                  "deck: the vehicle never crosses it",
+                                  v.start_m, deck_length));
+  if (!v.model.tyres.empty() && first > 0.0 && last < deck_length)
+    log::warn(
+        "{}: {}: the vehicle starts on the deck (a tyre {:g} m past the entry at t = 0): "
+        "it is set down on the bridge, not driven onto it",
+        t.location("start_m").to_string(), t.key_path("start_m"),
+        std::max(0.0, std::min(first, deck_length)));
   if (std::abs(v.lane_y) > 0.5 * bridge.deck.width + 1e-9 && bridge.deck.width > 0)
     t.fail("lane_offset_m",
            fmt::format("the vehicle centreline at y = {:g} m lies outside the {:g} m wide deck",
@@ -195,6 +249,8 @@ AnalysisSpec read_analysis(const Table& root) {
   a.tail_s = t.number("tail_s", Range::closed(0.0, 600.0, "s"), 0.0);
   a.output_every = static_cast<int>(t.integer("output_every", 1, 100000, 1));
   a.quasi_static = t.boolean("quasi_static", true);
+  a.max_work = t.number("max_work", Range::positive("DOF-steps"), a.max_work);
+  a.max_stored_values = t.number("max_stored_values", Range::positive(""), a.max_stored_values);
   t.finish();
   return a;
 }
@@ -205,7 +261,7 @@ RenderSpec read_render(const Table& root) {
   if (!opt) return r;
   const Table& t = *opt;
   static const std::vector<std::string> cameras{"elevation", "three-quarter", "follow",
-                                                "deck-close-up"};
+                                                "tracking",  "deck-close-up", "truck-close-up"};
   r.enabled = t.boolean("enabled", true);
   r.width = static_cast<int>(t.integer("width_px", 16, 7680, r.width));
   r.height = static_cast<int>(t.integer("height_px", 16, 4320, r.height));
@@ -221,9 +277,48 @@ RenderSpec read_render(const Table& root) {
     for (const auto& c : r.stills_cameras)
       if (std::find(cameras.begin(), cameras.end(), c) == cameras.end())
         t.fail("stills",
-               fmt::format(
-                   "unknown camera \"{}\"; known: elevation, three-quarter, follow, deck-close-up",
-                   c));
+               fmt::format("unknown camera \"{}\"; known: {}", c, fmt::join(cameras, ", ")));
+  }
+  r.inset = t.boolean("inset", r.inset);
+  r.strip = t.boolean("strip", r.strip);
+  r.slow_motion = t.number("slow_motion", Range::closed(0.01, 10.0, "x real time"), r.slow_motion);
+  r.fast_forward =
+      t.number("fast_forward", Range::closed(0.01, 100.0, "x real time"), r.fast_forward);
+  r.slow_window_s = t.number("slow_window_s", Range::non_negative("s"), r.slow_window_s);
+  if (t.has("time_map")) {
+    for (const auto& k : t.tables("time_map")) {
+      const double sim = k.number("sim_s", Range::non_negative("s"));
+      const double video = k.number("video_s", Range::non_negative("s"));
+      if (!r.time_map.empty() &&
+          (sim <= r.time_map.back().first || video <= r.time_map.back().second))
+        k.fail("sim_s", "time map points must increase in both sim_s and video_s");
+      k.finish();
+      r.time_map.emplace_back(sim, video);
+    }
+    if (r.time_map.size() < 2) t.fail("time_map", "give at least two points");
+  }
+  if (t.has("camera_path")) {
+    for (const auto& k : t.tables("camera_path")) {
+      CameraKeySpec c;
+      c.time_s = k.number("t_s", Range::non_negative("s"));
+      if (!r.camera_path.empty() && c.time_s <= r.camera_path.back().time_s)
+        k.fail("t_s", "key frame times must increase");
+      if (k.has("preset")) c.preset = k.choice("preset", cameras);
+      auto point = [&](std::string_view key) -> std::optional<Eigen::Vector3d> {
+        if (!k.has(key)) return std::nullopt;
+        auto v = k.numbers(key, Range{}, 3, 3);
+        return Eigen::Vector3d(v[0], v[1], v[2]);
+      };
+      c.eye = point("eye_m");
+      c.target = point("target_m");
+      if (c.preset.empty() && (!c.eye || !c.target))
+        k.fail(c.eye ? "target_m" : "eye_m", "give a preset, or both eye_m and target_m");
+      if (!c.preset.empty() && (c.eye || c.target))
+        k.fail(c.eye ? "eye_m" : "target_m", "give a preset or eye_m and target_m, not both");
+      c.fov_deg = k.number("fov_deg", Range::closed(1.0, 120.0, "degrees"), 0.0);
+      k.finish();
+      r.camera_path.push_back(std::move(c));
+    }
   }
   t.finish();
   return r;
@@ -273,8 +368,39 @@ CaseSpec read_case(const Table& root, const std::string& name) {
     c.road.level = r.level;
   }
   c.analysis = read_analysis(root);
+  // A refusal for too much work points at what sets the step count: dt_s, or the
+  // slowest vehicle's speed.
+  if (c.analysis.dt_s > 0) {
+    Table a = root.table("analysis");
+    c.analysis.work_where = a.location("dt_s");
+    c.analysis.work_key = a.key_path("dt_s");
+  } else {
+    std::size_t slowest = 0;
+    for (std::size_t i = 1; i < c.vehicles.size(); ++i)
+      if (c.vehicles[i].speed_m_s < c.vehicles[slowest].speed_m_s) slowest = i;
+    const Table& v = vehicles[slowest];
+    const char* key = v.has("speed_km_h") ? "speed_km_h" : "speed_m_s";
+    c.analysis.work_where = v.location(key);
+    c.analysis.work_key = v.key_path(key);
+  }
   c.render = read_render(root);
   c.monte_carlo = read_monte_carlo(root, {});
+  // A crossing of a handful of steps samples nothing (dt_s = 1: one step, every peak 0).
+  const double crossing = crossing_time_s(c);
+  if (c.analysis.dt_s > 0 && crossing / c.analysis.dt_s < kMinCrossingSteps)
+    root.table("analysis")
+        .fail("dt_s", fmt::format("dt_s = {:g} s cuts the {:.3g} s crossing into {:.3g} steps; at "
+                                  "least {} are needed (leave dt_s out for an automatic step)",
+                                  c.analysis.dt_s, crossing, crossing / c.analysis.dt_s,
+                                  kMinCrossingSteps));
+  // Probes the scene adds must lie on the deck (the generator's are placed there).
+  const auto probe_tables = root.tables("probes");
+  for (const Table& p : probe_tables) {
+    const double x = p.number("x_m", Range{});
+    if (x < bridge.deck.x_start || x > bridge.deck.x_end)
+      p.fail("x_m", fmt::format("x_m = {:g} m is off the deck, which runs from {:g} to {:g} m", x,
+                                bridge.deck.x_start, bridge.deck.x_end));
+  }
   if (c.monte_carlo.realisations > 1 && !c.road.roughness)
     root.fail("monte_carlo",
               "several realisations need a random road: add [road] with a roughness class");
@@ -322,6 +448,7 @@ StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
     std::string name = check_scene_name(root, path);
     s.cases.push_back(read_case(root, name));
     root.finish();
+    check_work(s.cases.back(), estimate_work(s.cases.back()));
     return s;
   }
   s.is_study = true;
@@ -367,9 +494,15 @@ StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
     CaseSpec c = read_case(merged, name);
     if (e.has("label")) c.label = e.string("label");
     if (e.has("description")) c.description = e.string("description");
-    if (auto v = e.optional_number("vehicle_speed_m_s", {0.0, 1000.0, true, false, "m/s"}))
+    if (auto v = e.optional_number("vehicle_speed_m_s", {0.0, 1000.0, true, false, "m/s"})) {
       for (auto& vs : c.vehicles) vs.speed_m_s = *v;
+      if (!(c.analysis.dt_s > 0)) {
+        c.analysis.work_where = e.location("vehicle_speed_m_s");
+        c.analysis.work_key = e.key_path("vehicle_speed_m_s");
+      }
+    }
     if (study_sets_mc) c.monte_carlo = study_mc;
+    check_work(c, estimate_work(c));
     e.finish();
     // Keys of the case's scene that no reader asked for; a study file holding the scene
     // itself also has the study's keys, read below.

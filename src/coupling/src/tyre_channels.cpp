@@ -6,10 +6,24 @@
 
 namespace vbi::coupling {
 
-double VehicleInstance::speed_at(double /*t*/) const { return speed; }
+double VehicleInstance::speed_at(double t) const {
+  return motion.empty() ? speed : motion.speed(t);
+}
+
+double VehicleInstance::acceleration_at(double t) const {
+  return motion.empty() ? 0.0 : motion.acceleration(t);
+}
+
+double VehicleInstance::time_to_travel(double s) const {
+  return motion.empty() ? s / speed : motion.time_at(s);
+}
+
+double VehicleInstance::reference_x(double t) const {
+  return start_x + direction * (motion.empty() ? speed * t : motion.distance(t));
+}
 
 double VehicleInstance::tyre_x(std::size_t tyre, double t) const {
-  return start_x + direction * (speed * t + model.tyres[tyre].position.x());
+  return reference_x(t) + direction * model.tyres[tyre].position.x();
 }
 
 double VehicleInstance::tyre_y(std::size_t tyre) const {

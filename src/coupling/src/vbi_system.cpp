@@ -46,6 +46,8 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   Mv_ = Matrix::Zero(nv, nv);
   Cv_ = Matrix::Zero(nv, nv);
   Kv_ = Matrix::Zero(nv, nv);
+  Qv_ = Matrix::Zero(nv, static_cast<Eigen::Index>(vehicles_.size()));
+  accelerations_ = Vector::Zero(static_cast<Eigen::Index>(vehicles_.size()));
   const std::vector<int> rel = relative_offsets(vehicles_);
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
     const auto& v = vehicles_[k];
@@ -56,6 +58,7 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
     Mv_.block(o, o, n, n) = av.M;
     Cv_.block(o, o, n, n) = av.C;
     Kv_.block(o, o, n, n) = av.K;
+    Qv_.block(o, static_cast<Eigen::Index>(k), n, 1) = av.inertia_load;
     // The assembled K and C hold the tyres on a rigid road; here the tyres are the
     // contact channels instead, so their share comes out of the vehicle block.
     for (std::size_t t = 0; t < v.model.tyres.size(); ++t) {
@@ -129,17 +132,25 @@ void VbiSystem::channel_kinematics(const Vector& d, const Vector& v, bool bridge
   }
 }
 
+Vector VbiSystem::inertia_load(double t) const {
+  Vector a(static_cast<Eigen::Index>(vehicles_.size()));
+  for (std::size_t k = 0; k < vehicles_.size(); ++k)
+    a[static_cast<Eigen::Index>(k)] = vehicles_[k].acceleration_at(t);
+  return Qv_ * a;
+}
+
 Vector VbiSystem::equilibrium_state(double t) const {
   Vector x = Vector::Zero(vehicle_dofs_);
-  if (vehicle_dofs_ == 0 || !road_) return x;
-  // (K_v + sum k B B^T) x = sum k B r: the vehicle resting on the rough, undeformed road.
+  if (vehicle_dofs_ == 0) return x;
+  // (K_v + sum k B B^T) x = sum k B r + Q_inertia: the vehicle resting on the rough, undeformed
+  // road, pitched by its longitudinal inertia if it accelerates at t.
   Matrix K = Kv_;
-  Vector f = Vector::Zero(vehicle_dofs_);
+  Vector f = inertia_load(t);
   for (int i = 0; i < channels_.count(); ++i) {
     const auto& ch = channels_.channel(i);
     if (!ch.vertical) continue;
     const auto& v = vehicles_[ch.vehicle];
-    double r = road_->height(v.tyre_x(ch.tyre, t), v.tyre_track(ch.tyre));
+    double r = road_ ? road_->height(v.tyre_x(ch.tyre, t), v.tyre_track(ch.tyre)) : 0.0;
     const auto b = channels_.B().col(i);
     K += ch.k * b * b.transpose();
     f += ch.k * r * b;
@@ -178,7 +189,7 @@ void VbiSystem::initial_acceleration(double t0, const Vector& d0, const Vector& 
   a0.head(bridge_size_) =
       fb.squaredNorm() > 0 ? bridge_.solve_mass(fb) : Vector::Zero(bridge_size_);
   if (vehicle_dofs_ > 0) {
-    fv -= Cv_ * v0.tail(vehicle_dofs_) + Kv_ * d0.tail(vehicle_dofs_);
+    fv += inertia_load(t0) - Cv_ * v0.tail(vehicle_dofs_) - Kv_ * d0.tail(vehicle_dofs_);
     a0.tail(vehicle_dofs_) = Mv_.ldlt().solve(fv);
   }
 }
@@ -194,6 +205,7 @@ void VbiSystem::prepare_step(double beta_dt2, double gamma_dt) {
     Eigen::LDLT<Matrix> Av(Mv_ + gamma_dt * Cv_ + beta_dt2 * Kv_);
     factors_.AvC = Av.solve(Cv_);
     factors_.AvK = Av.solve(Kv_);
+    factors_.AvQ = Av.solve(Qv_);
     factors_.Z = Av.solve(channels_.B());
     factors_.H = channels_.B().transpose() * factors_.Z;
   } else {
@@ -295,6 +307,10 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
   if (nv > 0) {
     av0_.noalias() = -factors_.AvC * vp.tail(nv);
     av0_.noalias() -= factors_.AvK * dp.tail(nv);
+    // Longitudinal inertia couples (docs/vehicle-motion.md); zero at constant speed.
+    for (std::size_t k = 0; k < vehicles_.size(); ++k)
+      accelerations_[static_cast<Eigen::Index>(k)] = vehicles_[k].acceleration_at(t);
+    if (accelerations_.squaredNorm() > 0.0) av0_.noalias() += factors_.AvQ * accelerations_;
     Bav0_.noalias() = B.transpose() * av0_;
   }
   const Matrix& H = factors_.H;  // B_i . A_v^-1 B_j

@@ -119,7 +119,10 @@ CaseDraw case_draw(const CaseOutcome& c) {
   if (!c.prepared->vehicles().empty()) {
     const auto& v = c.prepared->vehicles().front();
     // The truck's middle over the point: its reference (front axle) a few metres past it.
-    if (v.speed > 0) d.t_focus = (x + 3.0 * v.direction - v.start_x) / (v.direction * v.speed);
+    // Follows the motion law (docs/vehicle-motion.md); a vehicle stopping short keeps the middle.
+    const double s_focus = (x + 3.0 * v.direction - v.start_x) * v.direction;
+    const double t_focus = s_focus > 0 ? v.time_to_travel(s_focus) : 0.0;
+    if (v.speed > 0 && std::isfinite(t_focus)) d.t_focus = t_focus;
   }
   d.t_focus = std::clamp(d.t_focus, d.t0, d.t1);
   d.peak_time = d.traces->empty() ? d.t_focus : d.traces->front().peak_time_s;
@@ -142,7 +145,7 @@ render::FrameState state_at(const CaseDraw& d, double t) {
   render::FrameState s;
   s.time_s = t;
   s.title = c.spec->label.empty() ? c.spec->name : c.spec->label;
-  s.speed_m_s = c.spec->vehicles.empty() ? 0.0 : c.spec->vehicles.front().speed_m_s;
+  s.speed_m_s = c.prepared->vehicles().empty() ? 0.0 : c.prepared->vehicles().front().speed_at(t);
   const Eigen::VectorXd q = (1 - w) * frames[i].bridge + w * frames[j].bridge;
   s.bridge_displacement = c.prepared->bridge().full_displacement(q);
   const auto& vehicles = c.prepared->vehicles();
@@ -152,8 +155,8 @@ render::FrameState state_at(const CaseDraw& d, double t) {
     vf.model = &v.model;
     vf.assembled = &v.assembled;
     vf.direction = v.direction;
-    vf.reference_position = Eigen::Vector3d(v.start_x + v.direction * v.speed * t, v.lane_y,
-                                            c.spec->bridge->deck.surface_z_offset);
+    vf.reference_position =
+        Eigen::Vector3d(v.reference_x(t), v.lane_y, c.spec->bridge->deck.surface_z_offset);
     vf.dofs = (1 - w) * frames[i].vehicles[k] + w * frames[j].vehicles[k];
     s.vehicles.push_back(std::move(vf));
   }

@@ -15,6 +15,7 @@
 #include "vbi/core/output_paths.h"
 #include "vbi/fem/model.h"
 #include "vbi/simulation/bridge_input.h"
+#include "vbi/simulation/motion_input.h"
 #include "vbi/simulation/road_input.h"
 #include "vbi/simulation/vehicle_input.h"
 #include "vbi/simulation/work_estimate.h"
@@ -172,11 +173,6 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
   v.name = t.string("name", v.model.name.empty() ? fmt::format("vehicle-{}", index) : v.model.name);
   if (auto why = csv_header_problem(v.name); !why.empty())
     t.fail("name", fmt::format("vehicle name \"{}\": {}", printable(v.name), why));
-  bool has_kmh = t.has("speed_km_h"), has_ms = t.has("speed_m_s");
-  if (has_kmh == has_ms)
-    t.fail(has_kmh ? "speed_m_s" : "speed_km_h", "give exactly one of speed_km_h and speed_m_s");
-  v.speed_m_s = has_kmh ? t.number("speed_km_h", {0.0, 500.0, true, false, "km/h"}) / 3.6
-                        : t.number("speed_m_s", {0.0, 1000.0, true, false, "m/s"});
   std::string dir = t.choice("direction", {"+x", "-x"}, "+x");
   v.direction = dir == "+x" ? 1 : -1;
   std::vector<std::string> lane_names;
@@ -186,6 +182,7 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
   for (const auto& l : bridge.lanes)
     if (l.name == v.lane) v.lane_y = l.y + offset;
   v.start_m = t.number("start_m", Range::closed(-10000.0, 10000.0, "m"), 0.0);
+  read_vehicle_motion(t, v);  // speed, acceleration_m_s2, speed_profile
   // Each tyre's distance past the deck entry at t = 0, along the direction of travel.
   const double deck_length = bridge.deck.x_end - bridge.deck.x_start;
   double last = v.start_m, first = v.start_m;
@@ -284,8 +281,7 @@ RenderSpec read_render(const Table& root) {
   }
   r.inset = t.boolean("inset", r.inset);
   r.strip = t.boolean("strip", r.strip);
-  r.slow_motion =
-      t.number("slow_motion", Range::closed(0.01, 10.0, "x real time"), r.slow_motion);
+  r.slow_motion = t.number("slow_motion", Range::closed(0.01, 10.0, "x real time"), r.slow_motion);
   r.fast_forward =
       t.number("fast_forward", Range::closed(0.01, 100.0, "x real time"), r.fast_forward);
   r.slow_window_s = t.number("slow_window_s", Range::non_negative("s"), r.slow_window_s);

@@ -22,6 +22,7 @@
 #include "vbi/coupling/bridge_representation.h"
 #include "vbi/fem/deck.h"
 #include "vbi/road/profile.h"
+#include "vbi/vehicle/motion.h"
 #include "vbi/vehicle/vehicle.h"
 
 namespace vbi::coupling {
@@ -30,12 +31,19 @@ struct VehicleInstance {
   std::string name;
   vehicle::VehicleModel model;
   vehicle::AssembledVehicle assembled;
-  double speed = 0.0;    ///< m/s, > 0
+  double speed = 0.0;  ///< m/s, > 0: the start speed (the whole run's when `motion` is empty)
+  /// Longitudinal motion law (acceleration, braking, speed profile); empty = constant `speed`.
+  vehicle::Motion motion;
   int direction = 1;     ///< +1 travels along +X, -1 along -X
   double lane_y = 0.0;   ///< m, global Y of the vehicle centreline
   double start_x = 0.0;  ///< m, global X of the vehicle reference point at t = 0
-  /// Forward speed (m/s) at time t (s); constant for now.
+  /// Forward speed (m/s) at time t (s), from `motion` (docs/vehicle-motion.md).
   double speed_at(double t) const;
+  double acceleration_at(double t) const;  ///< m/s^2, along the travel direction
+  /// Time (s) the reference point has travelled s metres (+inf if the vehicle stops before).
+  double time_to_travel(double s) const;
+  /// Global X of the reference point (front axle) at time t.
+  double reference_x(double t) const;
   /// Global X of a tyre at time t.
   double tyre_x(std::size_t tyre, double t) const;
   double tyre_y(std::size_t tyre) const;

@@ -71,6 +71,7 @@ class VbiSystem : public integration::SecondOrderSystem {
     Matrix AvC, AvK;  ///< A_v^-1 C_v, A_v^-1 K_v
     Matrix Z;         ///< A_v^-1 B
     Matrix H;         ///< B^T A_v^-1 B
+    Matrix AvQ;       ///< A_v^-1 Q: column k, vehicle k's inertia couples per m/s^2
   };
   void prepare_step(double beta_dt2, double gamma_dt);
   /// Relative displacement and rate of every channel for the state (d, v) into delta_,
@@ -91,6 +92,12 @@ class VbiSystem : public integration::SecondOrderSystem {
   std::vector<int> vehicle_offset_;
   TyreChannels channels_;
   Matrix Mv_, Cv_, Kv_;  ///< block-diagonal over all vehicles, tyres taken out
+  /// Column k: vehicle k's longitudinal inertia couples per unit acceleration
+  /// (AssembledVehicle::inertia_load, docs/vehicle-motion.md).
+  Matrix Qv_;
+  Vector accelerations_;  ///< per vehicle at the current step, m/s^2
+  /// Longitudinal inertia couples on the vehicle DOFs at t.
+  Vector inertia_load(double t) const;
   StepFactors factors_;
   bool convective_ = false;
   long unsettled_steps_ = 0;

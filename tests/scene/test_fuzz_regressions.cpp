@@ -158,5 +158,17 @@ TEST(SceneFuzzRegression, CorpusRunsThroughTheHarness) {
   EXPECT_GE(n, 20u);
 }
 
+// Found by the fuzzer: an unknown preset name escaped as "missing data file" (exit 1).
+TEST(SceneFuzzRegression, UnknownVehiclePresetIsALocatedInputError) {
+  const std::string scene =
+      "[bridge]\ntype = \"simple-beam\"\nlength_m = 25.0\nE_Pa = 2.87e9\nI_m4 = 2.9\n"
+      "mass_per_length_kg_m = 2303.0\nelements = 4\n"
+      "[[vehicles]]\npreset = \"spuanrms-gs\"\nspeed_km_h = 100.0\n";
+  const std::string e = read_like_the_fuzzer(scene);
+  EXPECT_EQ(e.rfind("fuzz.toml:9:10: vehicles[0].preset: unknown vehicle preset 'spuanrms-gs'", 0),
+            0u)
+      << e;
+}
+
 }  // namespace
 }  // namespace vbi::scene

@@ -158,7 +158,7 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
     } catch (const InputError& e) {
       // A missing preset is the scene's mistake: point at the scene line.
       if (e.where().file.empty() || e.detail().find("unknown") != std::string::npos)
-        t.fail("preset", e.detail());
+        t.fail("preset", e.detail().empty() ? std::string(e.what()) : e.detail());
       throw;
     }
   } else if (auto m = t.optional_table("model")) {

@@ -215,6 +215,11 @@ vehicle::VehicleModel read_vehicle(const Table& table) {
 vehicle::VehicleModel load_vehicle_preset(const std::string& name) {
   if (!valid_preset_name(name))
     throw InputError(fmt::format("'{}' is not a vehicle preset name", name));
+  // An unknown name is the scene's mistake (exit 2, located by the caller), not a missing
+  // data file (found by the fuzzer: "missing data file", exit 1).
+  if (!std::filesystem::exists(preset_path(name)))
+    throw InputError(fmt::format("unknown vehicle preset '{}'; the presets are: {}", name,
+                                 joined(available_presets())));
   const std::filesystem::path path =
       data_file(std::filesystem::path("scenes") / "vehicles" / (name + ".toml"));
   const auto doc = scene::Document::load(path);

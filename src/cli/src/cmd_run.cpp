@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "mode_cache_options.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
 #include "vbi/core/output_folder.h"
@@ -29,6 +30,7 @@ struct RunArgs {
   bool report = true;
   int realisations = 0;
   std::string representation;
+  ModeCacheArgs cache;
   int jobs = 0;  ///< 0: every core
 };
 
@@ -64,6 +66,7 @@ int run(const RunArgs& args) {
   options.render = args.render;
   options.realisations_override = args.realisations;
   options.representation_override = args.representation;
+  options.mode_cache = args.cache.dir();
   options.jobs = args.jobs;
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
@@ -102,6 +105,7 @@ Command add_run_command(CLI::App& parent) {
   cmd->add_option("--representation", args->representation,
                   "bridge representation (overrides the scene)")
       ->check(CLI::IsMember({"modal", "full"}));
+  add_mode_cache_options(*cmd, args->cache);
   cmd->add_option("-j,--jobs", args->jobs,
                   "worker threads for cases and realisations (default: every core); the "
                   "results are the same for any count")

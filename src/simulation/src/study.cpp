@@ -11,8 +11,8 @@
 #include <complex>
 #include <exception>
 #include <iterator>
-#include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <unsupported/Eigen/FFT>
 
 #include "vbi/core/atomic_file.h"
@@ -21,6 +21,9 @@
 #include "vbi/core/progress.h"
 #include "vbi/core/threads.h"
 #include "vbi/core/version.h"
+#include "vbi/fem/deck.h"
+#include "vbi/fem/interpolation.h"
+#include "vbi/fem/mode_cache.h"
 #include "vbi/fem/vtk.h"
 #include "vbi/simulation/comfort.h"
 #include "vbi/simulation/comparison.h"
@@ -117,6 +120,33 @@ json vehicle_track(const Vehicle& v, double end_s) {
     x.push_back(v.tyre_x(0, ti));
   }
   return {{"t_s", t}, {"x_m", x}};
+}
+
+// The vertical shapes of the first modes along the first vehicle's lane, for the report's
+// mode-shape gallery and the MAC pairing of modes between cases (docs/results-format.md).
+void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
+  const auto& spec = *c.spec;
+  const auto& modes = c.prepared->modes();
+  const auto& deck = spec.bridge->deck;
+  const long count = std::min<long>(12, modes.shapes_full.cols());
+  if (count == 0 || !(deck.x_end > deck.x_start)) return;
+  const double y = spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y;
+  std::string csv = "x_m";
+  for (long k = 0; k < count; ++k) csv += fmt::format(",mode_{}", k + 1);
+  csv += '\n';
+  const int stations = 201;
+  for (int i = 0; i < stations; ++i) {
+    const double x = deck.x_start + (deck.x_end - deck.x_start) * i / (stations - 1);
+    const auto w = fem::deck_point_weights(spec.bridge->model, deck, x, y);
+    if (!w.on_deck) continue;
+    csv += fmt::format("{:.4f}", x);
+    for (long k = 0; k < count; ++k)
+      csv += fmt::format(",{:.6e}", fem::apply(w.vertical, modes.shapes_full.col(k)));
+    csv += '\n';
+  }
+  write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"), csv);
+  j["modal"]["deck_shapes_csv"] = "deck-modes/" + spec.name + ".csv";
+  j["modal"]["deck_shapes_y_m"] = y;
 }
 
 json case_json(const CaseOutcome& c, const StudySpec& study) {
@@ -345,6 +375,7 @@ json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* b
   if (!spectrum.empty()) j["acceleration_spectrum"] = spectrum;
   if (json cf = comfort::comfort_json(c.realisations.front().history); !cf.is_null())
     j["comfort"] = cf;
+  write_deck_modes(out, c, j);
   json road = j["road"];
   write_road_files(out, c, road);
   j["road"] = road;
@@ -392,7 +423,7 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
       const auto& s = *c.spec;
       log::verbose("{}: assembling and analysing the bridge", s.name);
       const auto t_case = Clock::now();
-      c.prepared = std::make_unique<PreparedCase>(s);
+      c.prepared = std::make_unique<PreparedCase>(s, options.mode_cache);
       times[i].modal = seconds_since(t_case);
       progress.update(static_cast<double>(++prepared));
     });
@@ -414,15 +445,12 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
     most_realisations = std::max(most_realisations, n);
     outcomes[i].realisations.resize(static_cast<std::size_t>(n));
   }
-  // Realisation-major order: the primaries (histories, frames) first, and neighbouring tasks
-  // belong to different cases.
+  // Realisation-major order: the primaries (histories, frames, the largest tasks) first.
+  // Realisations of one case may run at once: run_realisation reads the PreparedCase only.
   for (int k = 0; k < most_realisations; ++k)
     for (std::size_t i = 0; i < n_cases; ++i)
       if (k < static_cast<int>(outcomes[i].realisations.size())) tasks.push_back({i, k});
 
-  // Until run_realisation takes a const PreparedCase (the bridge prepared once, scratch per
-  // run), two realisations of one case must not share its bridge at the same time.
-  std::vector<std::mutex> case_locks(n_cases);
   std::vector<double> task_seconds(tasks.size());
   const auto t_integration = Clock::now();
   {
@@ -443,7 +471,6 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
         reported = step;
         progress.update(static_cast<double>(done.fetch_add(add) + add));
       };
-      std::lock_guard lock(case_locks[i]);
       const auto t_run = Clock::now();
       c.realisations[static_cast<std::size_t>(k)] =
           run_realisation(*c.prepared, seed0 + static_cast<unsigned>(k), ro);
@@ -527,24 +554,17 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
   return result;
 }
 
-void run_modal(const StudySpec& study, const fs::path& out, int vtk_modes) {
+void run_modal(const StudySpec& study, const fs::path& out, int vtk_modes,
+               const fs::path& mode_cache) {
   json modes_json;
   json cases = json::array();
+  std::optional<fem::ModeCache> cache;
+  if (!mode_cache.empty()) cache.emplace(mode_cache);
   for (const auto& s : study.cases) {
     auto system = fem::assemble(s.bridge->model);
-    fem::ModalRequest req;
-    if (s.analysis.modes > 0)
-      req.count = std::max(10, s.analysis.modes);
-    else {
-      req.count = 2000;
-      req.max_frequency_hz = s.analysis.max_frequency_hz;
-    }
-    auto modes = fem::modal_analysis(s.bridge->model, system, req);
-    if (modes.omega.size() < 10 && modes.omega.size() < system.reduced_size()) {
-      req = {};
-      req.count = std::min(10, system.reduced_size());
-      modes = fem::modal_analysis(s.bridge->model, system, req);
-    }
+    const auto modes = fem::selected_modes(s.bridge->model, system,
+                                           {s.analysis.modes, s.analysis.max_frequency_hz},
+                                           cache ? &*cache : nullptr);
     fmt::print("{} ({} DOFs)\n{:>5} {:>12} {:>14} {:>12} {:>12} {:>12}\n", s.name,
                system.reduced_size(), "mode", "f [Hz]", "direction", "m_eff,X [%]", "m_eff,Y [%]",
                "m_eff,Z [%]");
@@ -568,13 +588,7 @@ void run_modal(const StudySpec& study, const fs::path& out, int vtk_modes) {
                      {"dominant_direction", modes.dominant_direction},
                      {"effective_mass_kg_xyz", em},
                      {"dofs", system.reduced_size()}});
-    fem::ModalResult shown = modes;
-    int k = std::min<int>(vtk_modes, static_cast<int>(modes.omega.size()));
-    shown.omega = modes.omega.head(k);
-    shown.frequency_hz = modes.frequency_hz.head(k);
-    shown.shapes = modes.shapes.leftCols(k);
-    shown.shapes_full = modes.shapes_full.leftCols(k);
-    shown.effective_mass = modes.effective_mass.topRows(k);
+    const fem::ModalResult shown = fem::leading_modes(modes, vtk_modes);
     fem::write_mode_shapes_vtk(out / "modes", s.name, s.bridge->model, shown);
   }
   modes_json["vbi_version"] = kVersion;

@@ -97,7 +97,16 @@ seed = 3
   auto r = run_realisation(prep, prep.base_seed(), o);
   const auto& veh = r.vehicles.at(0);
   ASSERT_GE(veh.contact_losses, 1);
-  EXPECT_GT(veh.events.front().duration, 0.0);
+  // start_m = -30 at 25 m/s: the tyre reaches the deck at t = 1.2 s. The first flight
+  // (off the step) ends before then; later, smaller hops may follow on the deck, but every
+  // flight ends (duration > 0, not -1 for still airborne at the end).
+  const double t_deck = 30.0 / 25.0;
+  const auto& first = veh.events.front();
+  EXPECT_GT(first.t_start, 1.0 / 25.0 - 1e-9) << "not before the step at 1 m";
+  EXPECT_GT(first.duration, 0.0);
+  EXPECT_LT(first.t_start + first.duration, t_deck) << "the thrown wheel landed on the deck";
+  for (const auto& e : veh.events)
+    EXPECT_GT(e.duration, 0.0) << "flight from t = " << e.t_start << " s never ended";
   // Columns: t, w, v, a, body_z, body_a, tyre force.
   bool saw_flight = false;
   for (const auto& row : r.history.rows) {

@@ -1,10 +1,19 @@
 // vbi run [SCENE] --out DIR: solves every case and writes the results contract's files.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <memory>
 
 #include "commands.h"
+#include "mode_cache_options.h"
+#include "vbi/core/error.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_folder.h"
+#include "vbi/core/output_paths.h"
+#include "vbi/media/render_outputs.h"
+#include "vbi/render/engine.h"
+#include "vbi/render/settings.h"
+#include "vbi/report/report.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
 
@@ -21,7 +30,18 @@ struct RunArgs {
   bool report = true;
   int realisations = 0;
   std::string representation;
+  ModeCacheArgs cache;
+  int jobs = 0;  ///< 0: every core
 };
+
+// Runs one stage after the solve and gives its wall time with --verbose (bench/study reads it).
+template <class Stage>
+void timed(const char* name, Stage&& stage) {
+  const auto t0 = std::chrono::steady_clock::now();
+  stage();
+  log::verbose("{} {:.2f} s", name,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
 
 int run(const RunArgs& args) {
   fs::path scene = args.scene.empty() ? simulation::default_study_path() : fs::path(args.scene);
@@ -29,15 +49,39 @@ int run(const RunArgs& args) {
     log::info("no scene given: running the built-in arch bridge reinforcement study ({})",
               scene.string());
   auto study = simulation::load_study(scene);
+  // The reader rejects unusable names; this backstop keeps a reader bug from writing
+  // outside --out.
+  for (const auto& c : study.cases)
+    if (auto why = path_component_problem(c.name); !why.empty())
+      throw Error(
+          fmt::format("internal error: case name \"{}\" passed the reader: {}", c.name, why));
+  if (args.render) {
+    bool frames = false;
+    for (const auto& c : study.cases) frames = frames || c.render.enabled;
+    // A machine without Mesa learns it now, not after the solve (exit 1, naming the package).
+    if (frames) render::require_backend(render::RenderSettings{}.backend);
+  }
+  // The stages: numbers (simulation), pictures (media), the report that embeds them.
   simulation::StudyOptions options;
   options.render = args.render;
-  options.report = args.report;
   options.realisations_override = args.realisations;
   options.representation_override = args.representation;
+  options.mode_cache = args.cache.dir();
+  options.jobs = args.jobs;
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
-  simulation::run_study(study, args.out, options);
+  // Checked, locked and cleaned before anything is solved; the results appear together.
+  OutputFolder folder(args.out);
+  const auto result = simulation::run_study(study, folder.staging(), options);
+  if (args.render)
+    timed("render", [&] { media::render_outputs(folder.staging(), study, result.outcomes); });
+  if (args.report) timed("report", [&] { report::write_report(folder.staging()); });
+  folder.commit([](const fs::path& dir, const std::string& file) {
+    // Frames of a longer earlier run; vbi's own names only (frames/CASE/frame_NNNNN.png).
+    return *dir.begin() == "frames" && file.rfind("frame_", 0) == 0 && file.size() == 15 &&
+           file.substr(11) == ".png";
+  });
   log::info("results written to {}", args.out.string());
   return 0;
 }
@@ -61,6 +105,11 @@ Command add_run_command(CLI::App& parent) {
   cmd->add_option("--representation", args->representation,
                   "bridge representation (overrides the scene)")
       ->check(CLI::IsMember({"modal", "full"}));
+  add_mode_cache_options(*cmd, args->cache);
+  cmd->add_option("-j,--jobs", args->jobs,
+                  "worker threads for cases and realisations (default: every core); the "
+                  "results are the same for any count")
+      ->check(CLI::Range(1, 1024));
   return {cmd, [args] { return run(*args); }};
 }
 

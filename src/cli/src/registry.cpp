@@ -8,6 +8,8 @@ const std::vector<AddCommand>& all_commands() {
       add_modal_command,
       add_validate_command,
       add_report_command,
+      add_export_command,
+      add_compare_command,
   };
   return commands;
 }

@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "vbi/report/report.h"
-
 namespace vbi::simulation {
 
 using nlohmann::json;
@@ -36,7 +34,5 @@ void print_summary_table(const json& summary) {
                    v.at("contact_losses").get<int>());
   }
 }
-
-void build_report(const std::filesystem::path& out) { report::write_report(out); }
 
 }  // namespace vbi::simulation

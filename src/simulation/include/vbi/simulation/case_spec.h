@@ -1,6 +1,7 @@
 #pragma once
 // A case as read from a scene: everything needed to run it, already checked.
 // A study is several cases compared against a baseline.
+#include <Eigen/Core>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "vbi/bridges/bridge.h"
+#include "vbi/core/error.h"
 #include "vbi/integration/newmark.h"
 #include "vbi/road/profile.h"
 #include "vbi/vehicle/vehicle.h"
@@ -55,6 +57,21 @@ struct AnalysisSpec {
   double tail_s = 0.0;             ///< free vibration after the last axle leaves the deck
   int output_every = 1;            ///< history rows every k steps
   bool quasi_static = true;        ///< compute deflection_static_min_m and daf
+  /// Largest estimated work of a case, in DOF-steps (see work_estimate.h): > 0.
+  double max_work = 2e11;
+  /// Largest number of values held in memory for the outputs (history cells, frame
+  /// coordinates): > 0; 5e8 doubles are 4 GB.
+  double max_stored_values = 5e8;
+  SourceLocation work_where;  ///< where a refusal points: the key that sets the step count
+  std::string work_key;       ///< its key path
+};
+
+/// A camera key frame as read (vbi::render::CameraKey is made from it by vbi::media).
+struct CameraKeySpec {
+  double time_s = 0;                           ///< s
+  std::string preset;                          ///< a camera preset, or empty with eye and target
+  std::optional<Eigen::Vector3d> eye, target;  ///< m, global
+  double fov_deg = 0;                          ///< 0 = the preset's
 };
 
 struct RenderSpec {
@@ -68,7 +85,19 @@ struct RenderSpec {
   /// factor, which at x1000 would turn a truck's millimetre bounce into metres.
   double vehicle_amplification = 10.0;
   double duration_s = 0.0;  ///< 0 = the whole run
-  std::vector<std::string> stills_cameras{"three-quarter", "deck-close-up"};
+  std::vector<std::string> stills_cameras{"three-quarter", "tracking"};
+  /// Camera key frames (see CameraKeySpec); empty = the `camera` preset throughout.
+  std::vector<CameraKeySpec> camera_path;
+  bool inset = true;  ///< picture-in-picture close-up of the first vehicle
+  bool strip = true;  ///< deflection history at the first probe under the 3D view
+  /// Playback speed (simulated s per video s: 0.25 = a quarter of real time) over the slow
+  /// window and outside it.
+  double slow_motion = 0.25, fast_forward = 4.0;
+  /// s, length of the slow window, centred on the first vehicle over the first probe.
+  double slow_window_s = 2.0;
+  /// Explicit time map, pairs (simulated s, video s) increasing in both; overrides the
+  /// three keys above when not empty.
+  std::vector<std::pair<double, double>> time_map;
 };
 
 struct MonteCarloSpec {

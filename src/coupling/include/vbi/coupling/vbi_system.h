@@ -60,7 +60,8 @@ class VbiSystem : public integration::SecondOrderSystem {
   /// Number of active-set iterations that did not settle (should stay 0).
   long unsettled_steps() const { return unsettled_steps_; }
   /// Include the convective rate v dw/dx (deck slope under the moving tyre) in the tyre
-  /// damper (default on); off reproduces the older, incomplete rate.
+  /// damper (issue 12 item 2). Off by default until its reference test exists: on, it
+  /// changes the answers of every damped-tyre run.
   void set_convective_damping(bool on) { convective_ = on; }
 
  private:

@@ -69,5 +69,72 @@ TEST(Accelerating, ConstantSpeedDiffersFromTheAcceleratingRunByFarMoreThanTheTol
   EXPECT_GT(fast.body_acc_absmax / still.body_acc_absmax, 1.1);
 }
 
+// The deck-slope (convective) term of the tyre damper (issue 12 item 2): the rate of the deck
+// height under a moving wheel is d/dt w(x(t), t) = w_t + x' w_x. With the large 4e5 N s/m damper
+// of the verification vehicle at a constant 25 m/s on a smooth road, leaving out x' w_x moves the
+// sprung-mass acceleration peak by about 2.6 %, so the 0.5 % check against the reference
+// with the term detects it. Both bridge forms carry the term.
+testing::ReferenceResult smooth_reference(bool deck_slope_in_damper) {
+  testing::ReferenceBeam beam{kL, 3.5e10 * 1.3901, 18358.0, 40};
+  testing::ReferenceVehicle veh{5750.0, 0.0, {{0.0, 0.0, 1595e3, 4e5}}};
+  return testing::modal_series_reference(beam, veh, {kV0, 0.0, {}, {}, deck_slope_in_damper}, 1e-5);
+}
+
+RealisationResult smooth_run(Representation form) {
+  StudySpec study = load_study(kScene);
+  CaseSpec spec = study.cases.at(0);
+  spec.vehicles.at(0).acceleration_m_s2 = 0.0;  // constant 25 m/s
+  spec.road.features.clear();                   // smooth road
+  spec.analysis.representation = form;
+  PreparedCase prep(spec);
+  RunOptions o;
+  o.record_history = false;
+  return run_realisation(prep, prep.base_seed(), o);
+}
+
+TEST(DeckSlopeInTyreDamper, ReferenceWithoutTheTermDiffersBySeveralPercent) {
+  const auto with = smooth_reference(true), without = smooth_reference(false);
+  const double change = without.body_acc_absmax / with.body_acc_absmax - 1.0;
+  std::printf("reference |a|max: with term %.6f, without %.6f m/s^2 (%+.3f %%)\n",
+              with.body_acc_absmax, without.body_acc_absmax, 100.0 * change);
+  // About 2.6 % measured: several times the 0.5 % tolerance of the next tests, so they fail
+  // without the term.
+  EXPECT_GT(std::abs(change), 0.02);
+}
+
+void expect_matches_reference_with_term(Representation form, const char* name) {
+  const RealisationResult r = smooth_run(form);
+  const auto ref = smooth_reference(true);
+  const double w = r.probes.at("midspan").deflection_min_m;
+  const double acc = r.vehicles.at(0).body_vertical_acceleration_absmax_m_s2;
+  std::printf(
+      "%s: midspan w vbi %.6e, reference %.6e m (%+.3f %%); |a|max vbi %.6f, reference "
+      "%.6f m/s^2 (%+.3f %%)\n",
+      name, w, ref.w_mid_min, 100.0 * (w / ref.w_mid_min - 1.0), acc, ref.body_acc_absmax,
+      100.0 * (acc / ref.body_acc_absmax - 1.0));
+  EXPECT_NEAR(w / ref.w_mid_min, 1.0, 0.005) << w << " vs " << ref.w_mid_min;
+  EXPECT_NEAR(acc / ref.body_acc_absmax, 1.0, 0.005) << acc << " vs " << ref.body_acc_absmax;
+  EXPECT_EQ(r.vehicles.at(0).contact_losses, 0);
+}
+
+TEST(DeckSlopeInTyreDamper, ModalFormMatchesReferenceWithTheTermWithinHalfPercent) {
+  expect_matches_reference_with_term(Representation::kModal, "modal");
+}
+
+TEST(DeckSlopeInTyreDamper, FullFormMatchesReferenceWithTheTermWithinHalfPercent) {
+  expect_matches_reference_with_term(Representation::kFull, "full");
+}
+
+TEST(DeckSlopeInTyreDamper, ModalAndFullFormsAgree) {
+  const RealisationResult m = smooth_run(Representation::kModal);
+  const RealisationResult f = smooth_run(Representation::kFull);
+  const double am = m.vehicles.at(0).body_vertical_acceleration_absmax_m_s2;
+  const double af = f.vehicles.at(0).body_vertical_acceleration_absmax_m_s2;
+  std::printf("|a|max modal %.6f, full %.6f m/s^2 (%+.3f %%)\n", am, af, 100.0 * (af / am - 1.0));
+  EXPECT_NEAR(af / am, 1.0, 0.005);
+  EXPECT_NEAR(f.probes.at("midspan").deflection_min_m / m.probes.at("midspan").deflection_min_m,
+              1.0, 0.005);
+}
+
 }  // namespace
 }  // namespace vbi::simulation

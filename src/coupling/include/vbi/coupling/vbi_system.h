@@ -59,9 +59,11 @@ class VbiSystem : public integration::SecondOrderSystem {
   double highest_vehicle_frequency_hz() const;
   /// Number of active-set iterations that did not settle (should stay 0).
   long unsettled_steps() const { return unsettled_steps_; }
-  /// Include the convective rate v dw/dx (deck slope under the moving tyre) in the tyre
-  /// damper (issue 12 item 2). Off by default until its reference test exists: on, it
-  /// changes the answers of every damped-tyre run.
+  /// The tyre damper's rate is the full time derivative of the deck height under the moving
+  /// tyre, d/dt w(x(t), t) = w_t + x' w_x: the convective part x' w_x (deck slope times the
+  /// contact point's speed) is physics and ON by default (issue 12 item 2; checked against
+  /// the modal-series reference in tests/simulation/test_accelerating.cpp, both forms).
+  /// Switching it off is only for studies of the term itself.
   void set_convective_damping(bool on) { convective_ = on; }
 
  private:
@@ -100,7 +102,7 @@ class VbiSystem : public integration::SecondOrderSystem {
   /// Longitudinal inertia couples on the vehicle DOFs at t.
   Vector inertia_load(double t) const;
   StepFactors factors_;
-  bool convective_ = false;
+  bool convective_ = true;
   long unsettled_steps_ = 0;
 
   // Work arrays of one step, sized in the constructor.

@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
 # Sets everything up on a fresh Debian 12 machine and runs the whole test suite:
 # dependencies, release build, every ctest label (unit, verification, golden, report),
-# then, when clang is present, the scene fuzzer for a bounded time.
+# and, when clang is present, the scene fuzzer for a bounded time before the suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release -j "$(nproc)"
-ctest --preset release -j "$(nproc)" --timeout 1200
 
 # libFuzzer on scene loading (fuzz/fuzz_scene.cpp), seeded with the checked-in regression
 # corpus (fuzz/corpus) and every scene under scenes/ (copied at configure time). Finding
@@ -24,3 +23,6 @@ if [ "$fuzz_seconds" -gt 0 ] && command -v clang++ >/dev/null 2>&1; then
 else
   echo "test.sh: clang++ not found or VBI_FUZZ_SECONDS=0: fuzzing skipped"
 fi
+
+# The test suite last, so that its summary closes the output.
+ctest --preset release -j "$(nproc)" --timeout 1200

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "modal_kernels.h"
+
 namespace vbi::coupling {
 
 double VehicleInstance::speed_at(double t) const {
@@ -139,7 +141,7 @@ void TyreChannels::locate(std::size_t i) {
   }
 }
 
-void TyreChannels::update(double t, bool with_slope) {
+void TyreChannels::update(double t, bool with_slope, const RowProducts* products) {
   std::fill(moved_.begin(), moved_.end(), 0);
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     Channel& ch = channels_[i];
@@ -159,8 +161,19 @@ void TyreChannels::update(double t, bool with_slope) {
       if (h > 0) {
         const double s = (ch.x - iv.x_lo) / h;
         pw << 1.0, s, s * s, s * s * s;
-        // Horner's rule on U(s) = C0 + s C1 + s^2 C2 + s^3 C3 and its x derivative.
-        U_.col(col) = C.col(0) + s * (C.col(1) + s * (C.col(2) + s * C.col(3)));
+        // Horner's rule on U(s) = C0 + s C1 + s^2 C2 + s^3 C3 and its x derivative; with
+        // `products`, U's dots with d, v, a in the same sweep (modal_kernels.h).
+        if (products) {
+          double dots[3];
+          kernels::horner_dots(static_cast<int>(C.rows()), C.col(0).data(), C.col(1).data(),
+                               C.col(2).data(), C.col(3).data(), s, products->d, products->v,
+                               products->a, U_.col(col).data(), dots);
+          products->ud[i] = dots[0];
+          products->uv[i] = dots[1];
+          products->ua[i] = dots[2];
+        } else {
+          U_.col(col) = C.col(0) + s * (C.col(1) + s * (C.col(2) + s * C.col(3)));
+        }
         if (with_slope) dU_.col(col) = (C.col(1) + s * (2.0 * C.col(2) + (3.0 * s) * C.col(3))) / h;
       } else {
         pw << 1.0, 0.0, 0.0, 0.0;
@@ -174,6 +187,14 @@ void TyreChannels::update(double t, bool with_slope) {
       coeff_.middleCols(4 * col, 4).setZero();
       interval_[i] = Interval{};
       moved_[i] = 1;
+    }
+    if (products && !(on && interval_[i].x_hi > interval_[i].x_lo)) {
+      // Off the deck or at a beam end (rare): U is zero or constant, plain dots.
+      const Eigen::Index nb = U_.rows();
+      const auto u = U_.col(col);
+      products->ud[i] = u.dot(Eigen::Map<const Vector>(products->d, nb));
+      products->uv[i] = u.dot(Eigen::Map<const Vector>(products->v, nb));
+      products->ua[i] = u.dot(Eigen::Map<const Vector>(products->a, nb));
     }
     ch.on_deck = on;
     if (ch.vertical && road_) {

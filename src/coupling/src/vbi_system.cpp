@@ -6,7 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "modal_kernels.h"
 #include "vbi/core/error.h"
+#include "vbi/coupling/modal_bridge.h"
 
 namespace vbi::coupling {
 
@@ -276,24 +278,43 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
                                    const Vector& dp, const Vector& vp, Vector& a) {
   const double beta_dt2 = c.beta_dt2, gamma_dt = c.gamma_dt;
   prepare_step(beta_dt2, gamma_dt);
-  channels_.update(t, convective_);
   const int nb = bridge_size_, nv = vehicle_dofs_, nc = channels_.count();
-  const Matrix& U = channels_.U();
-  const Matrix& B = channels_.B();
   const Vector* dinv = factors_.bridge->inverse_diagonal();
+  const auto* modal = dynamic_cast<const ModalBridge*>(&bridge_);
 
   // The load-free bridge acceleration a_b0 = A_b^-1 (-(C v + K d)) and the channels'
   // influence G = U^T A_b^-1 U.
-  bridge_.internal_force(dp.head(nb), vp.head(nb), ib_);
+  if (dinv && modal) {
+    // Modal form: A_b and C, K are diagonal, so no solve; a_b0 in one pass, then U^T d,
+    // U^T v, U^T a_b0 in the same sweep that evaluates each channel's row U_i.
+    kernels::load_free_acceleration(nb, dinv->data(), modal->damping_diagonal().data(),
+                                    modal->stiffness_diagonal().data(), dp.data(), vp.data(),
+                                    X_.col(2).data());
+    TyreChannels::RowProducts rp;
+    rp.d = dp.data();
+    rp.v = vp.data();
+    rp.a = X_.col(2).data();
+    rp.ud = Ud_.data();
+    rp.uv = Uv_.data();
+    rp.ua = Uab0_.data();
+    channels_.update(t, convective_, &rp);
+  } else {
+    channels_.update(t, convective_);
+    bridge_.internal_force(dp.head(nb), vp.head(nb), ib_);
+  }
+  const Matrix& U = channels_.U();
+  const Matrix& B = channels_.B();
   if (dinv) {
-    // Modal form: A_b is diagonal, so no solve; one product gives U^T [d | v | a_b0].
-    X_.col(0) = dp.head(nb);
-    X_.col(1) = vp.head(nb);
-    X_.col(2) = -(dinv->array() * ib_.array()).matrix();
-    P_.noalias() = U.transpose() * X_;
-    Ud_ = P_.col(0);
-    Uv_ = P_.col(1);
-    Uab0_ = P_.col(2);
+    if (!modal) {
+      // A diagonal operator of another bridge form: one product gives U^T [d | v | a_b0].
+      X_.col(0) = dp.head(nb);
+      X_.col(1) = vp.head(nb);
+      X_.col(2) = -(dinv->array() * ib_.array()).matrix();
+      P_.noalias() = U.transpose() * X_;
+      Ud_ = P_.col(0);
+      Uv_ = P_.col(1);
+      Uab0_ = P_.col(2);
+    }
     modal_influence(*dinv);
   } else {
     // One multi-right-hand-side solve: [a_b0 | Y] = A_b^-1 [-(C v + K d) | U].
@@ -375,8 +396,8 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
 
   // a_b = a_b0 - A_b^-1 U wf, a_v = a_v0 + A_v^-1 B F.
   if (dinv) {
-    Uwf_.noalias() = U * wf_;
-    a.head(nb) = X_.col(2) - (dinv->array() * Uwf_.array()).matrix();
+    kernels::subtract_channel_loads(nb, nc, U.data(), U.outerStride(), wf_.data(), dinv->data(),
+                                    X_.col(2).data(), a.data());
   } else {
     a.head(nb) = R_.col(0);
     a.head(nb).noalias() -= R_.rightCols(nc) * wf_;

@@ -99,9 +99,16 @@ class TyreChannels {
   /// Vehicle rows of the channels (vehicle DOFs x count), constant.
   const Matrix& B() const { return B_; }
 
+  /// Bridge vectors (size of the bridge) to dot with each channel's new row U_i while it is
+  /// evaluated, and where the products go (one per channel): the modal step's U^T d, U^T v,
+  /// U^T a in the same sweep over memory as U itself.
+  struct RowProducts {
+    const double *d = nullptr, *v = nullptr, *a = nullptr;
+    double *ud = nullptr, *uv = nullptr, *ua = nullptr;
+  };
   /// Moves every channel to time t: contact point, U, road height and rate, and dU/dx
-  /// if `with_slope`.
-  void update(double t, bool with_slope);
+  /// if `with_slope`; also the products of U with `products`' vectors if given.
+  void update(double t, bool with_slope, const RowProducts* products = nullptr);
 
   /// Active set: a tyre is on the road (both of its channels follow its vertical one).
   bool active(int channel) const { return active_[channels_[channel].flat_tyre] != 0; }

@@ -1,0 +1,26 @@
+#pragma once
+// Hot loops of the modal coupled step over the ~1,400 modes, compiled twice: for
+// AVX2+FMA and for baseline x86-64 (SSE2), chosen once at run time by the CPU's
+// features (__builtin_cpu_supports), so the binary runs on any x86-64. Summation
+// order differs from Eigen's gemv, by round-off only (a few ulp of each product).
+// Within one machine the choice is fixed, so results do not depend on threads.
+namespace vbi::coupling::kernels {
+
+/// u[m] = c0[m] + s (c1[m] + s (c2[m] + s c3[m])) for m < n (Horner, one channel's row of
+/// the bridge at its contact point), and in the same sweep dots[0..2] = u.d, u.v, u.a.
+void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
+                 double s, const double* d, const double* v, const double* a, double* u,
+                 double* dots);
+
+/// a0[m] = -dinv[m] (c[m] v[m] + k[m] d[m]): the load-free modal acceleration.
+void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,
+                            const double* d, const double* v, double* a0);
+
+/// out[m] = a0[m] - dinv[m] sum_i w[i] U[i ld + m] (U column-major, nc columns).
+void subtract_channel_loads(int n, int nc, const double* U, long ld, const double* w,
+                            const double* dinv, const double* a0, double* out);
+
+/// Whether the AVX2+FMA variants are in use on this machine.
+bool using_avx2();
+
+}  // namespace vbi::coupling::kernels

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "vbi/core/version.h"
+#include "vbi_process.h"
 
 extern char** environ;
 
@@ -27,76 +28,12 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = VBI_TEST_SOURCE_DIR;
 
-struct Result {
-  int exit_code = -1;  ///< the process exit status; -1 if it did not exit normally
-  std::string out;     ///< everything written to stdout
-  std::string err;     ///< everything written to stderr
-};
+using Result = vbi::test::Process;
+using vbi::test::slurp;
+using vbi::test::TempDir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A fresh folder under the system temp dir, removed with the fixture.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "vbi-cli-test-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-
- private:
-  fs::path path_;
-};
-
-// Runs VBI_EXE with `args` (no shell), stdout and stderr captured to files.
-Result run_vbi(const std::vector<std::string>& args) {
-  TempDir capture;
-  const std::string out_file = (capture.path() / "stdout").string();
-  const std::string err_file = (capture.path() / "stderr").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  std::vector<std::string> argv_s{VBI_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  int rc = posix_spawn(&pid, VBI_EXE, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  Result r;
-  if (rc != 0) {
-    ADD_FAILURE() << "posix_spawn(" << VBI_EXE << ") failed: " << rc;
-    return r;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-  }
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.out = slurp(out_file);
-  r.err = slurp(err_file);
-  return r;
-}
+// Runs VBI_EXE with `args` (no shell), stdout and stderr captured.
+Result run_vbi(const std::vector<std::string>& args) { return vbi::test::run_vbi(args); }
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

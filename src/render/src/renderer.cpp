@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <set>
 
@@ -274,7 +275,7 @@ Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSetting
     const double aspect = static_cast<double>(m.settings.width) / m.settings.height;
     const Camera c = make_camera(m.settings.camera, m.extent, aspect, std::nullopt);
     const double pixel = 2 * (c.eye - c.target).norm() *
-                         std::tan(0.5 * c.fov_y_deg * 3.14159265358979 / 180) / m.settings.height;
+                         std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180) / m.settings.height;
     m.min_member_size = 1.5 * pixel;
   }
   m.prepare_members();
@@ -445,7 +446,7 @@ void Renderer::Impl::prepare_members() {
     fem::Section round = section;
     if (!is_tube(round.shape.kind) && (round.shape.width <= 0 || round.shape.height <= 0)) {
       round.shape.kind = fem::ShapeKind::kCircle;
-      round.shape.diameter = section.area > 0 ? std::sqrt(4 * section.area / 3.14159265358979) : 0;
+      round.shape.diameter = section.area > 0 ? std::sqrt(4 * section.area / std::numbers::pi) : 0;
     }
     d.profiles = section_profiles(round, min_size, 8);
     members.push_back(std::move(d));
@@ -476,7 +477,7 @@ void Renderer::Impl::link_chains() {
     };
     const Eigen::Vector3d into = ea == 1 ? axis(a) : Eigen::Vector3d(-axis(a));
     const Eigen::Vector3d out = eb == 0 ? axis(b) : Eigen::Vector3d(-axis(b));
-    if (into.dot(out) < std::cos(0.25 * 3.14159265358979)) continue;  // a corner, not a chain
+    if (into.dot(out) < std::cos(0.25 * std::numbers::pi)) continue;  // a corner, not a chain
     if ((a.orientation.normalized() - b.orientation.normalized()).norm() > 1e-6 &&
         (a.orientation.normalized() + b.orientation.normalized()).norm() > 1e-6)
       continue;
@@ -1096,7 +1097,7 @@ void Renderer::Impl::add_probe(Mesh& mesh, const FrameState& frame, const Camera
       surface_z0(x, y) + amplification * deck_vertical(x, y, frame.bridge_displacement);
   // A pin of constant size on screen: about 6 % of the view height tall.
   const double d = (camera.eye - Eigen::Vector3d(x, y, z)).norm();
-  const double view = 2 * d * std::tan(0.5 * camera.fov_y_deg * 3.14159265358979 / 180);
+  const double view = 2 * d * std::tan(0.5 * camera.fov_y_deg * std::numbers::pi / 180);
   const double h = 0.06 * view, r = 0.006 * view;
   const std::vector<Eigen::Vector3d> ys(2, Eigen::Vector3d::UnitY()),
       zs(2, Eigen::Vector3d::UnitX());

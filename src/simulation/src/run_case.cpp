@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 
 #include "vbi/core/error.h"
@@ -122,7 +123,7 @@ PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mo
         "steps per period); {:.3g} s would resolve it",
         spec.name, a.dt_s, f_resolve, dt_auto);
   if (!a.newmark.unconditionally_stable() &&
-      2.0 * M_PI * f_resolve * dt_ > a.newmark.critical_omega_dt())
+      2.0 * std::numbers::pi * f_resolve * dt_ > a.newmark.critical_omega_dt())
     log::warn(
         "{}: Newmark beta = {:g}, gamma = {:g} is only conditionally stable and dt = {:g} s "
         "exceeds its limit",

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <numbers>
 #include <set>
 
 #include "vbi/bridges/simple_beam.h"
@@ -75,7 +76,8 @@ bridges::GeneratedBridge read_simple_beam(const Table& t) {
   // First bending frequency of the pinned beam, (pi / L)^2 sqrt(EI / m) / (2 pi) (Clough &
   // Penzien, Dynamics of Structures, 2nd ed., eq. 18-19): outside [1e-3, 1e4] Hz the
   // numbers are not a road bridge, and beyond it they overflow (E_Pa = 1e308: EI = inf).
-  const double f1 = M_PI / (2.0 * p.length * p.length) * std::sqrt(p.E * p.I / p.mass_per_length);
+  const double f1 =
+      std::numbers::pi / (2.0 * p.length * p.length) * std::sqrt(p.E * p.I / p.mass_per_length);
   if (!(f1 >= 1e-3 && f1 <= 1e4))
     t.fail("E_Pa", fmt::format("E_Pa = {:g}, I_m4 = {:g}, mass_per_length_kg_m = {:g} and "
                                "length_m = {:g} give a first frequency of {:.3g} Hz; expected "

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "vbi/core/error.h"
 
@@ -24,7 +25,7 @@ double rigid_deck_frequency_hz(const VehicleSpec& v) {
     if (av.bz[t].size() == K.rows()) K += v.model.tyres[t].kz * av.bz[t] * av.bz[t].transpose();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, av.M, Eigen::EigenvaluesOnly);
   if (es.info() != Eigen::Success) return 0.0;
-  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff())) / (2.0 * M_PI);
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff())) / (2.0 * std::numbers::pi);
 }
 
 int vehicle_dofs(const CaseSpec& spec) {

@@ -120,8 +120,9 @@ void TyreChannels::locate(std::size_t i) {
     std::vector<std::pair<int, Eigen::Vector4d>> poly;
     for (int k = 0; k < 4; ++k)
       for (const auto& [dof, w] : weights_at(d.x_lo + kSamples[k] * (d.x_hi - d.x_lo))) {
-        auto it =
-            std::find_if(poly.begin(), poly.end(), [&](const auto& e) { return e.first == dof; });
+        const int this_dof = dof;  // clang 14 cannot capture a structured binding
+        auto it = std::find_if(poly.begin(), poly.end(),
+                               [this_dof](const auto& e) { return e.first == this_dof; });
         if (it == poly.end()) it = poly.insert(poly.end(), {dof, Eigen::Vector4d::Zero()});
         it->second += (sign * w) * kToMonomial.row(k).transpose();
       }

@@ -35,9 +35,7 @@ int total_dofs(const std::vector<VehicleInstance>& vehicles) {
 VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
                      const BridgeRepresentation& bridge, std::vector<VehicleInstance> vehicles,
                      std::shared_ptr<const road::Profile> road)
-    : model_(model),
-      deck_(deck),
-      bridge_(bridge),
+    : bridge_(bridge),
       vehicles_(std::move(vehicles)),
       road_(road),
       bridge_size_(bridge.size()),

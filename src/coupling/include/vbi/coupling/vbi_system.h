@@ -85,8 +85,6 @@ class VbiSystem : public integration::SecondOrderSystem {
   void modal_influence(const Vector& inverse_diagonal);
   void solve_forces(int na);
 
-  const fem::Model& model_;
-  const fem::Deck& deck_;
   const BridgeRepresentation& bridge_;
   std::vector<VehicleInstance> vehicles_;
   std::shared_ptr<const road::Profile> road_;

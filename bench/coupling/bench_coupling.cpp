@@ -5,7 +5,9 @@
 // form. Both use the same time step, road (grade B, tabulated as PreparedCase
 // does) and truck, every tyre on the deck. E.g.
 //   bench_coupling --benchmark_report_aggregates_only=true
-// VBI_BENCH_MODES=N changes the number of modes. The factorisations and the road
+// VBI_BENCH_MODES=N changes the number of modes, VBI_BENCH_REPS=N the repetitions of each
+// benchmark (5; more for a longer perf record), VBI_BENCH_CACHE=DIR reads (and stores) the
+// modes in a mode cache so the set-up skips the eigensolver. The factorisations and the road
 // tabulation are done before timing: what is timed is the per-step cost of a run.
 //
 // The file uses only the interface that the coupled solver has had since its start
@@ -19,6 +21,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <memory>
+#include <optional>
 
 #include "vbi/bridges/cfst_arch.h"
 #include "vbi/coupling/full_bridge.h"
@@ -27,6 +30,7 @@
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/deck.h"
 #include "vbi/fem/modal.h"
+#include "vbi/fem/mode_cache.h"
 #include "vbi/integration/newmark.h"
 #include "vbi/road/profile.h"
 #include "vbi/road/sampled.h"
@@ -38,8 +42,13 @@ using namespace vbi;
 
 constexpr double kDampingRatio = 0.02;  // as scenes/shenyang-arch (analysis.damping_ratio)
 constexpr double kSpeed = 60.0 / 3.6;   // m/s, the paper's 60 km/h
-constexpr long kModalSteps = 2000;
+constexpr long kModalSteps = 2000;  // 28 m of travel: the truck stays on the main span
 constexpr long kFullSteps = 200;
+
+int repetitions() {
+  const char* env = std::getenv("VBI_BENCH_REPS");
+  return env ? std::max(1, std::atoi(env)) : 5;
+}
 
 int modes_requested() {
   const char* env = std::getenv("VBI_BENCH_MODES");
@@ -86,7 +95,10 @@ Fixture& fixture() {
 
   fem::ModalRequest req;
   req.count = modes_requested();
-  fem::ModalResult modes = fem::modal_analysis(f->bridge.model, f->system, req);
+  std::optional<fem::ModeCache> cache;
+  if (const char* dir = std::getenv("VBI_BENCH_CACHE"); dir && *dir) cache.emplace(dir);
+  fem::ModalResult modes =
+      fem::modal_analysis(f->bridge.model, f->system, req, cache ? &*cache : nullptr);
   f->modes = static_cast<int>(modes.omega.size());
   const double f_high = modes.frequency_hz[f->modes - 1];
   f->modal = std::make_unique<coupling::ModalBridge>(
@@ -169,12 +181,12 @@ BENCHMARK(BM_StepsModal)
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Iterations(1)
-    ->Repetitions(5);
+    ->Repetitions(repetitions());
 BENCHMARK(BM_StepsFull)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Iterations(1)
-    ->Repetitions(5);
+    ->Repetitions(repetitions());
 
 BENCHMARK_MAIN();

@@ -7,7 +7,9 @@
 namespace vbi::coupling::kernels {
 
 /// u[m] = c0[m] + s (c1[m] + s (c2[m] + s c3[m])) for m < n (Horner, one channel's row of
-/// the bridge at its contact point), and in the same sweep dots[0..2] = u.d, u.v, u.a.
+/// the bridge at its contact point), and in the same sweep dots[0..2] = u.d, u.v, u.a and
+/// dots[3] = (du/ds).d with du/ds = c1 + s (2 c2 + 3 s c3) (the deck slope's product, per
+/// unit of s).
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
                  double s, const double* d, const double* v, const double* a, double* u,
                  double* dots);

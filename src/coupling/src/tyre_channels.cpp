@@ -165,17 +165,21 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
         // Horner's rule on U(s) = C0 + s C1 + s^2 C2 + s^3 C3 and its x derivative; with
         // `products`, U's dots with d, v, a in the same sweep (modal_kernels.h).
         if (products) {
-          double dots[3];
+          // dU/dx = (dU/ds) / h: the slope's product comes from the same sweep, so the
+          // slope row itself is never stored.
+          double dots[4];
           kernels::horner_dots(static_cast<int>(C.rows()), C.col(0).data(), C.col(1).data(),
                                C.col(2).data(), C.col(3).data(), s, products->d, products->v,
                                products->a, U_.col(col).data(), dots);
           products->ud[i] = dots[0];
           products->uv[i] = dots[1];
           products->ua[i] = dots[2];
+          if (with_slope && products->us) products->us[i] = dots[3] / h;
         } else {
           U_.col(col) = C.col(0) + s * (C.col(1) + s * (C.col(2) + s * C.col(3)));
+          if (with_slope)
+            dU_.col(col) = (C.col(1) + s * (2.0 * C.col(2) + (3.0 * s) * C.col(3))) / h;
         }
-        if (with_slope) dU_.col(col) = (C.col(1) + s * (2.0 * C.col(2) + (3.0 * s) * C.col(3))) / h;
       } else {
         pw << 1.0, 0.0, 0.0, 0.0;
         U_.col(col) = C.col(0);
@@ -196,6 +200,7 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
       products->ud[i] = u.dot(Eigen::Map<const Vector>(products->d, nb));
       products->uv[i] = u.dot(Eigen::Map<const Vector>(products->v, nb));
       products->ua[i] = u.dot(Eigen::Map<const Vector>(products->a, nb));
+      if (products->us) products->us[i] = 0.0;  // U is zero or constant: no slope
     }
     ch.on_deck = on;
     if (ch.vertical && road_) {

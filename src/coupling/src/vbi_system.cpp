@@ -116,7 +116,8 @@ void VbiSystem::channel_kinematics(const Vector& d, const Vector& v, bool bridge
     Ud_.noalias() = U.transpose() * d.head(nb);
     Uv_.noalias() = U.transpose() * v.head(nb);
   }
-  if (convective_) Uslope_d_.noalias() = channels_.U_slope().transpose() * d.head(nb);
+  if (convective_ && !bridge_projected)
+    Uslope_d_.noalias() = channels_.U_slope().transpose() * d.head(nb);
   if (nv > 0) {
     Bd_.noalias() = B.transpose() * d.tail(nv);
     Bv_.noalias() = B.transpose() * v.tail(nv);
@@ -295,6 +296,7 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
     rp.ud = Ud_.data();
     rp.uv = Uv_.data();
     rp.ua = Uab0_.data();
+    rp.us = Uslope_d_.data();
     channels_.update(t, convective_, &rp);
   } else {
     channels_.update(t, convective_);
@@ -312,6 +314,7 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
       Ud_ = P_.col(0);
       Uv_ = P_.col(1);
       Uab0_ = P_.col(2);
+      if (convective_) Uslope_d_.noalias() = channels_.U_slope().transpose() * dp.head(nb);
     }
     modal_influence(*dinv);
   } else {

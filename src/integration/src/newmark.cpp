@@ -42,6 +42,31 @@ void check_state(const SecondOrderSystem& system, const Vector& limits, long ste
   }
 }
 
+/// The corrector of the step, the check of the new state and the predictor of the next
+/// step in one pass over the DOFs (Hughes 9.1): d = d~ + beta dt^2 a, v = v~ + gamma dt a,
+/// then d~ = d + dt v + dt^2 (1/2 - beta) a, v~ = v + dt (1 - gamma) a into the predictor
+/// vectors. `bound` is the runaway limit per DOF (the largest double where there is none), so
+/// one comparison also catches NaN and infinity. Returns false if some DOF is not finite or
+/// beyond its limit (the caller then names it). Same arithmetic, term for term, as the
+/// vector expressions it replaces.
+bool correct_and_predict(long n, const double* bound, double beta_dt2, double gamma_dt, double dt,
+                         double c_d, double c_v, double* d, double* v, const double* a,
+                         double* d_pred, double* v_pred) {
+  bool ok = true;
+  for (long i = 0; i < n; ++i) {
+    const double ai = a[i];
+    const double di = d_pred[i] + beta_dt2 * ai;
+    const double vi = v_pred[i] + gamma_dt * ai;
+    d[i] = di;
+    v[i] = vi;
+    constexpr double kMax = std::numeric_limits<double>::max();
+    ok &= (std::abs(di) <= bound[i]) & (std::abs(vi) <= kMax) & (std::abs(ai) <= kMax);
+    d_pred[i] = di + dt * vi + c_d * ai;
+    v_pred[i] = vi + c_v * ai;
+  }
+  return ok;
+}
+
 void notify(const std::vector<Subscription>& observers, const StepState& s, bool last) {
   for (const auto& sub : observers)
     if (sub.observer != nullptr &&
@@ -73,16 +98,17 @@ void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Sche
 
   const double dt = schedule.dt;
   const StepCoefficients c{dt, p.beta * dt * dt, p.gamma * dt};
-  Vector d_pred(n), v_pred(n);
+  const double c_d = dt * dt * (0.5 - p.beta), c_v = dt * (1.0 - p.gamma);
+  // Per DOF the bound the fused pass compares |d| with: the limit, or the largest double.
+  Vector bound = Vector::Constant(n, std::numeric_limits<double>::max());
+  if (limits.size() == n) bound = limits.cwiseMin(std::numeric_limits<double>::max());
+  Vector d_pred = d + dt * v + c_d * a, v_pred = v + c_v * a;
   for (long step = 1; step <= schedule.steps; ++step) {
     t = schedule.t0 + static_cast<double>(step) * dt;
-    d_pred = d + dt * v + (dt * dt * (0.5 - p.beta)) * a;
-    v_pred = v + (dt * (1.0 - p.gamma)) * a;
-    // (Eigen evaluates these into the pre-sized vectors: no allocation in the loop.)
     system.solve_acceleration(t, c, d_pred, v_pred, a);
-    d = d_pred + c.beta_dt2 * a;
-    v = v_pred + c.gamma_dt * a;
-    check_state(system, limits, step, t, d, v, a);
+    if (!correct_and_predict(n, bound.data(), c.beta_dt2, c.gamma_dt, dt, c_d, c_v, d.data(),
+                             v.data(), a.data(), d_pred.data(), v_pred.data()))
+      check_state(system, limits, step, t, d, v, a);  // throws, naming the DOF
     system.accept_step(t, d, v, a);
     notify(observers, StepState{step, t, d, v, a}, step == schedule.steps);
   }

@@ -89,7 +89,8 @@ class TyreChannels {
   const Channel& channel(int i) const { return channels_[static_cast<std::size_t>(i)]; }
   /// Bridge rows of the channels at the last update (bridge size x count; zero off the deck).
   const Matrix& U() const { return U_; }
-  /// d U / d x (per m) at the last update: the deck slope under each contact point.
+  /// d U / d x (per m) at the last update with the slope and without `products`: the deck
+  /// slope under each contact point (with `products` only its product with d is formed).
   const Matrix& U_slope() const { return dU_; }
   /// U of channel i is coefficients().middleCols(4 i, 4) * powers().segment(4 i, 4).
   const Matrix& coefficients() const { return coeff_; }
@@ -101,13 +102,15 @@ class TyreChannels {
 
   /// Bridge vectors (size of the bridge) to dot with each channel's new row U_i while it is
   /// evaluated, and where the products go (one per channel): the modal step's U^T d, U^T v,
-  /// U^T a in the same sweep over memory as U itself.
+  /// U^T a and (with the slope) (dU/dx)^T d in the same sweep over memory as U itself.
   struct RowProducts {
     const double *d = nullptr, *v = nullptr, *a = nullptr;
     double *ud = nullptr, *uv = nullptr, *ua = nullptr;
+    double* us = nullptr;  ///< (dU/dx)^T d per channel (1/m times d), filled with the slope
   };
   /// Moves every channel to time t: contact point, U, road height and rate, and dU/dx
-  /// if `with_slope`; also the products of U with `products`' vectors if given.
+  /// if `with_slope` (as a matrix without `products`, as its product with d with them);
+  /// also the products of U with `products`' vectors if given.
   void update(double t, bool with_slope, const RowProducts* products = nullptr);
 
   /// Active set: a tyre is on the road (both of its channels follow its vertical one).

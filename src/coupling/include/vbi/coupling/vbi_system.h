@@ -78,7 +78,8 @@ class VbiSystem : public integration::SecondOrderSystem {
   };
   void prepare_step(double beta_dt2, double gamma_dt);
   /// Relative displacement and rate of every channel for the state (d, v) into delta_,
-  /// rate_; U^T d and U^T v are taken from Ud_, Uv_ when `bridge_projected`.
+  /// rate_; U^T d, U^T v and (dU/dx)^T d are taken from Ud_, Uv_, Uslope_d_ when
+  /// `bridge_projected`.
   void channel_kinematics(const Vector& d, const Vector& v, bool bridge_projected);
   /// Modal form: G = U^T A^-1 U from the cached products of the channels' coefficient
   /// vectors (recomputed only for channels that entered a new deck interval).

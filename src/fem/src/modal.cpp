@@ -101,7 +101,7 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   ModalResult r;
   r.omega = ep.values.cwiseMax(0.0).cwiseSqrt();
   r.frequency_hz = r.omega / (2.0 * std::numbers::pi);
-  r.shapes = ep.vectors;
+  r.shapes = std::move(ep.vectors);
   // Deterministic sign: the largest component of each mode is positive.
   for (Eigen::Index m = 0; m < nm; ++m) {
     Eigen::Index i = 0;
@@ -123,16 +123,23 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   // Dominant direction: the DOF type holding the largest share of the mode's kinetic
   // energy phi_i (M phi)_i. Bending rotations count with the translation they
   // accompany (ry with vertical, rz with lateral); rx is twist.
-  const Eigen::MatrixXd Mphi = sys.M * r.shapes;
-  for (Eigen::Index m = 0; m < nm; ++m) {
-    double e[4] = {0, 0, 0, 0};  // longitudinal, lateral, vertical, torsional
-    for (int j = 0; j < n; ++j) {
-      const int k = map.full_of_reduced[static_cast<size_t>(j)] % kDofsPerNode;
-      static constexpr int kType[6] = {0, 1, 2, 3, 2, 1};
-      e[kType[k]] += r.shapes(j, m) * Mphi(j, m);
+  // M phi in blocks of modes: a DOFs x modes product would be one more copy of the shapes.
+  constexpr Eigen::Index kBlock = 64;
+  Eigen::MatrixXd Mphi;
+  for (Eigen::Index m0 = 0; m0 < nm; m0 += kBlock) {
+    const Eigen::Index width = std::min(kBlock, nm - m0);
+    Mphi.noalias() = sys.M * r.shapes.middleCols(m0, width);
+    for (Eigen::Index b = 0; b < width; ++b) {
+      const Eigen::Index m = m0 + b;
+      double e[4] = {0, 0, 0, 0};  // longitudinal, lateral, vertical, torsional
+      for (int j = 0; j < n; ++j) {
+        const int k = map.full_of_reduced[static_cast<size_t>(j)] % kDofsPerNode;
+        static constexpr int kType[6] = {0, 1, 2, 3, 2, 1};
+        e[kType[k]] += r.shapes(j, m) * Mphi(j, b);
+      }
+      static const char* const kNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
+      r.dominant_direction.emplace_back(kNames[std::max_element(e, e + 4) - e]);
     }
-    static const char* const kNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
-    r.dominant_direction.emplace_back(kNames[std::max_element(e, e + 4) - e]);
   }
   return r;
 }

@@ -41,6 +41,19 @@ class Hash128 {
   void value(const T& v) {
     bytes(&v, sizeof v);
   }
+  /// Streaming form of bytes() for data that arrives in pieces, each a whole number of
+  /// 8-byte words: words(p1, n1); words(p2, n2); ...; end_words() hashes exactly as one
+  /// bytes() call over the concatenation (whose empty tail is the word 0).
+  void words(const void* data, std::size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i + 8 <= size; i += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      word(w);
+    }
+    length_ += size;
+  }
+  void end_words() { word(0); }
   std::array<std::uint64_t, 2> digest() const {
     return {mix(a_ ^ length_), mix(b_ ^ (length_ * 0x9e3779b97f4a7c15ULL))};
   }
@@ -73,12 +86,6 @@ void hash_sparse(Hash128& h, const Eigen::SparseMatrix<double>& A_in) {
   h.bytes(A->outerIndexPtr(), sizeof(int) * static_cast<std::size_t>(A->outerSize() + 1));
   h.bytes(A->innerIndexPtr(), sizeof(int) * static_cast<std::size_t>(A->nonZeros()));
   h.bytes(A->valuePtr(), sizeof(double) * static_cast<std::size_t>(A->nonZeros()));
-}
-
-std::uint64_t checksum(const std::vector<char>& data, std::size_t size) {
-  Hash128 h;
-  h.bytes(data.data(), size);
-  return h.digest()[0];
 }
 
 struct Header {
@@ -123,6 +130,9 @@ std::filesystem::path ModeCache::path_of(const std::string& key) const {
   return dir_ / (key + ".modes");
 }
 
+// The entry is read straight into the result's buffers (no file-sized staging copy), with
+// the checksum taken over the same bytes as they arrive: the warm path's peak memory is the
+// result itself.
 std::optional<CachedPairs> ModeCache::load(const std::string& key) const {
   const std::filesystem::path path = path_of(key);
   std::error_code ec;
@@ -132,12 +142,13 @@ std::optional<CachedPairs> ModeCache::load(const std::string& key) const {
               why);
     return std::nullopt;
   };
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) return bad("cannot be read");
   std::ifstream in(path, std::ios::binary);
   if (!in) return bad("cannot be read");
-  std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (data.size() < sizeof(Header) + sizeof(std::uint64_t)) return bad("truncated");
+  if (file_size < sizeof(Header) + sizeof(std::uint64_t)) return bad("truncated");
   Header h;
-  std::memcpy(&h, data.data(), sizeof h);
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) return bad("truncated");
   if (h.magic != kMagic || h.version != kFormatVersion) return bad("unknown format");
   if (std::string(h.key, 32) != key) return bad("holds another key");
   if (h.rows < 0 || h.modes < 0 || h.rows > (std::int64_t{1} << 31) ||
@@ -145,16 +156,24 @@ std::optional<CachedPairs> ModeCache::load(const std::string& key) const {
     return bad("bad dimensions");
   const auto rows = static_cast<std::size_t>(h.rows), modes = static_cast<std::size_t>(h.modes);
   const std::size_t payload = sizeof(Header) + sizeof(double) * modes * (rows + 1);
-  if (data.size() != payload + sizeof(std::uint64_t)) return bad("truncated or oversized");
-  std::uint64_t stored = 0;
-  std::memcpy(&stored, data.data() + payload, sizeof stored);
-  if (stored != checksum(data, payload)) return bad("checksum mismatch");
+  if (file_size != payload + sizeof(std::uint64_t)) return bad("truncated or oversized");
   CachedPairs p;
   p.values.resize(h.modes);
   p.vectors.resize(h.rows, h.modes);
-  std::memcpy(p.values.data(), data.data() + sizeof(Header), sizeof(double) * modes);
-  std::memcpy(p.vectors.data(), data.data() + sizeof(Header) + sizeof(double) * modes,
-              sizeof(double) * modes * rows);
+  const std::size_t value_bytes = sizeof(double) * modes, vector_bytes = value_bytes * rows;
+  std::uint64_t stored = 0;
+  if (!in.read(reinterpret_cast<char*>(p.values.data()),
+               static_cast<std::streamsize>(value_bytes)) ||
+      !in.read(reinterpret_cast<char*>(p.vectors.data()),
+               static_cast<std::streamsize>(vector_bytes)) ||
+      !in.read(reinterpret_cast<char*>(&stored), sizeof stored))
+    return bad("truncated");
+  Hash128 sum;
+  sum.words(&h, sizeof h);
+  sum.words(p.values.data(), value_bytes);
+  sum.words(p.vectors.data(), vector_bytes);
+  sum.end_words();
+  if (stored != sum.digest()[0]) return bad("checksum mismatch");
   return p;
 }
 
@@ -168,15 +187,21 @@ void ModeCache::store(const std::string& key, const CachedPairs& pairs) const {
     h.rows = pairs.vectors.rows();
     h.modes = pairs.values.size();
     const auto modes = static_cast<std::size_t>(h.modes), rows = static_cast<std::size_t>(h.rows);
-    std::vector<char> data(sizeof(Header) + sizeof(double) * modes * (rows + 1));
-    std::memcpy(data.data(), &h, sizeof h);
-    std::memcpy(data.data() + sizeof(Header), pairs.values.data(), sizeof(double) * modes);
-    std::memcpy(data.data() + sizeof(Header) + sizeof(double) * modes, pairs.vectors.data(),
-                sizeof(double) * modes * rows);
-    const std::uint64_t sum = checksum(data, data.size());
+    const std::size_t value_bytes = sizeof(double) * modes, vector_bytes = value_bytes * rows;
+    // The same bytes as load() checks, hashed in place: no staging copy of the entry.
+    Hash128 sum;
+    sum.words(&h, sizeof h);
+    sum.words(pairs.values.data(), value_bytes);
+    sum.words(pairs.vectors.data(), vector_bytes);
+    sum.end_words();
+    const std::uint64_t digest = sum.digest()[0];
     AtomicFile file(path_of(key), true);
-    file.stream().write(data.data(), static_cast<std::streamsize>(data.size()));
-    file.stream().write(reinterpret_cast<const char*>(&sum), sizeof sum);
+    file.stream().write(reinterpret_cast<const char*>(&h), sizeof h);
+    file.stream().write(reinterpret_cast<const char*>(pairs.values.data()),
+                        static_cast<std::streamsize>(value_bytes));
+    file.stream().write(reinterpret_cast<const char*>(pairs.vectors.data()),
+                        static_cast<std::streamsize>(vector_bytes));
+    file.stream().write(reinterpret_cast<const char*>(&digest), sizeof digest);
     file.commit();
   } catch (const std::exception& e) {
     log::warn("could not store modes in the cache {}: {}", dir_.string(), e.what());

@@ -42,7 +42,7 @@ using namespace vbi;
 
 constexpr double kDampingRatio = 0.02;  // as scenes/shenyang-arch (analysis.damping_ratio)
 constexpr double kSpeed = 60.0 / 3.6;   // m/s, the paper's 60 km/h
-constexpr long kModalSteps = 2000;  // 28 m of travel: the truck stays on the main span
+constexpr long kModalSteps = 2000;      // 28 m of travel: the truck stays on the main span
 constexpr long kFullSteps = 200;
 
 int repetitions() {
@@ -122,8 +122,7 @@ Fixture& fixture() {
   // stretch the tyres cover, as PreparedCase::road does.
   road::RoughnessSpec grade_b;
   auto tabulated = std::make_shared<road::SampledProfile>(
-      std::make_shared<road::HarmonicProfile>(grade_b), t.start_x - 20.0, t.start_x + 100.0,
-      0.02);
+      std::make_shared<road::HarmonicProfile>(grade_b), t.start_x - 20.0, t.start_x + 100.0, 0.02);
   f->road = std::make_shared<road::RoadSurface>(tabulated, std::vector<road::Feature>{}, 0.0);
 
   // The time step rule of run_case.cpp: 20 steps per period of the highest frequency to resolve.

@@ -127,6 +127,75 @@ TEST(VbiSystem, BlockEliminationEqualsAMonolithicSolve) {
   EXPECT_TRUE(sys.channels().active(0));
 }
 
+// The tyre damper sees the full rate of the deck under the moving tyre, U.v + x' (dU/dx).d
+// (VbiSystem::set_convective_damping). The modal step forms (dU/dx).d inside its fused sweep
+// over the modes; here dU/dx comes from a central difference of the projected deck row
+// (error h^2/6 times the third derivative of the cubic interpolation: ~1e-9 relative at
+// h = 1e-4 m) and the coupled step from a monolithic solve of the same equations.
+TEST(VbiSystem, TyreDamperSeesTheDeckSlopeUnderTheMovingTyre) {
+  const auto& b = beam();
+  ModalBridge bridge(b.modes, rayleigh_modal_damping(b.modes.omega, kA0, kA1));
+  VehicleInstance car = quarter_car(-4.0);
+  car.model.tyres[0].cz = 2e4;  // N s/m: a stiff tyre damper, so the rate matters
+  car.assembled = vehicle::assemble(car.model);
+  const int nb = bridge.size(), nv = car.assembled.size(), n = nb + nv;
+  const double dt = 2e-3, t = 0.6;  // tyre at x = 8 m, inside the third element
+  const integration::StepCoefficients c{dt, 0.25 * dt * dt, 0.5 * dt};
+  // A deflected, moving deck: the static shape of a midspan load gives the deck a slope.
+  auto row = [&](double at) {
+    return Vector(
+        bridge.project(fem::deck_point_weights(b.bridge.model, b.bridge.deck, at, 0.0).vertical));
+  };
+  const Vector mid = row(15.0);
+  Vector dp = Vector::Zero(n), vp = Vector::Zero(n);
+  const Vector q_static = mid.cwiseQuotient(b.modes.omega.cwiseAbs2());
+  dp.head(nb) = -0.01 * q_static / mid.dot(q_static);  // 10 mm down at midspan
+  vp.head(nb) = 1e-2 * Vector::Random(nb) / std::sqrt(static_cast<double>(nb));
+  dp.tail(nv) = 1e-4 * Vector::Random(nv);
+  vp.tail(nv) = 1e-3 * Vector::Random(nv);
+
+  const auto& tyre = car.model.tyres[0];
+  const auto& av = car.assembled;
+  const double x = car.tyre_x(0, t), h = 1e-4;
+  const Vector U = row(x), dU = (row(x + h) - row(x - h)) / (2.0 * h);
+  const Vector Bv = av.bz[0];
+  const Matrix Kv = av.K - tyre.kz * Bv * Bv.transpose();
+  const Matrix Cv = av.C - tyre.cz * Bv * Bv.transpose();
+  const Vector cb =
+      2.0 * rayleigh_modal_damping(b.modes.omega, kA0, kA1).cwiseProduct(b.modes.omega);
+  const Vector kb = b.modes.omega.cwiseAbs2();
+  const double s = c.beta_dt2 * tyre.kz + c.gamma_dt * tyre.cz, W = av.static_load[0];
+  auto monolithic = [&](bool convective) {
+    const double delta = U.dot(dp.head(nb)) - Bv.dot(dp.tail(nv));
+    double rate = U.dot(vp.head(nb)) - Bv.dot(vp.tail(nv));
+    if (convective) rate += car.speed * dU.dot(dp.head(nb));
+    const double f0 = tyre.kz * delta + tyre.cz * rate;
+    Matrix A = Matrix::Zero(n, n);
+    Vector rhs(n);
+    A.topLeftCorner(nb, nb) = (Vector::Ones(nb) + c.gamma_dt * cb + c.beta_dt2 * kb).asDiagonal();
+    A.topLeftCorner(nb, nb) += s * U * U.transpose();
+    A.topRightCorner(nb, nv) = -s * U * Bv.transpose();
+    A.bottomLeftCorner(nv, nb) = -s * Bv * U.transpose();
+    A.bottomRightCorner(nv, nv) =
+        av.M + c.gamma_dt * Cv + c.beta_dt2 * Kv + s * Bv * Bv.transpose();
+    rhs.head(nb) = -(cb.cwiseProduct(vp.head(nb)) + kb.cwiseProduct(dp.head(nb))) - U * (W + f0);
+    rhs.tail(nv) = -(Cv * vp.tail(nv) + Kv * dp.tail(nv)) + Bv * f0;
+    return Vector(A.partialPivLu().solve(rhs));
+  };
+  const Vector with = monolithic(true), without = monolithic(false);
+  // The slope term is far above the tolerance, so the comparison tells the two apart.
+  ASSERT_GT((with - without).norm(), 1e-5 * with.norm());
+  for (bool convective : {true, false}) {
+    VbiSystem sys(b.bridge.model, b.bridge.deck, bridge, {car}, nullptr);
+    sys.set_convective_damping(convective);
+    Vector a(n);
+    sys.solve_acceleration(t, c, dp, vp, a);
+    const Vector& ref = convective ? with : without;
+    EXPECT_LT((a - ref).norm(), 1e-7 * ref.norm()) << "convective " << convective;
+    EXPECT_TRUE(sys.channels().active(0));
+  }
+}
+
 TEST(VbiSystem, EquilibriumStartHasNoVehicleAcceleration) {
   const auto& b = beam();
   ModalBridge bridge(b.modes, rayleigh_modal_damping(b.modes.omega, kA0, kA1));

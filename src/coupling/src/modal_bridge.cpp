@@ -32,9 +32,14 @@ Vector BridgeRepresentation::project(const fem::DofWeights& weights) const {
 }
 
 ModalBridge::ModalBridge(const fem::ModalResult& modes, Vector damping_ratio)
-    : shapes_by_dof_(modes.shapes_full.transpose()),
-      omega_(modes.omega),
-      zeta_(std::move(damping_ratio)) {
+    : ModalBridge(modes.shapes_full, modes.omega, std::move(damping_ratio)) {}
+
+ModalBridge::ModalBridge(const Eigen::Ref<const Matrix>& shapes_full, const Vector& omega,
+                         Vector damping_ratio)
+    : shapes_by_dof_(shapes_full.transpose()), omega_(omega), zeta_(std::move(damping_ratio)) {
+  if (shapes_by_dof_.rows() != omega_.size())
+    throw Error(
+        fmt::format("{} mode shapes for {} frequencies", shapes_by_dof_.rows(), omega_.size()));
   if (zeta_.size() != omega_.size())
     throw Error(fmt::format("{} damping ratios for {} modes", zeta_.size(), omega_.size()));
   for (Eigen::Index i = 0; i < zeta_.size(); ++i)

@@ -132,8 +132,8 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
       l0 = _mm256_fmadd_pd(wi, _mm256_loadu_pd(row), l0);
       l1 = _mm256_fmadd_pd(wi, _mm256_loadu_pd(row + 4), l1);
     }
-    _mm256_storeu_pd(out + m, _mm256_fnmadd_pd(_mm256_loadu_pd(dinv + m), l0,
-                                               _mm256_loadu_pd(a0 + m)));
+    _mm256_storeu_pd(out + m,
+                     _mm256_fnmadd_pd(_mm256_loadu_pd(dinv + m), l0, _mm256_loadu_pd(a0 + m)));
     _mm256_storeu_pd(out + m + 4, _mm256_fnmadd_pd(_mm256_loadu_pd(dinv + m + 4), l1,
                                                    _mm256_loadu_pd(a0 + m + 4)));
   }

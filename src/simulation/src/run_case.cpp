@@ -87,14 +87,20 @@ PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mo
   Damping damping = resolve_damping(a, modes_, modes_used_);
   double f_high = modes_.frequency_hz[modes_used_ - 1];
   if (a.representation == Representation::kModal) {
-    const fem::ModalResult kept = fem::leading_modes(modes_, modes_used_);
-    Eigen::VectorXd zeta =
-        damping.rayleigh ? coupling::rayleigh_modal_damping(kept.omega, damping.a0, damping.a1)
-                         : Eigen::VectorXd::Constant(modes_used_, damping.ratio);
-    bridge_ = std::make_unique<coupling::ModalBridge>(kept, zeta);
+    // The retained modes by reference (leading columns): no copy of the whole result.
+    const Eigen::VectorXd omega = modes_.omega.head(modes_used_);
+    Eigen::VectorXd zeta = damping.rayleigh
+                               ? coupling::rayleigh_modal_damping(omega, damping.a0, damping.a1)
+                               : Eigen::VectorXd::Constant(modes_used_, damping.ratio);
+    bridge_ = std::make_unique<coupling::ModalBridge>(modes_.shapes_full.leftCols(modes_used_),
+                                                      omega, zeta);
   } else {
     bridge_ = std::make_unique<coupling::FullBridge>(system_, damping.a0, damping.a1, f_high);
   }
+
+  // The reduced-DOF shapes served the modal analysis only (the runs and outputs use the
+  // full-DOF ones): dropped to bound a case's memory (issue 11).
+  modes_.shapes = Eigen::MatrixXd();
 
   for (const auto& vs : spec.vehicles) {
     coupling::VehicleInstance vi;

@@ -13,6 +13,10 @@ class ModalBridge : public BridgeRepresentation {
  public:
   /// `damping_ratio` per mode (size = modes), each in [0, 1).
   ModalBridge(const fem::ModalResult& modes, Vector damping_ratio);
+  /// From the first modes' full-DOF shapes (full DOFs x modes) and circular frequencies
+  /// (rad/s), e.g. leading columns of a ModalResult, without copying the whole result.
+  ModalBridge(const Eigen::Ref<const Matrix>& shapes_full, const Vector& omega,
+              Vector damping_ratio);
   int size() const override { return static_cast<int>(omega_.size()); }
   void internal_force(const Eigen::Ref<const Vector>& d, const Eigen::Ref<const Vector>& v,
                       Vector& out) const override;

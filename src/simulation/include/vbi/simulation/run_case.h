@@ -61,6 +61,7 @@ class PreparedCase {
   explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {});
   const CaseSpec& spec() const { return spec_; }
   const fem::AssembledModel& system() const { return system_; }
+  /// The case's modes; `shapes` (reduced DOFs) is released after set-up, `shapes_full` kept.
   const fem::ModalResult& modes() const { return modes_; }
   /// Modes retained by the modal representation.
   int modes_used() const { return modes_used_; }

@@ -49,22 +49,63 @@ void check_state(const SecondOrderSystem& system, const Vector& limits, long ste
 /// one comparison also catches NaN and infinity. Returns false if some DOF is not finite or
 /// beyond its limit (the caller then names it). Same arithmetic, term for term, as the
 /// vector expressions it replaces.
-bool correct_and_predict(long n, const double* bound, double beta_dt2, double gamma_dt, double dt,
-                         double c_d, double c_v, double* d, double* v, const double* a,
-                         double* d_pred, double* v_pred) {
-  bool ok = true;
+// Branch-free (an integer flag per DOF) so the loop vectorises; compiled twice, for
+// baseline x86-64 and for AVX2 (without FMA, so the arithmetic is the same, rounding
+// included), chosen once by the CPU's features. SSE2 has no 64-bit integer compare, so only
+// the AVX2 copy is vectorised.
+[[gnu::always_inline]] inline bool correct_and_predict_body(
+    long n, const double* __restrict bound, double beta_dt2, double gamma_dt, double dt, double c_d,
+    double c_v, double* __restrict d, double* __restrict v, const double* __restrict a,
+    double* __restrict d_pred, double* __restrict v_pred) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  long bad = 0;
   for (long i = 0; i < n; ++i) {
     const double ai = a[i];
     const double di = d_pred[i] + beta_dt2 * ai;
     const double vi = v_pred[i] + gamma_dt * ai;
     d[i] = di;
     v[i] = vi;
-    constexpr double kMax = std::numeric_limits<double>::max();
-    ok &= (std::abs(di) <= bound[i]) & (std::abs(vi) <= kMax) & (std::abs(ai) <= kMax);
+    bad += static_cast<long>(!(std::abs(di) <= bound[i])) +
+           static_cast<long>(!(std::abs(vi) <= kMax)) + static_cast<long>(!(std::abs(ai) <= kMax));
     d_pred[i] = di + dt * vi + c_d * ai;
     v_pred[i] = vi + c_v * ai;
   }
-  return ok;
+  return bad == 0;
+}
+
+bool correct_and_predict_default(long n, const double* bound, double beta_dt2, double gamma_dt,
+                                 double dt, double c_d, double c_v, double* d, double* v,
+                                 const double* a, double* d_pred, double* v_pred) {
+  return correct_and_predict_body(n, bound, beta_dt2, gamma_dt, dt, c_d, c_v, d, v, a, d_pred,
+                                  v_pred);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+[[gnu::target("avx2")]] bool correct_and_predict_avx2(long n, const double* bound, double beta_dt2,
+                                                      double gamma_dt, double dt, double c_d,
+                                                      double c_v, double* d, double* v,
+                                                      const double* a, double* d_pred,
+                                                      double* v_pred) {
+  return correct_and_predict_body(n, bound, beta_dt2, gamma_dt, dt, c_d, c_v, d, v, a, d_pred,
+                                  v_pred);
+}
+bool have_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+#endif
+
+bool correct_and_predict(long n, const double* bound, double beta_dt2, double gamma_dt, double dt,
+                         double c_d, double c_v, double* d, double* v, const double* a,
+                         double* d_pred, double* v_pred) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const bool avx2 = have_avx2();  // decided once; thread-safe initialisation
+  if (avx2)
+    return correct_and_predict_avx2(n, bound, beta_dt2, gamma_dt, dt, c_d, c_v, d, v, a, d_pred,
+                                    v_pred);
+#endif
+  return correct_and_predict_default(n, bound, beta_dt2, gamma_dt, dt, c_d, c_v, d, v, a, d_pred,
+                                     v_pred);
 }
 
 void notify(const std::vector<Subscription>& observers, const StepState& s, bool last) {

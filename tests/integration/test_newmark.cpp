@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "vbi/core/error.h"
@@ -120,6 +121,48 @@ TEST(Newmark, UnstableStepStopsWithStepTimeAndQuantity) {
     EXPECT_NE(msg.find("at step"), std::string::npos) << msg;
     EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
     EXPECT_NE(msg.find("DOF 0"), std::string::npos) << msg;
+  }
+}
+
+// a = 1 from rest, with a runaway limit of 2.1 m on d and, from `nan_from` s on, a NaN
+// acceleration: average acceleration is exact for constant acceleration, d = t^2 / 2.
+class Falling : public SecondOrderSystem {
+ public:
+  explicit Falling(double nan_from) : nan_from_(nan_from) {}
+  int size() const override { return 1; }
+  void initial_acceleration(double, const Vector&, const Vector&, Vector& a) override { a[0] = 1; }
+  void solve_acceleration(double t, const StepCoefficients&, const Vector&, const Vector&,
+                          Vector& a) override {
+    a[0] = t >= nan_from_ ? std::numeric_limits<double>::quiet_NaN() : 1.0;
+  }
+  Vector displacement_limits() const override { return Vector::Constant(1, 2.1); }
+
+ private:
+  double nan_from_;
+};
+
+TEST(Newmark, StateCheckNamesTheFirstStepBeyondTheLimitOrNotFinite) {
+  // d = 2.0 m at t = 2.0 s (step 20) is within 2.1 m; d = 2.205 m at step 21 is not.
+  try {
+    Falling f(1e9);
+    integrate(f, NewmarkParameters::average_acceleration(), {0.0, 0.1, 100}, Vector::Zero(1),
+              Vector::Zero(1), {});
+    FAIL() << "expected the runaway limit";
+  } catch (const DivergenceError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("at step 21 "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("runaway limit"), std::string::npos) << msg;
+  }
+  // A NaN acceleration from t = 0.5 s (step 5) stops the run there, naming the quantity.
+  try {
+    Falling f(0.5 - 1e-9);
+    integrate(f, NewmarkParameters::average_acceleration(), {0.0, 0.1, 100}, Vector::Zero(1),
+              Vector::Zero(1), {});
+    FAIL() << "expected a non-finite state";
+  } catch (const DivergenceError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("at step 5 "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("nan"), std::string::npos) << msg;
   }
 }
 

@@ -77,6 +77,7 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   P_.resize(nc, 3);
   DC_ = Matrix::Zero(nb, 4 * nc);
   Q_ = Matrix::Zero(4 * nc, 4 * nc);
+  Qrows_ = Matrix::Zero(4, 4 * nc);
   wf_ = Vector::Zero(nc);
   Uwf_.resize(nb);
   G_.resize(nc, nc);
@@ -256,8 +257,11 @@ void VbiSystem::modal_influence(const Vector& dinv) {
   if (any)
     for (int i = 0; i < nc; ++i)
       if (!q_valid_ || channels_.moved(i)) {
-        Q_.middleRows(4 * i, 4).noalias() = C.middleCols(4 * i, 4).transpose() * DC_;
-        Q_.middleCols(4 * i, 4) = Q_.middleRows(4 * i, 4).transpose();
+        // Through a work block: the rows and the columns share the diagonal block, so an
+        // in-place transposed copy would alias (Eigen asserts on it in debug builds).
+        Qrows_.noalias() = C.middleCols(4 * i, 4).transpose() * DC_;
+        Q_.middleRows(4 * i, 4) = Qrows_;
+        Q_.middleCols(4 * i, 4) = Qrows_.transpose();
       }
   q_valid_ = true;
   const Vector& pw = channels_.powers();

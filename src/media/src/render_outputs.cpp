@@ -66,18 +66,27 @@ std::optional<render::ProbeTrace> probe_trace(const CaseOutcome& c) {
   return t;
 }
 
+/// m, the largest |vertical displacement| of a deck-line node over the stored states.
+/// Only the deck nodes' vertical rows of the bridge map are formed (a few hundred rows
+/// instead of every DOF), and all states go through them as one matrix product.
 double largest_deck_displacement(const CaseOutcome& c) {
   const auto& bridge = *c.spec->bridge;
+  const auto& frames = c.realisations.front().frames;
   std::vector<int> nodes;
   for (const auto& line : bridge.deck.lines)
     for (int b : line.beams)
       nodes.push_back(bridge.model.beams[b].node_i), nodes.push_back(bridge.model.beams[b].node_j);
-  double m = 0;
-  for (const auto& f : c.realisations.front().frames) {
-    Eigen::VectorXd u = c.prepared->bridge().full_displacement(f.bridge);
-    for (int n : nodes) m = std::max(m, std::abs(u[6 * n + 2]));
-  }
-  return m;
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  if (nodes.empty() || frames.empty()) return 0.0;
+  const auto& rep = c.prepared->bridge();
+  Eigen::MatrixXd rows(static_cast<Eigen::Index>(nodes.size()), rep.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    rows.row(static_cast<Eigen::Index>(k)) = rep.project({{6 * nodes[k] + 2, 1.0}}).transpose();
+  Eigen::MatrixXd states(rep.size(), static_cast<Eigen::Index>(frames.size()));
+  for (std::size_t f = 0; f < frames.size(); ++f)
+    states.col(static_cast<Eigen::Index>(f)) = frames[f].bridge;
+  return (rows * states).cwiseAbs().maxCoeff();
 }
 
 /// The smallest 1, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k at or above v (> 0): colour-bar ends
@@ -303,13 +312,16 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     if (c.spec->render.enabled && !c.realisations.empty() && !c.realisations.front().frames.empty())
       cases.push_back(case_draw(c));
   if (cases.empty()) return;
-  double largest = 0, largest_peak = 0;
-  for (const auto& d : cases) {
-    largest = std::max(largest, largest_deck_displacement(*d.c));
+  double largest_peak = 0;
+  for (const auto& d : cases)
     if (!d.traces->empty())
       largest_peak = std::max(largest_peak, std::abs(d.traces->front().peak_m));
-  }
   const auto& first = *cases.front().c;
+  // The whole deck's largest motion sets an automatic amplification, and the colour range
+  // when no probe has a history; otherwise it is not needed.
+  double largest = 0;
+  if (first.spec->render.amplification <= 0 || largest_peak <= 0)
+    for (const auto& d : cases) largest = std::max(largest, largest_deck_displacement(*d.c));
   double amplification = first.spec->render.amplification > 0
                              ? first.spec->render.amplification
                              : render::automatic_amplification(first.spec->bridge->model, largest);

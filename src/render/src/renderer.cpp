@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -149,8 +150,31 @@ struct MemberDraw {
   std::vector<BeamSample> samples;  // beams
   Eigen::Vector3d orientation = Eigen::Vector3d::UnitZ();
   std::vector<Profile> profiles;
+  /// Round members: the same outline with fewer sides, coarsest first (sides in
+  /// lod_sides), for when the tube is a few pixels wide; `profiles` is the finest.
+  std::vector<std::vector<Profile>> lods;
+  std::vector<int> lod_sides;
+  double tube_radius = 0;  // m, radius of the drawn circles (0 = not round)
   Colour colour{};
 };
+
+/// Sides of a polygon that stays within `error_px` of a circle of radius `radius_px`:
+/// its sagitta r (1 - cos(pi / n)) <= error, i.e. n >= pi / acos(1 - error / r).
+int sides_for(double radius_px, double error_px) {
+  if (radius_px <= error_px) return 3;
+  return static_cast<int>(std::ceil(std::numbers::pi / std::acos(1 - error_px / radius_px)));
+}
+
+/// Fills d.lods with the outline at fewer sides than `sides` (every even count from 6).
+void add_lods(MemberDraw& d, const fem::Section& section, double min_size, int sides) {
+  for (int n : {6, 8, 10})
+    if (n < sides) {
+      d.lods.push_back(section_profiles(section, min_size, n));
+      d.lod_sides.push_back(n);
+    }
+  d.lod_sides.push_back(sides);
+  d.tube_radius = 0.5 * std::max(section.shape.diameter, min_size);
+}
 
 struct DeckLineGeometry {
   double y = 0;
@@ -204,7 +228,20 @@ struct Renderer::Impl {
   double line_z(const DeckLineGeometry& line, double x) const;
   double surface_z0(double x, double y) const;
   double deck_vertical(double x, double y, const Eigen::VectorXd& u) const;
-  void add_members(Mesh& mesh, const Eigen::VectorXd& u) const;
+  /// A member's run of triangles in the mesh's index list, with a sphere around it.
+  struct MemberSpan {
+    std::size_t begin = 0, end = 0;  // index positions
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double radius = 0;  // m
+  };
+  /// A camera as the level of detail sees it: where it is and how many pixels a
+  /// radian spans (view height / (2 tan(fov / 2))).
+  struct ViewScale {
+    Eigen::Vector3d eye;
+    double pixels_per_radian;
+  };
+  void add_members(Mesh& mesh, const Eigen::VectorXd& u, const std::vector<ViewScale>& views,
+                   std::vector<MemberSpan>& spans) const;
   double add_deck(Mesh& mesh, const Eigen::VectorXd& u);
   void add_surroundings(Mesh& mesh) const;
   void add_vehicle(Mesh& mesh, const VehicleFrame& v, const Eigen::VectorXd& u) const;
@@ -226,6 +263,8 @@ struct Renderer::Impl {
   std::unique_ptr<Engine> inset_engine;  // the picture-in-picture, when asked for
   double probe_head_z = 0;               // m, top of this frame's probe marker
   std::pair<std::size_t, std::size_t> mesh_without_probe{0, 0};  // vertex, index counts
+  std::vector<MemberSpan> member_spans;    // this frame's members, in index order
+  std::vector<std::uint32_t> all_indices;  // this frame's mesh before culling (for the inset)
 };
 
 Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSettings settings,
@@ -420,6 +459,7 @@ void Renderer::Impl::prepare_members() {
       d.colour = is_tube(s.kind) ? d.colour : kConcreteColour;
     } else {
       d.profiles = section_profiles(section, min_size, is_tube(section.shape.kind) ? 14 : 4);
+      if (is_tube(section.shape.kind)) add_lods(d, section, min_size, 14);
     }
     // Straight members stay straight undeformed; four pieces follow the cubic
     // deflected shape within an element.
@@ -449,6 +489,8 @@ void Renderer::Impl::prepare_members() {
       round.shape.diameter = section.area > 0 ? std::sqrt(4 * section.area / std::numbers::pi) : 0;
     }
     d.profiles = section_profiles(round, min_size, 8);
+    if (round.shape.kind == fem::ShapeKind::kCircle || round.shape.kind == fem::ShapeKind::kTube)
+      add_lods(d, round, min_size, 8);
     members.push_back(std::move(d));
   }
 }
@@ -488,7 +530,10 @@ void Renderer::Impl::link_chains() {
   }
 }
 
-void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u) const {
+void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
+                                 const std::vector<ViewScale>& views,
+                                 std::vector<MemberSpan>& spans) const {
+  spans.clear();
   const bool deformed = u.size() > 0;
   const double a = amplification;
   // Pass 1: deformed centrelines and amplified section rotations of every member.
@@ -516,6 +561,38 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u) const {
       centres[m].push_back(p);
       twists[m].push_back(theta);
     }
+  }
+  // Bounding spheres, and for round members the sides to draw: the fewest that keep the
+  // outline within a quarter pixel of the circle in every view (a rib chord 400 m away
+  // is a pixel wide and needs 6, not the 14 of a close-up).
+  std::vector<int> sides(members.size(), 0);
+  std::vector<MemberSpan> bounds(members.size());
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const auto& d = members[m];
+    const auto& c = centres[m];
+    Eigen::Vector3d lo = c.front(), hi = c.front();
+    for (const auto& p : c) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    double profile_extent = 0;
+    for (const auto& p : d.profiles)
+      for (const auto& seg : p.segments)
+        profile_extent = std::max({profile_extent, seg.a.norm(), seg.b.norm()});
+    bounds[m].centre = 0.5 * (lo + hi);
+    bounds[m].radius = 0.5 * (hi - lo).norm() + profile_extent;
+    if (d.lod_sides.empty()) continue;
+    double radius_px = views.empty() ? std::numeric_limits<double>::infinity() : 0.0;
+    for (const auto& v : views) {
+      const double distance = (v.eye - bounds[m].centre).norm() - bounds[m].radius;
+      radius_px =
+          std::max(radius_px, distance > 1e-6 ? d.tube_radius * v.pixels_per_radian / distance
+                                              : std::numeric_limits<double>::infinity());
+    }
+    const int needed = sides_for(radius_px, 0.25);
+    sides[m] = d.lod_sides.back();
+    for (int n : d.lod_sides)
+      if (n >= needed) {
+        sides[m] = n;
+        break;
+      }
   }
   // Pass 2: section frames (joint rings take the mean direction of both members) and sweeps.
   std::vector<Eigen::Vector3d> ys, zs;
@@ -549,8 +626,21 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u) const {
       ys.push_back(z.cross(tangent));
       zs.push_back(z);
     }
-    for (const auto& p : d.profiles)
-      add_sweep(mesh, c, ys, zs, p, d.colour, d.partner[0] < 0, d.partner[1] < 0);
+    MemberSpan span = bounds[m];
+    span.begin = mesh.indices.size();
+    // A joint ring is shared only with a partner drawn with as many sides; else both
+    // ends are capped (the step between the two outlines is under a quarter pixel).
+    bool cap[2];
+    for (int e = 0; e < 2; ++e)
+      cap[e] = d.partner[e] < 0 || sides[static_cast<std::size_t>(d.partner[e])] != sides[m];
+    const auto level =
+        std::find(d.lod_sides.begin(), d.lod_sides.end(), sides[m]) - d.lod_sides.begin();
+    const auto& profiles = d.lod_sides.empty() || static_cast<std::size_t>(level) >= d.lods.size()
+                               ? d.profiles
+                               : d.lods[static_cast<std::size_t>(level)];
+    for (const auto& p : profiles) add_sweep(mesh, c, ys, zs, p, d.colour, cap[0], cap[1]);
+    span.end = mesh.indices.size();
+    spans.push_back(span);
   }
 }
 
@@ -1109,22 +1199,89 @@ void Renderer::Impl::add_probe(Mesh& mesh, const FrameState& frame, const Camera
   probe_head_z = z + h + 4 * r;
 }
 
+namespace {
+/// The index list without the members that lie wholly outside the view volume of
+/// `view_projection` (world -> clip): their triangles make no fragment, so the picture
+/// is the same, and llvmpipe no longer transforms and sets them up (a close-up sees a
+/// few members of thousands). `all` holds the members' runs, in order, at `spans`.
+/// Planes of the view volume from the rows of the matrix: G. Gribb, K. Hartmann, "Fast
+/// extraction of viewing frustum planes from the world-view-projection matrix" (2001).
+template <class Span>
+std::vector<std::uint32_t> cull_members(const std::vector<std::uint32_t>& all,
+                                        const std::vector<Span>& spans,
+                                        const Eigen::Matrix4d& view_projection) {
+  if (spans.empty()) return all;
+  std::array<Eigen::Vector4d, 6> planes;
+  for (int k = 0; k < 3; ++k) {
+    planes[2 * k] = (view_projection.row(3) + view_projection.row(k)).transpose();
+    planes[2 * k + 1] = (view_projection.row(3) - view_projection.row(k)).transpose();
+  }
+  for (auto& p : planes) p /= std::max(p.head<3>().norm(), 1e-300);
+  auto visible = [&](const Span& s) {
+    // A margin of 1 % and 1 mm keeps members touching the edge despite float rounding.
+    const double r = 1.01 * s.radius + 1e-3;
+    for (const auto& p : planes)
+      if (p.head<3>().dot(s.centre) + p[3] < -r) return false;
+    return true;
+  };
+  std::vector<std::uint32_t> out;
+  out.reserve(all.size());
+  const auto first = all.begin();
+  out.insert(out.end(), first, first + static_cast<std::ptrdiff_t>(spans.front().begin));
+  for (const auto& s : spans)
+    if (visible(s))
+      out.insert(out.end(), first + static_cast<std::ptrdiff_t>(s.begin),
+                 first + static_cast<std::ptrdiff_t>(s.end));
+  out.insert(out.end(), first + static_cast<std::ptrdiff_t>(spans.back().end), all.end());
+  return out;
+}
+
+/// Points the draw list at the inset camera and drops the overlays and the probe
+/// marker (added last to the mesh), keeping the rest of the geometry that it can see.
+template <class Span>
+void aim_at_inset(DrawList& list, const Camera& c, double aspect,
+                  std::pair<std::size_t, std::size_t> keep, std::vector<std::uint32_t>& all,
+                  const std::vector<Span>& spans) {
+  list.mesh.vertices.resize(keep.first);
+  all.resize(keep.second);
+  list.mesh.indices = cull_members(all, spans, c.projection(aspect) * c.view());
+  list.view = c.view().cast<float>();
+  list.projection = c.projection(aspect).cast<float>();
+  list.camera_position = c.eye.cast<float>();
+  list.lighting.fog_start = static_cast<float>(4 * (c.eye - c.target).norm());
+  list.overlay.clear();
+}
+}  // namespace
+
 DrawList Renderer::build(const FrameState& frame) {
   auto& m = *impl_;
   m.check(frame);
   DrawList list;
   list.mesh.vertices.reserve(200000);
   list.mesh.indices.reserve(400000);
-  m.add_surroundings(list.mesh);
-  m.add_deck(list.mesh, frame.bridge_displacement);
-  m.add_members(list.mesh, frame.bridge_displacement);
-  for (const auto& v : frame.vehicles) m.add_vehicle(list.mesh, v, frame.bridge_displacement);
-
   const Impl::Layout layout = m.layout(frame);
   const double W = m.settings.width, H = m.settings.height;
   const double view_h = H - layout.strip_h;
   const double aspect = W / view_h;
   const Camera camera = m.camera_for("", frame, aspect);
+  // Round members get as many sides as the closer of the two views needs.
+  const bool inset = m.inset_engine && !frame.vehicles.empty();
+  auto scale = [](const Camera& c, double height_px) {
+    return Impl::ViewScale{c.eye,
+                           height_px / (2 * std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180))};
+  };
+  std::vector<Impl::ViewScale> views{scale(camera, view_h)};
+  if (inset) {
+    const double inset_aspect =
+        static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
+    views.push_back(
+        scale(m.camera_for("truck-close-up", frame, inset_aspect), m.inset_engine->height()));
+  }
+
+  m.add_surroundings(list.mesh);
+  m.add_deck(list.mesh, frame.bridge_displacement);
+  m.add_members(list.mesh, frame.bridge_displacement, views, m.member_spans);
+  for (const auto& v : frame.vehicles) m.add_vehicle(list.mesh, v, frame.bridge_displacement);
   m.mesh_without_probe = {list.mesh.vertices.size(), list.mesh.indices.size()};
   m.add_probe(list.mesh, frame, camera);
   list.view = camera.view().cast<float>();
@@ -1134,7 +1291,11 @@ DrawList Renderer::build(const FrameState& frame) {
   Eigen::Matrix4d squeeze = Eigen::Matrix4d::Identity();
   squeeze(1, 1) = view_h / H;
   squeeze(1, 3) = layout.strip_h / H;
-  list.projection = (squeeze * camera.projection(aspect)).cast<float>();
+  const Eigen::Matrix4d projection = squeeze * camera.projection(aspect);
+  list.projection = projection.cast<float>();
+  // The inset draws the same geometry from elsewhere: it gets the list before culling.
+  if (inset) m.all_indices = list.mesh.indices;
+  list.mesh.indices = cull_members(list.mesh.indices, m.member_spans, projection * camera.view());
   list.camera_position = camera.eye.cast<float>();
   list.lighting.sun_direction = Eigen::Vector3f(-0.35f, -0.55f, 0.76f).normalized();
   // Haze only beyond the structure, thick enough that the water's far edge melts
@@ -1146,28 +1307,14 @@ DrawList Renderer::build(const FrameState& frame) {
   return list;
 }
 
-namespace {
-/// Points the draw list at the inset camera and drops the overlays and the probe
-/// marker (added last to the mesh), keeping the rest of the geometry.
-void aim_at_inset(DrawList& list, const Camera& c, double aspect,
-                  std::pair<std::size_t, std::size_t> keep) {
-  list.mesh.vertices.resize(keep.first);
-  list.mesh.indices.resize(keep.second);
-  list.view = c.view().cast<float>();
-  list.projection = c.projection(aspect).cast<float>();
-  list.camera_position = c.eye.cast<float>();
-  list.lighting.fog_start = static_cast<float>(4 * (c.eye - c.target).norm());
-  list.overlay.clear();
-}
-}  // namespace
-
 void Renderer::draw(const FrameState& frame) {
   auto& m = *impl_;
   DrawList list = build(frame);
   m.engine->draw(list);
   if (m.inset_engine && !frame.vehicles.empty()) {
     const double aspect = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
-    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe);
+    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe,
+                 m.all_indices, m.member_spans);
     m.inset_engine->draw(list);
   }
 }
@@ -1180,7 +1327,8 @@ Image Renderer::render(const FrameState& frame) {
   if (m.inset_engine && !frame.vehicles.empty()) {
     const auto layout = m.layout(frame);
     const double aspect = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
-    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe);
+    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe,
+                 m.all_indices, m.member_spans);
     m.inset_engine->draw(list);
     const Image inset = m.inset_engine->read_back();
     const int x0 = static_cast<int>(layout.inset_x), y0 = static_cast<int>(layout.inset_y);

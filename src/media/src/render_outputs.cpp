@@ -368,26 +368,39 @@ void render_outputs(const fs::path& out, const StudySpec& study,
   };
 
   auto& cases_json = summary["cases"];
+  // Stills for the report, at the moment of each case's peak: every case and camera is
+  // its own task (a renderer each), so the two cores share them.
+  {
+    std::vector<std::pair<std::size_t, std::string>> jobs;
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      for (const auto& camera : cases[k].c->spec->render.stills_cameras)
+        jobs.emplace_back(k, camera);
+    tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t j) {
+      const CaseDraw& d = cases[jobs[j].first];
+      const auto& spec = *d.c->spec;
+      auto settings = settings_for(spec.render, jobs[j].second, colour_range);
+      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
+      auto s = state_at(d, d.peak_time);
+      s.note = peak_note(d);
+      render::write_png(path_inside(out, fs::path("stills") /
+                                             fmt::format("{}-{}.png", spec.name, jobs[j].second)),
+                        r.render(s));
+    });
+  }
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const CaseDraw& d = cases[k];
     const auto& spec = *d.c->spec;
     json* cj = nullptr;
     for (auto& j : cases_json)
       if (j["name"] == spec.name) cj = &j;
-    // Stills for the report, at the moment of the case's peak.
-    json stills = json::array();
     auto peak_state = [&] {
       auto s = state_at(d, d.peak_time);
       s.note = peak_note(d);
       return s;
     };
-    for (const auto& camera : spec.render.stills_cameras) {
-      auto settings = settings_for(spec.render, camera, colour_range);
-      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
-      fs::path rel = fs::path("stills") / fmt::format("{}-{}.png", spec.name, camera);
-      render::write_png(path_inside(out, rel), r.render(peak_state()));
-      stills.push_back(rel.string());
-    }
+    json stills = json::array();
+    for (const auto& camera : spec.render.stills_cameras)
+      stills.push_back((fs::path("stills") / fmt::format("{}-{}.png", spec.name, camera)).string());
     if (cj) (*cj)["stills"] = stills;
     if (!animated(&d)) continue;
     // The frame sequence, its poster (the peak in the animation's own camera) and video.

@@ -566,6 +566,7 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
   // outline within a quarter pixel of the circle in every view (a rib chord 400 m away
   // is a pixel wide and needs 6, not the 14 of a close-up).
   std::vector<int> sides(members.size(), 0);
+  std::vector<double> px_per_m(members.size(), 0.0);  // the closest view's scale at the member
   std::vector<MemberSpan> bounds(members.size());
   for (std::size_t m = 0; m < members.size(); ++m) {
     const auto& d = members[m];
@@ -578,15 +579,15 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
         profile_extent = std::max({profile_extent, seg.a.norm(), seg.b.norm()});
     bounds[m].centre = 0.5 * (lo + hi);
     bounds[m].radius = 0.5 * (hi - lo).norm() + profile_extent;
-    if (d.lod_sides.empty()) continue;
-    double radius_px = views.empty() ? std::numeric_limits<double>::infinity() : 0.0;
+    px_per_m[m] = views.empty() ? std::numeric_limits<double>::infinity() : 0.0;
     for (const auto& v : views) {
       const double distance = (v.eye - bounds[m].centre).norm() - bounds[m].radius;
-      radius_px =
-          std::max(radius_px, distance > 1e-6 ? d.tube_radius * v.pixels_per_radian / distance
-                                              : std::numeric_limits<double>::infinity());
+      px_per_m[m] =
+          std::max(px_per_m[m], distance > 1e-6 ? v.pixels_per_radian / distance
+                                                : std::numeric_limits<double>::infinity());
     }
-    const int needed = sides_for(radius_px, 0.25);
+    if (d.lod_sides.empty()) continue;
+    const int needed = sides_for(d.tube_radius * px_per_m[m], 0.25);
     sides[m] = d.lod_sides.back();
     for (int n : d.lod_sides)
       if (n >= needed) {
@@ -626,6 +627,33 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
       ys.push_back(z.cross(tangent));
       zs.push_back(z);
     }
+    // Along the member, the pieces of the cubic deflected shape that the views can tell
+    // from a straight line (quarter-pixel criterion as for the sides): the section frames
+    // stay those of the five samples, so joint rings are unchanged.
+    const std::vector<Eigen::Vector3d>*cs = &c, *yp = &ys, *zp = &zs;
+    std::vector<Eigen::Vector3d> c_sub, y_sub, z_sub;
+    if (n == 5) {
+      auto off_chord = [&](std::size_t k, std::size_t a, std::size_t b) {
+        const Eigen::Vector3d ab = c[b] - c[a];
+        const double len2 = ab.squaredNorm();
+        const Eigen::Vector3d ak = c[k] - c[a];
+        const double t = len2 > 0 ? ak.dot(ab) / len2 : 0.0;
+        return (ak - t * ab).norm() * px_per_m[m];
+      };
+      std::vector<std::size_t> keep;
+      if (std::max({off_chord(1, 0, 4), off_chord(2, 0, 4), off_chord(3, 0, 4)}) < 0.25)
+        keep = {0, 4};
+      else if (std::max(off_chord(1, 0, 2), off_chord(3, 2, 4)) < 0.25)
+        keep = {0, 2, 4};
+      if (!keep.empty()) {
+        for (std::size_t k : keep) {
+          c_sub.push_back(c[k]);
+          y_sub.push_back(ys[k]);
+          z_sub.push_back(zs[k]);
+        }
+        cs = &c_sub, yp = &y_sub, zp = &z_sub;
+      }
+    }
     MemberSpan span = bounds[m];
     span.begin = mesh.indices.size();
     // A joint ring is shared only with a partner drawn with as many sides; else both
@@ -638,7 +666,7 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
     const auto& profiles = d.lod_sides.empty() || static_cast<std::size_t>(level) >= d.lods.size()
                                ? d.profiles
                                : d.lods[static_cast<std::size_t>(level)];
-    for (const auto& p : profiles) add_sweep(mesh, c, ys, zs, p, d.colour, cap[0], cap[1]);
+    for (const auto& p : profiles) add_sweep(mesh, *cs, *yp, *zp, p, d.colour, cap[0], cap[1]);
     span.end = mesh.indices.size();
     spans.push_back(span);
   }

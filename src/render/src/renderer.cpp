@@ -687,7 +687,7 @@ double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u) {
   if (colour_range <= 0 && largest > 0) colour_range = largest;
   const double range = colour_range > 0 ? colour_range : 1e-3;
   std::vector<Eigen::Vector3d> top(deck_top.size()), bottom(deck_top.size());
-  std::vector<Colour> colours(deck_top.size()), grey(deck_top.size(), kSlabSideColour);
+  std::vector<Colour> colours(deck_top.size());
   for (std::size_t k = 0; k < deck_top.size(); ++k) {
     top[k] = deck_top[k] + amplification * Eigen::Vector3d(0, v[k], w[k]);
     bottom[k] = top[k] - Eigen::Vector3d(0, 0, slab_thickness);
@@ -695,7 +695,19 @@ double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u) {
     colours[k] = rgba(c[0], c[1], c[2], 0.15);
   }
   add_grid(mesh, rows, cols, top, colours);
-  add_grid(mesh, rows, cols, bottom, grey);
+  // The underside is grey and mostly hidden: every fourth station (the deck elements'
+  // ends, see prepare_deck) is enough for it, and saves a quarter of the frame's triangles.
+  {
+    std::vector<Eigen::Vector3d> under;
+    int under_rows = 0;
+    for (int r = 0; r < rows; ++r) {
+      if (r % 4 != 0 && r != rows - 1) continue;
+      ++under_rows;
+      for (int c = 0; c < cols; ++c)
+        under.push_back(bottom[static_cast<std::size_t>(r * cols + c)]);
+    }
+    add_grid(mesh, under_rows, cols, under, std::vector<Colour>(under.size(), kSlabSideColour));
+  }
   // Slab edges (sides and ends) close the surface into a thin plate.
   for (int r = 0; r + 1 < rows; ++r)
     for (int c : {0, cols - 1}) {

@@ -43,6 +43,10 @@ void GlContext::make_current() {
     throw Error("OSMesaMakeCurrent failed");
 }
 
+void GlContext::release() {
+  if (api_.get_current_context() == context_) api_.make_current(nullptr, nullptr, 0, 0, 0);
+}
+
 GLuint compile_shader(const GlApi& gl, const ShaderSource& source, ShaderStage stage) {
   GLuint shader =
       gl.glCreateShader(stage == ShaderStage::kVertex ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER);

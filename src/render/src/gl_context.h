@@ -18,6 +18,10 @@ class GlContext {
   GlContext& operator=(const GlContext&) = delete;
   /// Makes this context current on the calling thread (several may coexist).
   void make_current();
+  /// Unbinds this context from the calling thread if it is current there. Engines call it
+  /// after each operation, so that no thread keeps a context that another thread may later
+  /// destroy (Mesa would then touch the freed context on that thread's next bind).
+  void release();
   /// The GL functions; call them while this context is current.
   const GlApi& gl() const { return api_.gl; }
 

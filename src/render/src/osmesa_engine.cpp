@@ -38,6 +38,7 @@ class OsmesaEngine final : public Engine {
     overlay_program_ = link_program(gl_, load_shader("overlay.vert"), load_shader("overlay.frag"));
     create_framebuffers();
     create_buffers();
+    context_.release();
   }
 
   ~OsmesaEngine() override {
@@ -76,6 +77,7 @@ class OsmesaEngine final : public Engine {
     gl_.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     gl_.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl_.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    context_.release();
   }
 
   void draw(const DrawList& list) override {
@@ -163,6 +165,7 @@ class OsmesaEngine final : public Engine {
     }
     gl_.glFinish();
     const GLenum error = gl_.glGetError();
+    context_.release();
     if (error != GL_NO_ERROR) throw Error(fmt::format("OpenGL error 0x{:x} while drawing", error));
   }
 
@@ -182,6 +185,7 @@ class OsmesaEngine final : public Engine {
       std::memcpy(a, b, row);
       std::memcpy(b, scratch.data(), row);
     }
+    context_.release();
     for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
     return image;
   }

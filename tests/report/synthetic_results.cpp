@@ -107,7 +107,7 @@ double absmax_of(const std::vector<double>& v) {
 
 void write_synthetic_results(const fs::path& dir, const SyntheticOptions& options) {
   fs::remove_all(dir);
-  for (const char* sub : {"histories", "road", "stills", "animation", "deck-modes"})
+  for (const char* sub : {"histories", "road", "stills", "animation", "deck-modes", "envelopes"})
     fs::create_directories(dir / sub);
 
   std::vector<CaseSpec> cases;
@@ -202,6 +202,29 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
       }
       jc["modal"]["deck_shapes_csv"] = "deck-modes/" + c.name + ".csv";
       jc["modal"]["deck_shapes_y_m"] = -1.875;
+    }
+    // Envelopes (src/simulation/src/envelope.cpp's columns): a half sine per span scaled by
+    // the response factor, so the worst deflection is -6 mm * factor at the main-span
+    // centre (x = 201 m in the study) and the worst acceleration 0.8 m/s^2 * factor there.
+    {
+      const double length = options.study ? 402.0 : 30.0;
+      std::ofstream e(dir / "envelopes" / (c.name + ".csv"));
+      e << "x_m,w_min_m,w_max_m,v_absmax_m_s,a_absmax_m_s2\n";
+      const std::vector<double> edges =
+          options.study ? std::vector<double>{0, 127, 275, 402} : std::vector<double>{0, 30};
+      for (int i = 0; i <= 200; ++i) {
+        const double x = length * i / 200.0;
+        std::size_t k = 0;
+        while (k + 2 < edges.size() && x > edges[k + 1]) ++k;
+        const double shape =
+            std::sin(std::numbers::pi * (x - edges[k]) / (edges[k + 1] - edges[k]));
+        const double main = options.study && k != 1 ? 0.5 : 1.0;
+        e << fmt::format("{:.4f},{:.6e},{:.6e},{:.6e},{:.6e}\n", x,
+                         -0.006 * c.factor * main * shape, 0.0004 * c.factor * shape,
+                         0.02 * c.factor * main * shape, 0.8 * c.factor * main * shape);
+      }
+      jc["envelope"] = {
+          {"csv", "envelopes/" + c.name + ".csv"}, {"y_m", -1.875}, {"every_steps", 1}};
     }
     jc["probes"][probe] = pr;
     jc["vehicles"] = json::array(

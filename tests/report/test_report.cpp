@@ -74,10 +74,10 @@ TEST_F(StudyReport, IsWellFormedHtml) {
 
 TEST_F(StudyReport, HasTheExpectedSections) {
   auto check = testing::check_html(*html_);
-  for (const char* id :
-       {"overview", "ranking", "model", "vehicle", "road", "modal", "maxima",
-        "scheme-longitudinal-beams", "scheme-deck", "acceleration-bands", "monte-carlo",
-        "paper-comparison", "vehicle-responses", "media", "fig-road-profile", "fig-road-psd"})
+  for (const char* id : {"overview", "ranking", "model", "vehicle", "road", "modal", "maxima",
+                         "scheme-longitudinal-beams", "scheme-deck", "acceleration-bands",
+                         "monte-carlo", "paper-comparison", "vehicle-responses", "media",
+                         "fig-road-profile", "fig-road-psd", "envelopes"})
     EXPECT_NE(std::find(check.ids.begin(), check.ids.end(), id), check.ids.end()) << id;
   EXPECT_EQ(std::find(check.ids.begin(), check.ids.end(), "histories"), check.ids.end());
 }
@@ -428,6 +428,33 @@ TEST_F(StudyReport, ModeShapesArePairedByMac) {
   const std::string row = s.substr(row2, s.find("</tr>", row2) - row2);
   EXPECT_NE(row.find("<td>3: "), std::string::npos) << row;
   EXPECT_NE(row.find("MAC 1.00"), std::string::npos);
+}
+
+TEST_F(StudyReport, EnvelopesAlongTheDeckPerSchemeWithSpanBoundaries) {
+  const auto m = html_->find("<section id=\"envelopes\">");
+  ASSERT_NE(m, std::string::npos);
+  const std::string s = html_->substr(m, html_->find("</section>", m) - m);
+  // Two figures (deflection, acceleration), one panel per scheme (two) in each.
+  for (const char* id : {"fig-envelope-deflection", "fig-envelope-acceleration"}) {
+    const auto f = s.find(std::string("id=\"") + id + "\"");
+    ASSERT_NE(f, std::string::npos) << id;
+    const std::string fig = s.substr(f, s.find("</figure>", f) - f);
+    std::size_t panels = 0;
+    for (auto q = fig.find("<svg"); q != std::string::npos; q = fig.find("<svg", q + 1)) ++panels;
+    EXPECT_EQ(panels, 2u) << id;
+    // The two interior span boundaries at 127 m and 275 m, labelled with their spans.
+    EXPECT_NE(fig.find(">1|2<"), std::string::npos) << id;
+    EXPECT_NE(fig.find(">2|3<"), std::string::npos) << id;
+  }
+  // The fixture's worst deflection is -6 mm x factor at x = 201 m: composite (0.61) gives
+  // -3.660 mm there, 39.0 % below the baseline's -6.000 mm.
+  const auto row = s.find("&amp; beams</th>");
+  ASSERT_NE(row, std::string::npos);
+  const std::string tr = s.substr(row, s.find("</tr>", row) - row);
+  EXPECT_NE(tr.find(">-3.660<"), std::string::npos) << tr;
+  EXPECT_NE(tr.find("201 (span 2)"), std::string::npos) << tr;
+  EXPECT_NE(tr.find("deflection -39.0%"), std::string::npos) << tr;
+  EXPECT_NE(s.find(">-6.000<"), std::string::npos);
 }
 
 // The report of a study at the renderer's real still size stays under 2 MB.

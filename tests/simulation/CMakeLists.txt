@@ -6,3 +6,4 @@ vbi_add_test(test_arch_truncation SOURCES test_arch_truncation.cpp DEPS vbi::sim
 vbi_add_test(test_comfort SOURCES test_comfort.cpp DEPS vbi::simulation LABELS unit)
 vbi_add_test(test_accelerating SOURCES test_accelerating.cpp DEPS vbi::simulation LABELS verification TIMEOUT 600)
 vbi_add_test(test_weight_scaling SOURCES test_weight_scaling.cpp DEPS vbi::simulation LABELS unit)
+vbi_add_test(test_envelope SOURCES test_envelope.cpp DEPS vbi::simulation vbi::scene LABELS unit)

@@ -81,12 +81,9 @@ std::vector<RankEntry> rank_schemes_by_paper(const Results& r) {
       r, [&](const std::string& name, const Quantity& q) { return paper_reduction(r, name, q); });
 }
 
-Timeline timeline(const Results& r, const Case& c) {
-  Timeline tl;
-  JsonView track = c.json["vehicles"].size() > 0 ? c.json["vehicles"].at(0)["track"] : JsonView();
-  const auto t = track["t_s"].numbers(), x = track["x_m"].numbers();
+std::vector<double> span_edges(const Case& c) {
   const auto deck = c.json["model"]["deck_x_m"].numbers();
-  if (t.size() < 2 || x.size() != t.size() || deck.size() != 2) return tl;
+  if (deck.size() != 2) return {};
   // Span lengths from the model's figures "span 1", "span 2", ... (the arch generator's).
   std::vector<double> edges{deck[0]};
   JsonView figs = c.json["model"]["figures"];
@@ -101,6 +98,15 @@ Timeline timeline(const Results& r, const Case& c) {
     if (!found) break;
   }
   if (edges.size() == 1) edges.push_back(deck[1]);
+  return edges;
+}
+
+Timeline timeline(const Results& r, const Case& c) {
+  Timeline tl;
+  JsonView track = c.json["vehicles"].size() > 0 ? c.json["vehicles"].at(0)["track"] : JsonView();
+  const auto t = track["t_s"].numbers(), x = track["x_m"].numbers();
+  const std::vector<double> edges = span_edges(c);
+  if (t.size() < 2 || x.size() != t.size() || edges.size() < 2) return tl;
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const double te = interpolate_time(t, x, edges[k]);
     if (!std::isfinite(te)) continue;

@@ -36,6 +36,10 @@ struct Timeline {
 };
 Timeline timeline(const Results& r, const Case& c);
 
+/// Global X of the span boundaries of a case's deck (model.deck_x_m and the figures
+/// "span 1", "span 2", ...): deck start, the piers, deck end. Empty when not recorded.
+std::vector<double> span_edges(const Case& c);
+
 /// One-sided PSD of a uniformly sampled signal by Welch's method (Hann windows of
 /// `segment_s` with 50 % overlap; Welch 1967), in (units)^2/Hz against Hz.
 struct Spectrum {

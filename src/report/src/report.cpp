@@ -61,6 +61,7 @@ void write_report(const fs::path& results_dir) {
   } else {
     add("histories", "Time histories", section_histories(r));
   }
+  add("envelopes", "Envelopes along the deck", section_envelopes(r));
   add("spectra", "Acceleration spectra", section_spectra(r));
   add("acceleration-bands", "Acceleration by frequency band", section_acceleration_bands(r));
   add("monte-carlo", "Monte Carlo over road roughness", section_monte_carlo(r));

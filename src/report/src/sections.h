@@ -4,6 +4,7 @@
 //   sections_model.cpp     what was modelled: overview, bridge, vehicle, road, modes
 //   sections_response.cpp  what it did: peaks, ranking, histories, spectra, Monte Carlo, paper
 //   sections_summary.cpp   the one-minute summary and the comfort verdicts
+//   sections_envelopes.cpp  extremes along the deck per scheme
 //   media.cpp              stills and animations
 #include <string>
 
@@ -29,6 +30,9 @@ std::string section_acceleration_bands(Results& r);
 std::string section_paper(Results& r);
 std::string section_vehicle_responses(Results& r);
 std::string section_spectra(Results& r);
+
+// sections_envelopes.cpp
+std::string section_envelopes(Results& r);
 
 // sections_summary.cpp
 std::string section_summary(Results& r);

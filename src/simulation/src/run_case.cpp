@@ -110,6 +110,10 @@ PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mo
     vehicles_.push_back(std::move(vi));
   }
 
+  // The envelopes' stations: those of the deck-modes CSV (docs/results-format.md).
+  deck_line_ = DeckLine(bridge.model, bridge.deck, *bridge_,
+                        spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y, 201);
+
   // Time step from the highest frequency the run must resolve: retained bridge modes and vehicle
   // modes.
   coupling::VbiSystem probe_system(bridge.model, bridge.deck, *bridge_, vehicles_, nullptr);
@@ -331,10 +335,15 @@ RealisationResult run_realisation(const PreparedCase& prep, unsigned seed,
   MaximaObserver maxima_obs(sys, probe_rows, maxima, out.vehicles, options.on_step);
   HistoryObserver history_obs(sys, probe_rows, out.history);
   FrameObserver frame_obs(sys, out.frames);
+  const long history_every = std::max<long>(1, spec.analysis.output_every);
+  const bool envelope = options.record_history && options.record_envelope;
+  std::optional<EnvelopeObserver> envelope_obs;
+  if (envelope)
+    envelope_obs.emplace(prep.deck_line(), prep.bridge().size(), history_every, out.envelope);
   // History rows and frames fall on multiples of their cadence only (no extra last row).
   std::vector<integration::Subscription> subs{{&maxima_obs, 1, true}};
-  if (options.record_history)
-    subs.push_back({&history_obs, std::max<long>(1, spec.analysis.output_every), false});
+  if (options.record_history) subs.push_back({&history_obs, history_every, false});
+  if (envelope_obs) subs.push_back({&*envelope_obs, history_every, false});
   if (options.frame_rate > 0)
     subs.push_back({&frame_obs,
                     std::max<long>(1, std::lround(1.0 / (options.frame_rate * prep.dt_s()))),
@@ -346,6 +355,7 @@ RealisationResult run_realisation(const PreparedCase& prep, unsigned seed,
   if (xv.size() > 0) d0.tail(xv.size()) = xv;
   integration::integrate(sys, spec.analysis.newmark, {0.0, prep.dt_s(), prep.steps()}, d0, v0,
                          subs);
+  if (envelope_obs) envelope_obs->finish();
 
   out.unsettled_contact_steps = sys.unsettled_steps();
   for (std::size_t k = 0; k < out.vehicles.size(); ++k)

@@ -377,6 +377,7 @@ json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* b
   if (json cf = comfort::comfort_json(c.realisations.front().history); !cf.is_null())
     j["comfort"] = cf;
   write_deck_modes(out, c, j);
+  write_envelope(out, c.spec->name, c.realisations.front().envelope, j);
   json road = j["road"];
   write_road_files(out, c, road);
   j["road"] = road;

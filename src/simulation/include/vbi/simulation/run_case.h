@@ -13,6 +13,7 @@
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/modal.h"
 #include "vbi/simulation/case_spec.h"
+#include "vbi/simulation/envelope.h"
 
 namespace vbi::simulation {
 
@@ -48,6 +49,7 @@ struct RealisationResult {
   std::vector<VehicleOutcome> vehicles;
   History history;                  ///< filled when asked for
   std::vector<FrameRecord> frames;  ///< filled when asked for
+  Envelope envelope;                ///< along the first vehicle's lane, with the history
   double dt_s = 0;
   long steps = 0;
   long unsettled_contact_steps = 0;
@@ -77,6 +79,8 @@ class PreparedCase {
   /// Quasi-static (no inertia, smooth road) minimum deflection per probe (m); empty if not asked
   /// for.
   const std::map<std::string, double>& static_minima() const { return static_min_; }
+  /// The deck line the envelopes are recorded on: the first vehicle's lane, 201 stations.
+  const DeckLine& deck_line() const { return deck_line_; }
 
  private:
   const CaseSpec& spec_;
@@ -88,10 +92,13 @@ class PreparedCase {
   double dt_ = 0;
   long steps_ = 0;
   std::map<std::string, double> static_min_;
+  DeckLine deck_line_;
 };
 
 struct RunOptions {
   bool record_history = true;
+  /// Envelopes along the deck line, at the history cadence (only when the history is recorded).
+  bool record_envelope = true;
   double frame_rate = 0;                   ///< frames per second to record (0 = none)
   std::function<void(long step)> on_step;  ///< progress, called after every step
 };

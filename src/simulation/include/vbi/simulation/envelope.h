@@ -1,0 +1,83 @@
+#pragma once
+// Envelopes along the deck: per station of the loaded lane, the extremes of the vertical
+// deflection, velocity and acceleration over a crossing (docs/results-format.md,
+// `envelopes/CASE.csv`). Recorded by an observer at the history cadence, so the solver loop
+// knows nothing of it.
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "vbi/coupling/bridge_representation.h"
+#include "vbi/fem/deck.h"
+#include "vbi/fem/model.h"
+#include "vbi/integration/newmark.h"
+
+namespace vbi::simulation {
+
+/// The extremes at each station, over the steps the observer saw.
+struct Envelope {
+  std::vector<double> x_m;            ///< stations, global X (m), ascending
+  double y_m = 0;                     ///< lateral position of the line (m)
+  long every_steps = 0;               ///< cadence the extremes were sampled at (steps)
+  std::vector<double> w_min_m;        ///< most negative vertical displacement (m)
+  std::vector<double> w_max_m;        ///< largest vertical displacement (m)
+  std::vector<double> v_absmax_m_s;   ///< largest |vertical velocity| (m/s)
+  std::vector<double> a_absmax_m_s2;  ///< largest |vertical acceleration| (m/s^2)
+  bool empty() const { return x_m.empty(); }
+};
+
+/// Stations along a deck line and their rows in the bridge's coordinates: the vertical
+/// displacement at station i is rows.col(i) . q. Built once per case, then only read.
+class DeckLine {
+ public:
+  DeckLine() = default;
+  /// `stations` equally spaced points from deck.x_start to deck.x_end at lateral `y`
+  /// (points off the deck are dropped).
+  DeckLine(const fem::Model& model, const fem::Deck& deck,
+           const coupling::BridgeRepresentation& bridge, double y, int stations);
+  const std::vector<double>& x_m() const { return x_; }
+  double y_m() const { return y_; }
+  Eigen::Index size() const { return static_cast<Eigen::Index>(x_.size()); }
+  /// out (stations x k) = rows^T * q (bridge size x k).
+  void apply(const Eigen::MatrixXd& q, Eigen::MatrixXd& out) const;
+
+ private:
+  std::vector<double> x_;
+  double y_ = 0;
+  // A modal bridge gives dense rows (every mode moves every station); a full FE bridge
+  // gives a few DOFs per station. One of the two is used.
+  bool dense_ = true;
+  Eigen::MatrixXd dense_rows_;                 ///< bridge size x stations
+  Eigen::SparseMatrix<double> sparse_rows_t_;  ///< stations x bridge size
+};
+
+/// Subscribes to the time loop: buffers the bridge part of the state and projects it onto
+/// the deck line a block of steps at a time (one matrix product per block instead of one
+/// matrix-vector product per step: the rows are read from memory once per block).
+/// Call finish() after the integration to flush the last block.
+class EnvelopeObserver : public integration::StepObserver {
+ public:
+  EnvelopeObserver(const DeckLine& line, int bridge_size, long every, Envelope& out);
+  void on_step(const integration::StepState& s) override;
+  void finish();
+
+ private:
+  void flush();
+  const DeckLine& line_;
+  Envelope& out_;
+  Eigen::MatrixXd d_, v_, a_;     ///< bridge size x block
+  Eigen::MatrixXd pw_, pv_, pa_;  ///< stations x block
+  Eigen::Index used_ = 0;
+};
+
+/// `x_m,w_min_m,w_max_m,v_absmax_m_s,a_absmax_m_s2`, one row per station.
+std::string envelope_csv(const Envelope& e);
+
+/// Writes `dir/envelopes/CASE.csv` and adds `envelope` to the case's summary object.
+void write_envelope(const std::filesystem::path& dir, const std::string& case_name,
+                    const Envelope& e, nlohmann::json& case_json);
+
+}  // namespace vbi::simulation

@@ -1,0 +1,125 @@
+#include "vbi/simulation/envelope.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "vbi/core/atomic_file.h"
+
+namespace vbi::simulation {
+
+namespace {
+// Steps per block: 64 columns of a 1,400-mode state are 0.7 MB per quantity, small enough
+// to stay in cache next to the rows, large enough that the product runs near GEMM speed.
+constexpr Eigen::Index kBlock = 64;
+}  // namespace
+
+DeckLine::DeckLine(const fem::Model& model, const fem::Deck& deck,
+                   const coupling::BridgeRepresentation& bridge, double y, int stations)
+    : y_(y) {
+  if (!(deck.x_end > deck.x_start) || stations < 2) return;
+  std::vector<Eigen::VectorXd> rows;
+  for (int i = 0; i < stations; ++i) {
+    const double x = deck.x_start + (deck.x_end - deck.x_start) * i / (stations - 1);
+    const auto w = fem::deck_point_weights(model, deck, x, y);
+    if (!w.on_deck) continue;
+    x_.push_back(x);
+    rows.push_back(bridge.project(w.vertical));
+  }
+  const Eigen::Index n = bridge.size();
+  Eigen::Index nonzeros = 0;
+  for (const auto& r : rows) nonzeros += (r.array() != 0.0).count();
+  // Sparse only when it saves most of the work (the full FE form: a few DOFs per station).
+  dense_ = nonzeros * 4 > n * static_cast<Eigen::Index>(rows.size());
+  if (dense_) {
+    dense_rows_.resize(n, static_cast<Eigen::Index>(rows.size()));
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      dense_rows_.col(static_cast<Eigen::Index>(i)) = rows[i];
+  } else {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(static_cast<std::size_t>(nonzeros));
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      for (Eigen::Index k = 0; k < n; ++k)
+        if (rows[i][k] != 0.0) t.emplace_back(static_cast<Eigen::Index>(i), k, rows[i][k]);
+    sparse_rows_t_.resize(static_cast<Eigen::Index>(rows.size()), n);
+    sparse_rows_t_.setFromTriplets(t.begin(), t.end());
+  }
+}
+
+void DeckLine::apply(const Eigen::MatrixXd& q, Eigen::MatrixXd& out) const {
+  if (dense_)
+    out.noalias() = dense_rows_.transpose() * q;
+  else
+    out.noalias() = sparse_rows_t_ * q;
+}
+
+EnvelopeObserver::EnvelopeObserver(const DeckLine& line, int bridge_size, long every, Envelope& out)
+    : line_(line), out_(out) {
+  const auto m = static_cast<std::size_t>(line.size());
+  out_.x_m = line.x_m();
+  out_.y_m = line.y_m();
+  out_.every_steps = every;
+  out_.w_min_m.assign(m, std::numeric_limits<double>::infinity());
+  out_.w_max_m.assign(m, -std::numeric_limits<double>::infinity());
+  out_.v_absmax_m_s.assign(m, 0.0);
+  out_.a_absmax_m_s2.assign(m, 0.0);
+  d_.resize(bridge_size, kBlock);
+  v_.resize(bridge_size, kBlock);
+  a_.resize(bridge_size, kBlock);
+}
+
+void EnvelopeObserver::on_step(const integration::StepState& s) {
+  const auto nb = d_.rows();
+  d_.col(used_) = s.d.head(nb);
+  v_.col(used_) = s.v.head(nb);
+  a_.col(used_) = s.a.head(nb);
+  if (++used_ == kBlock) flush();
+}
+
+void EnvelopeObserver::flush() {
+  if (used_ == 0 || line_.size() == 0) {
+    used_ = 0;
+    return;
+  }
+  if (used_ < kBlock) {
+    // The last, partial block: only the columns filled.
+    Eigen::MatrixXd d = d_.leftCols(used_), v = v_.leftCols(used_), a = a_.leftCols(used_);
+    line_.apply(d, pw_);
+    line_.apply(v, pv_);
+    line_.apply(a, pa_);
+  } else {
+    line_.apply(d_, pw_);
+    line_.apply(v_, pv_);
+    line_.apply(a_, pa_);
+  }
+  for (Eigen::Index i = 0; i < pw_.rows(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out_.w_min_m[k] = std::min(out_.w_min_m[k], pw_.row(i).minCoeff());
+    out_.w_max_m[k] = std::max(out_.w_max_m[k], pw_.row(i).maxCoeff());
+    out_.v_absmax_m_s[k] = std::max(out_.v_absmax_m_s[k], pv_.row(i).cwiseAbs().maxCoeff());
+    out_.a_absmax_m_s2[k] = std::max(out_.a_absmax_m_s2[k], pa_.row(i).cwiseAbs().maxCoeff());
+  }
+  used_ = 0;
+}
+
+void EnvelopeObserver::finish() { flush(); }
+
+std::string envelope_csv(const Envelope& e) {
+  std::string csv = "x_m,w_min_m,w_max_m,v_absmax_m_s,a_absmax_m_s2\n";
+  for (std::size_t i = 0; i < e.x_m.size(); ++i)
+    csv += fmt::format("{:.4f},{:.6e},{:.6e},{:.6e},{:.6e}\n", e.x_m[i], e.w_min_m[i], e.w_max_m[i],
+                       e.v_absmax_m_s[i], e.a_absmax_m_s2[i]);
+  return csv;
+}
+
+void write_envelope(const std::filesystem::path& dir, const std::string& case_name,
+                    const Envelope& e, nlohmann::json& case_json) {
+  if (e.empty()) return;
+  const std::string rel = "envelopes/" + case_name + ".csv";
+  write_file_atomic(dir / rel, envelope_csv(e));
+  case_json["envelope"] = {{"csv", rel}, {"y_m", e.y_m}, {"every_steps", e.every_steps}};
+}
+
+}  // namespace vbi::simulation

@@ -209,7 +209,7 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
     {
       const double length = options.study ? 402.0 : 30.0;
       std::ofstream e(dir / "envelopes" / (c.name + ".csv"));
-      e << "x_m,w_min_m,w_max_m,v_absmax_m_s,a_absmax_m_s2\n";
+      e << "x_m,w_min_m,w_max_m,a_absmax_m_s2\n";
       const std::vector<double> edges =
           options.study ? std::vector<double>{0, 127, 275, 402} : std::vector<double>{0, 30};
       for (int i = 0; i <= 200; ++i) {
@@ -219,9 +219,8 @@ void write_synthetic_results(const fs::path& dir, const SyntheticOptions& option
         const double shape =
             std::sin(std::numbers::pi * (x - edges[k]) / (edges[k + 1] - edges[k]));
         const double main = options.study && k != 1 ? 0.5 : 1.0;
-        e << fmt::format("{:.4f},{:.6e},{:.6e},{:.6e},{:.6e}\n", x,
-                         -0.006 * c.factor * main * shape, 0.0004 * c.factor * shape,
-                         0.02 * c.factor * main * shape, 0.8 * c.factor * main * shape);
+        e << fmt::format("{:.4f},{:.6e},{:.6e},{:.6e}\n", x, -0.006 * c.factor * main * shape,
+                         0.0004 * c.factor * shape, 0.8 * c.factor * main * shape);
       }
       jc["envelope"] = {
           {"csv", "envelopes/" + c.name + ".csv"}, {"y_m", -1.875}, {"every_steps", 1}};

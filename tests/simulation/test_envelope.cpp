@@ -88,26 +88,24 @@ TEST(Envelope, AtTheProbeItIsTheHistorysExtremeAtTheSameCadence) {
     const auto r = run_realisation(prep, prep.base_seed(), RunOptions{});
     const auto& e = r.envelope;
     EXPECT_EQ(e.every_steps, every);
+    // The projection runs in single precision (envelope.h): 1e-6 of the peak.
     // Station 100 of 201 is midspan, where the beam's probe sits (same lane, y = 0).
     ASSERT_NEAR(e.x_m[100], kL / 2, 1e-12);
     const auto& cols = r.history.columns;
     const auto col = [&](const std::string& name) {
       return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
     };
-    const std::size_t cw = col("midspan.w_m"), cv = col("midspan.v_m_s"),
-                      ca = col("midspan.a_m_s2");
+    const std::size_t cw = col("midspan.w_m"), ca = col("midspan.a_m_s2");
     ASSERT_LT(ca, cols.size());
-    double wmin = 1e300, wmax = -1e300, vmax = 0, amax = 0;
+    double wmin = 1e300, wmax = -1e300, amax = 0;
     for (const auto& row : r.history.rows) {
       wmin = std::min(wmin, row[cw]);
       wmax = std::max(wmax, row[cw]);
-      vmax = std::max(vmax, std::abs(row[cv]));
       amax = std::max(amax, std::abs(row[ca]));
     }
-    EXPECT_NEAR(e.w_min_m[100], wmin, 1e-12 * std::abs(wmin)) << "every " << every;
-    EXPECT_NEAR(e.w_max_m[100], wmax, 1e-12 * std::abs(wmin)) << "every " << every;
-    EXPECT_NEAR(e.v_absmax_m_s[100], vmax, 1e-12 * vmax) << "every " << every;
-    EXPECT_NEAR(e.a_absmax_m_s2[100], amax, 1e-12 * amax) << "every " << every;
+    EXPECT_NEAR(e.w_min_m[100], wmin, 1e-6 * std::abs(wmin)) << "every " << every;
+    EXPECT_NEAR(e.w_max_m[100], wmax, 1e-6 * std::abs(wmin)) << "every " << every;
+    EXPECT_NEAR(e.a_absmax_m_s2[100], amax, 1e-6 * amax) << "every " << every;
     // The probe maxima see every step, the envelope every k-th: never more extreme.
     EXPECT_GE(e.w_min_m[100], r.probes.at("midspan").deflection_min_m);
   }

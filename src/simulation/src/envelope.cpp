@@ -11,8 +11,8 @@
 namespace vbi::simulation {
 
 namespace {
-// Steps per block: 64 columns of a 1,400-mode state are 0.7 MB per quantity, small enough
-// to stay in cache next to the rows, large enough that the product runs near GEMM speed.
+// Steps per block: 64 columns of a 1,400-mode state are 0.36 MB per quantity (float), small
+// enough to stay in cache next to the rows, large enough that the product runs at GEMM speed.
 constexpr Eigen::Index kBlock = 64;
 }  // namespace
 
@@ -36,7 +36,7 @@ DeckLine::DeckLine(const fem::Model& model, const fem::Deck& deck,
   if (dense_) {
     dense_rows_.resize(n, static_cast<Eigen::Index>(rows.size()));
     for (std::size_t i = 0; i < rows.size(); ++i)
-      dense_rows_.col(static_cast<Eigen::Index>(i)) = rows[i];
+      dense_rows_.col(static_cast<Eigen::Index>(i)) = rows[i].cast<float>();
   } else {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(static_cast<std::size_t>(nonzeros));
@@ -48,11 +48,11 @@ DeckLine::DeckLine(const fem::Model& model, const fem::Deck& deck,
   }
 }
 
-void DeckLine::apply(const Eigen::MatrixXd& q, Eigen::MatrixXd& out) const {
+void DeckLine::apply(const Eigen::MatrixXf& q, Eigen::MatrixXd& out) const {
   if (dense_)
-    out.noalias() = dense_rows_.transpose() * q;
+    out.noalias() = (dense_rows_.transpose() * q).cast<double>();
   else
-    out.noalias() = sparse_rows_t_ * q;
+    out.noalias() = sparse_rows_t_ * q.cast<double>();
 }
 
 EnvelopeObserver::EnvelopeObserver(const DeckLine& line, int bridge_size, long every, Envelope& out)
@@ -63,18 +63,15 @@ EnvelopeObserver::EnvelopeObserver(const DeckLine& line, int bridge_size, long e
   out_.every_steps = every;
   out_.w_min_m.assign(m, std::numeric_limits<double>::infinity());
   out_.w_max_m.assign(m, -std::numeric_limits<double>::infinity());
-  out_.v_absmax_m_s.assign(m, 0.0);
   out_.a_absmax_m_s2.assign(m, 0.0);
   d_.resize(bridge_size, kBlock);
-  v_.resize(bridge_size, kBlock);
   a_.resize(bridge_size, kBlock);
 }
 
 void EnvelopeObserver::on_step(const integration::StepState& s) {
   const auto nb = d_.rows();
-  d_.col(used_) = s.d.head(nb);
-  v_.col(used_) = s.v.head(nb);
-  a_.col(used_) = s.a.head(nb);
+  d_.col(used_) = s.d.head(nb).cast<float>();
+  a_.col(used_) = s.a.head(nb).cast<float>();
   if (++used_ == kBlock) flush();
 }
 
@@ -85,20 +82,16 @@ void EnvelopeObserver::flush() {
   }
   if (used_ < kBlock) {
     // The last, partial block: only the columns filled.
-    Eigen::MatrixXd d = d_.leftCols(used_), v = v_.leftCols(used_), a = a_.leftCols(used_);
-    line_.apply(d, pw_);
-    line_.apply(v, pv_);
-    line_.apply(a, pa_);
+    line_.apply(Eigen::MatrixXf(d_.leftCols(used_)), pw_);
+    line_.apply(Eigen::MatrixXf(a_.leftCols(used_)), pa_);
   } else {
     line_.apply(d_, pw_);
-    line_.apply(v_, pv_);
     line_.apply(a_, pa_);
   }
   for (Eigen::Index i = 0; i < pw_.rows(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     out_.w_min_m[k] = std::min(out_.w_min_m[k], pw_.row(i).minCoeff());
     out_.w_max_m[k] = std::max(out_.w_max_m[k], pw_.row(i).maxCoeff());
-    out_.v_absmax_m_s[k] = std::max(out_.v_absmax_m_s[k], pv_.row(i).cwiseAbs().maxCoeff());
     out_.a_absmax_m_s2[k] = std::max(out_.a_absmax_m_s2[k], pa_.row(i).cwiseAbs().maxCoeff());
   }
   used_ = 0;
@@ -107,10 +100,10 @@ void EnvelopeObserver::flush() {
 void EnvelopeObserver::finish() { flush(); }
 
 std::string envelope_csv(const Envelope& e) {
-  std::string csv = "x_m,w_min_m,w_max_m,v_absmax_m_s,a_absmax_m_s2\n";
+  std::string csv = "x_m,w_min_m,w_max_m,a_absmax_m_s2\n";
   for (std::size_t i = 0; i < e.x_m.size(); ++i)
-    csv += fmt::format("{:.4f},{:.6e},{:.6e},{:.6e},{:.6e}\n", e.x_m[i], e.w_min_m[i], e.w_max_m[i],
-                       e.v_absmax_m_s[i], e.a_absmax_m_s2[i]);
+    csv += fmt::format("{:.4f},{:.6e},{:.6e},{:.6e}\n", e.x_m[i], e.w_min_m[i], e.w_max_m[i],
+                       e.a_absmax_m_s2[i]);
   return csv;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Envelopes along the deck: per station of the loaded lane, the extremes of the vertical
-// deflection, velocity and acceleration over a crossing (docs/results-format.md,
+// deflection and acceleration over a crossing (docs/results-format.md,
 // `envelopes/CASE.csv`). Recorded by an observer at the history cadence, so the solver loop
 // knows nothing of it.
 #include <Eigen/Dense>
@@ -24,7 +24,6 @@ struct Envelope {
   long every_steps = 0;               ///< cadence the extremes were sampled at (steps)
   std::vector<double> w_min_m;        ///< most negative vertical displacement (m)
   std::vector<double> w_max_m;        ///< largest vertical displacement (m)
-  std::vector<double> v_absmax_m_s;   ///< largest |vertical velocity| (m/s)
   std::vector<double> a_absmax_m_s2;  ///< largest |vertical acceleration| (m/s^2)
   bool empty() const { return x_m.empty(); }
 };
@@ -42,15 +41,17 @@ class DeckLine {
   double y_m() const { return y_; }
   Eigen::Index size() const { return static_cast<Eigen::Index>(x_.size()); }
   /// out (stations x k) = rows^T * q (bridge size x k).
-  void apply(const Eigen::MatrixXd& q, Eigen::MatrixXd& out) const;
+  void apply(const Eigen::MatrixXf& q, Eigen::MatrixXd& out) const;
 
  private:
   std::vector<double> x_;
   double y_ = 0;
-  // A modal bridge gives dense rows (every mode moves every station); a full FE bridge
-  // gives a few DOFs per station. One of the two is used.
+  // A modal bridge gives dense rows (every mode moves every station: all 874 modes of the
+  // coarse arch do); a full FE bridge gives a few DOFs per station. One of the two is used.
+  // The dense product is the envelope's whole cost, so it runs in single precision (twice
+  // the SIMD width; 7 significant digits are far more than an envelope plot or table shows).
   bool dense_ = true;
-  Eigen::MatrixXd dense_rows_;                 ///< bridge size x stations
+  Eigen::MatrixXf dense_rows_;                 ///< bridge size x stations
   Eigen::SparseMatrix<double> sparse_rows_t_;  ///< stations x bridge size
 };
 
@@ -68,12 +69,12 @@ class EnvelopeObserver : public integration::StepObserver {
   void flush();
   const DeckLine& line_;
   Envelope& out_;
-  Eigen::MatrixXd d_, v_, a_;     ///< bridge size x block
-  Eigen::MatrixXd pw_, pv_, pa_;  ///< stations x block
+  Eigen::MatrixXf d_, a_;    ///< bridge size x block
+  Eigen::MatrixXd pw_, pa_;  ///< stations x block
   Eigen::Index used_ = 0;
 };
 
-/// `x_m,w_min_m,w_max_m,v_absmax_m_s,a_absmax_m_s2`, one row per station.
+/// `x_m,w_min_m,w_max_m,a_absmax_m_s2`, one row per station.
 std::string envelope_csv(const Envelope& e);
 
 /// Writes `dir/envelopes/CASE.csv` and adds `envelope` to the case's summary object.

@@ -457,6 +457,28 @@ TEST_F(StudyReport, EnvelopesAlongTheDeckPerSchemeWithSpanBoundaries) {
   EXPECT_NE(s.find(">-6.000<"), std::string::npos);
 }
 
+// A gallery copies only the files its report links, so a poster PNG named in summary.json
+// may be absent: the video then takes the stills as its poster rather than showing black.
+TEST(Report, EveryVideoHasAPosterEvenWhenTheNamedPosterIsMissing) {
+  auto dir = testing::fixture_dir("posters");
+  testing::write_synthetic_results(dir);
+  std::ofstream(dir / "animation" / "side-by-side.mp4") << "placeholder";
+  auto summary = nlohmann::json::parse(read_all(dir / "summary.json"));
+  summary["side_by_side_poster"] = "animation/side-by-side-poster.png";
+  for (auto& c : summary["cases"])
+    c["poster"] = "animation/" + c["name"].get<std::string>() + "-poster.png";
+  std::ofstream(dir / "summary.json") << summary.dump();
+  write_report(dir);
+  const std::string html = read_all(dir / "report.html");
+  std::size_t videos = 0;
+  for (auto p = html.find("<video"); p != std::string::npos; p = html.find("<video", p + 1)) {
+    ++videos;
+    const std::string tag = html.substr(p, html.find('>', p) - p);
+    EXPECT_NE(tag.find(" poster=\"data:image/"), std::string::npos) << tag.substr(0, 80);
+  }
+  EXPECT_GE(videos, 3u);  // the summary's and the media section's side by side, a case's
+}
+
 // The report of a study at the renderer's real still size stays under 2 MB.
 TEST(Report, AStudyWithFullSizeStillsStaysUnderTwoMegabytes) {
   auto dir = testing::fixture_dir("size");

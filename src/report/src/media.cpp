@@ -125,11 +125,14 @@ std::string side_by_side_figure(Results& r, const std::string& id) {
   std::string list;
   for (std::size_t i = 0; i < labels.size(); ++i)
     list += (i ? (i + 1 == labels.size() ? " and " : ", ") : "") + esc(labels[i]);
-  // The renderer's own poster (a frame at the peak) when it wrote one, else the cases'
-  // first stills side by side.
-  if (auto p = r.root["side_by_side_poster"].string()) stills = {*p};
+  // The renderer's own poster (a frame at the peak) when it wrote one and it is there (a
+  // gallery copies only the files the report links), else the cases' first stills side by
+  // side: never a black box.
+  std::string poster;
+  if (auto p = r.root["side_by_side_poster"].string()) poster = poster_uri(r, {*p});
+  if (poster.empty()) poster = poster_uri(r, stills);
   std::string h = fmt::format("<figure class=\"animation\" id=\"{}\">", id);
-  h += video_element(r, *sbs, "side_by_side", poster_uri(r, stills));
+  h += video_element(r, *sbs, "side_by_side", poster);
   h += fmt::format("<figcaption>{} side by side (<code>{}</code>).</figcaption></figure>\n",
                    list.empty() ? std::string("All cases") : list, esc(*sbs));
   return h;
@@ -142,12 +145,10 @@ std::string section_media(Results& r) {
     for (std::size_t i = 0; i < names.size(); ++i) stills += still_figure(r, c, i);
     if (auto anim = c.json["animation"].string()) {
       videos += fmt::format("<figure class=\"animation\" id=\"animation-{}\">", slug(c.name));
-      std::vector<std::string> poster;
-      if (auto p = c.json["poster"].string())
-        poster = {*p};
-      else if (!names.empty())
-        poster = {names.front()};
-      videos += video_element(r, *anim, c.json["animation"].path(), poster_uri(r, poster));
+      std::string poster;
+      if (auto p = c.json["poster"].string()) poster = poster_uri(r, {*p});
+      if (poster.empty() && !names.empty()) poster = poster_uri(r, {names.front()});
+      videos += video_element(r, *anim, c.json["animation"].path(), poster);
       std::string preview;
       // The animated preview is linked, not embedded: it is large and its text unreadable
       // at thumbnail size; the poster stands in for it.

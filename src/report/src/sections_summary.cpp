@@ -112,8 +112,10 @@ std::string section_summary(Results& r) {
   // paper's, and the comfort verdicts.
   bool comfort = false;
   for (const auto& c : r.cases) comfort = comfort || c.json["comfort"].exists();
-  std::vector<std::string> head{"Scheme",     "Best case",     "What it adds",
-                                "Deflection", "Accel­eration", "Velocity"};
+  // The reductions come right after the scheme, so that they are on the first screen of a
+  // phone (the table scrolls sideways below 600 px).
+  std::vector<std::string> head{"Scheme",   "Deflection", "Accel\u00aderation",
+                                "Velocity", "Best case",  "What it adds"};
   if (comfort) head.push_back("Comfort: driver (ISO 2631-1); deck (EN 1990)");
   Table t(head);
   t.caption(
@@ -123,19 +125,19 @@ std::string section_summary(Results& r) {
   for (const auto& e : vbi) {
     const Case* c = r.find_case(e.best_case);
     const ModelChange mc = model_change(base, *c);
-    std::vector<std::string> cells{esc(e.scheme->label),
-                                   swatch(r.colour_of(c->name)) + esc(c->label)};
+    std::vector<std::string> cells{esc(e.scheme->label)};
+    for (std::size_t k = 0; k < std::size(kQuantities); ++k) {
+      auto p = paper_reduction(r, c->name, kQuantities[k]);
+      cells.push_back(pct(e.best_reductions[k]) +
+                      (p ? fmt::format(" <span class=\"delta\">({})</span>", pct(*p)) : ""));
+    }
+    cells.push_back(swatch(r.colour_of(c->name)) + esc(c->label));
     std::string adds;
     if (mc.added_mass_kg)
       adds = fmt::format("{} t ({}%) mass", signed1(*mc.added_mass_kg / 1000),
                          signed1(100.0 * (mc.mass_ratio.value_or(1) - 1)));
     if (!mc.stiffness_html.empty()) adds += (adds.empty() ? "" : "; ") + mc.stiffness_html;
     cells.push_back(adds);
-    for (std::size_t k = 0; k < std::size(kQuantities); ++k) {
-      auto p = paper_reduction(r, c->name, kQuantities[k]);
-      cells.push_back(pct(e.best_reductions[k]) +
-                      (p ? fmt::format(" <span class=\"delta\">({})</span>", pct(*p)) : ""));
-    }
     if (comfort) {
       JsonView d = worst_driver(*c);
       const std::string deck = deck_verdict(c->json["comfort"]["deck"][r.probe]);
@@ -145,7 +147,7 @@ std::string section_summary(Results& r) {
                                   : std::string("–")) +
                       "; " + (deck.empty() ? std::string("–") : deck));
     }
-    t.row(cells, {false, false, false, true, true, true, false});
+    t.row(cells, {false, true, true, true, false, false, false});
   }
   h += t.html();
   {

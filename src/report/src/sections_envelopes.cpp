@@ -77,16 +77,19 @@ std::string section_envelopes(Results& r) {
   if (env.empty()) return {};
   const Case& base = r.reference_case();
   const std::vector<double> edges = span_edges(base);
-  const long every = base.json["envelope"]["every_steps"].number().value_or(1);
+  const auto every = static_cast<long>(base.json["envelope"]["every_steps"].number().value_or(1));
   const double y = base.json["envelope"]["y_m"].number().value_or(0);
 
   std::string h = fmt::format(
       "<p>At every one of {} stations along the first vehicle's lane (y = {} m), the most "
-      "negative deflection and the largest |vertical acceleration| over the whole crossing: "
-      "where on the deck each scheme helps, not only at <code>{}</code>. Sampled every {} "
-      "step{} (the history's cadence); the probe peaks elsewhere in this report see every "
-      "step, so at a probe an envelope can be slightly smaller.{}</p>\n",
-      env.begin()->second.x.size(), num(y), esc(r.probe), every, every == 1 ? "" : "s",
+      "negative deflection and the largest |vertical acceleration| over the whole crossing "
+      "of the primary road realisation: where on the deck each scheme helps, not only at "
+      "<code>{}</code>. Sampled {}.{}</p>\n",
+      env.begin()->second.x.size(), num(y), esc(r.probe),
+      every <= 1 ? std::string("at every time step, as the probe peaks are")
+                 : fmt::format("every {} time steps (the history's cadence; the probe peaks see "
+                               "every step, so at a probe an envelope can be slightly smaller)",
+                               every),
       edges.size() > 2 ? " Dotted lines: span boundaries, labelled with the spans they separate."
                        : "");
 

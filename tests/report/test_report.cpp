@@ -452,7 +452,7 @@ TEST_F(StudyReport, EnvelopesAlongTheDeckPerSchemeWithSpanBoundaries) {
   ASSERT_NE(row, std::string::npos);
   const std::string tr = s.substr(row, s.find("</tr>", row) - row);
   EXPECT_NE(tr.find(">-3.660<"), std::string::npos) << tr;
-  EXPECT_NE(tr.find("201 (span 2)"), std::string::npos) << tr;
+  EXPECT_NE(tr.find("201.0 (span 2)"), std::string::npos) << tr;
   EXPECT_NE(tr.find("deflection -39.0%"), std::string::npos) << tr;
   EXPECT_NE(s.find(">-6.000<"), std::string::npos);
 }

@@ -60,13 +60,20 @@ struct Extreme {
   double value = 0, x = 0;
 };
 
-// The largest magnitude of `v` (scaled) and where it is.
-Extreme extreme(const std::vector<double>& x, const std::vector<double>& v) {
+// The largest magnitude of `v` and where it is, over stations with lo <= x <= hi.
+Extreme extreme(const std::vector<double>& x, const std::vector<double>& v, double lo = -1e300,
+                double hi = 1e300) {
   Extreme e;
   for (std::size_t i = 0; i < x.size() && i < v.size(); ++i)
-    if (std::isfinite(v[i]) && std::abs(v[i]) > std::abs(e.value)) e = {v[i], x[i]};
+    if (x[i] >= lo && x[i] <= hi && std::isfinite(v[i]) && std::abs(v[i]) > std::abs(e.value))
+      e = {v[i], x[i]};
   return e;
 }
+
+// The deck ends carry the wheels' run-on and run-off (the road ends there), so their
+// accelerations can dominate the deck-wide worst; the table also gives the worst this far
+// inside the deck.
+constexpr double kEndMargin_m = 5.0;
 
 }  // namespace
 
@@ -171,21 +178,26 @@ std::string section_envelopes(Results& r) {
     bw = extreme(base_env->second.x, base_env->second.w_min);
     ba = extreme(base_env->second.x, base_env->second.a_max);
   }
+  const double x_lo = edges.empty() ? -1e300 : edges.front() + kEndMargin_m;
+  const double x_hi = edges.empty() ? 1e300 : edges.back() - kEndMargin_m;
   Table t({"Case", "Largest deflection (mm)", "at x (m)", "Largest uplift (mm)",
-           "Largest |a| (m/s\u00b2)", "at x (m)", "Change of the deck-wide worst"},
+           "Largest |a| (m/s\u00b2)", "at x (m)",
+           fmt::format("Largest |a| \u2265 {} m from the deck ends (m/s\u00b2)", num(kEndMargin_m)),
+           "at x (m)", "Change of the deck-wide worst"},
           true);
   t.caption("Deck-wide extremes of the envelopes and where they occur");
   for (const auto& c : r.cases) {
     auto it = env.find(c.name);
     if (it == env.end()) continue;
     const auto& e = it->second;
-    const Extreme w = extreme(e.x, e.w_min), a = extreme(e.x, e.a_max);
+    const Extreme w = extreme(e.x, e.w_min), a = extreme(e.x, e.a_max),
+                  ai = extreme(e.x, e.a_max, x_lo, x_hi);
     double up = 0;
     for (double v : e.w_max)
       if (std::isfinite(v)) up = std::max(up, v);
     auto where = [&](double x) {
       const std::string s = span_of(edges, x);
-      return num(std::round(x * 10) / 10) + (s.empty() ? "" : " (" + s + ")");
+      return fmt::format("{:.1f}", x) + (s.empty() ? "" : " (" + s + ")");
     };
     std::string change = "\u2013";
     if (r.is_study() && c.name != base.name && bw && ba && bw->value != 0 && ba->value != 0)
@@ -194,8 +206,8 @@ std::string section_envelopes(Results& r) {
                            signed1(100.0 * (a.value / ba->value - 1)));
     t.row({swatch(r.colour_of(c.name)) + esc(c.label), fmt::format("{:.3f}", w.value * 1000),
            where(w.x), fmt::format("{:.3f}", up * 1000), fmt::format("{:.3f}", a.value), where(a.x),
-           change},
-          {false, true, false, true, true, false, false});
+           fmt::format("{:.3f}", ai.value), where(ai.x), change},
+          {false, true, false, true, true, false, true, false, false});
   }
   h += t.html();
   return h;

@@ -281,13 +281,19 @@ std::string render_line_plot(const LinePlot& plot) {
     }
     const double vx = px(data[i].x[k]), vy = py(data[i].y[k]);
     const double shown = plot.log_y ? std::pow(10.0, data[i].y[k]) : data[i].y[k];
+    // The value beside the ring, kept inside the plot area: left of the ring near the right
+    // edge (a peak at the deck's end), above it near the bottom, below it near the top.
+    const bool flip_x = vx + 50 > left + pw;
+    double ty = vy + (data[i].y[k] < 0 ? 14 : -6);
+    if (ty > top + ph - 2) ty = vy - 6;
+    if (ty < top + 12) ty = vy + 14;
     svg += fmt::format(
         "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"none\" stroke=\"{}\" "
         "stroke-width=\"1.8\"/><text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"{}\" "
-        "font-weight=\"bold\">{:.3g}</text>\n",
-        num(vx), num(vy), s.stroke.empty() ? colour(s.colour) : s.stroke, num(vx + 6),
-        num(vy + (data[i].y[k] < 0 ? 14 : -6)), s.stroke.empty() ? colour(s.colour) : s.stroke,
-        shown);
+        "font-weight=\"bold\"{}>{:.3g}</text>\n",
+        num(vx), num(vy), s.stroke.empty() ? colour(s.colour) : s.stroke,
+        num(flip_x ? vx - 6 : vx + 6), num(ty), s.stroke.empty() ? colour(s.colour) : s.stroke,
+        flip_x ? " text-anchor=\"end\"" : "", shown);
   }
 
   // Frame, ticks and labels.

@@ -254,9 +254,13 @@ std::string render_line_plot(const LinePlot& plot) {
         "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#777777\" "
         "stroke-width=\"1\" stroke-dasharray=\"3 3\"/>",
         num(px(mx)), num(top), num(top + ph));
+    // Labels run right of their line, or left of it, one line lower (clear of the previous
+    // marker's label), when they would leave the plot area (about 6 px per character).
+    const bool left_of = px(mx) + 3 + 6.0 * static_cast<double>(m.label.size()) > left + pw;
     if (!m.label.empty())
-      svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555555\">{}</text>\n",
-                         num(px(mx) + 3), num(top + 11), html_escape(m.label));
+      svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555555\"{}>{}</text>\n",
+                         num(left_of ? px(mx) - 3 : px(mx) + 3), num(left_of ? top + 23 : top + 11),
+                         left_of ? " text-anchor=\"end\"" : "", html_escape(m.label));
   }
   // Reference values (a paper's peaks): dashed horizontal lines labelled at the right.
   for (const auto& rline : plot.references) {

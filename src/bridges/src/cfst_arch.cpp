@@ -85,6 +85,10 @@ void check_parameters(const CfstArchParameters& p) {
           "piers.bearing_gap_m", "must be > 0 and less than the springing depth");
 }
 
+double length(const fem::Model& m, int i, int j) {
+  return (m.nodes[j].position - m.nodes[i].position).norm();
+}
+
 /// A cross-beam station: where a cross beam spans between the two rib planes.
 struct Station {
   double x = 0.0;
@@ -93,14 +97,36 @@ struct Station {
   bool abutment = false, pier = false;
 };
 
-struct Builder {
-  const CfstArchParameters& p;
-  GeneratedBridge out;
-  fem::Model& m = out.model;
-  std::map<std::string, int> section_index;
+/// Section ids of the members. Sections are numbered in the order they are created, so
+/// the steps create them in a fixed order.
+struct SectionIds {
+  int rib = -1, brace = -1, suspender = -1, cross = -1, column = -1, pier = -1, cap = -1;
+  std::vector<int> slab, joint;  ///< per slab strip line
+  std::vector<int> girder;       ///< per line; -1 without steel longitudinal beams
+};
 
-  explicit Builder(const CfstArchParameters& params) : p(params) {}
+/// Builds the arch in steps (issue 16 item 4): sections, stations, deck, supports, ribs,
+/// lanes and probes, description. Each step reads only what the steps before it
+/// produced; the order of the steps fixes the node, section and element numbering.
+class ArchBuilder {
+ public:
+  explicit ArchBuilder(const CfstArchParameters& params)
+      : p(params), n_spans(static_cast<int>(p.spans_m.size())), B(p.rib_spacing_m) {}
 
+  GeneratedBridge build() && {
+    make_sections();
+    lay_out_stations();
+    build_deck();
+    build_supports();
+    build_ribs();
+    name_lanes_and_probes();
+    write_figures();
+    write_assumptions();
+    return std::move(out);
+  }
+
+ private:
+  // ---- model primitives ----------------------------------------------------------------
   int node(const Vector3d& x) {
     m.nodes.push_back({x});
     return static_cast<int>(m.nodes.size()) - 1;
@@ -133,41 +159,52 @@ struct Builder {
     for (int k = 0; k < n; ++k) beam(nodes[k], nodes[k + 1], sec, orientation, group);
     return nodes;
   }
+  double rib_y(int r) const { return r == 0 ? -0.5 * B : 0.5 * B; }
+  /// Deck node on the rib plane r (the edge strip line) at station k.
+  int deck_edge_node(int k, int r) const { return st_node[k][r == 0 ? 0 : p.deck.strip_lines - 1]; }
+
+  void make_sections();
+  fem::Section strip(const std::string& name, const fem::Material& mat, double width) const;
+  int transverse_section(double width);
+  void lay_out_stations();
+  void build_deck();
+  void build_supports();
+  void build_ribs();
+  void name_lanes_and_probes();
+  void write_figures();
+  void write_assumptions();
+
+  const CfstArchParameters& p;
+  const int n_spans;
+  const double B;  ///< m, rib spacing
+  GeneratedBridge out;
+  fem::Model& m = out.model;
+  std::map<std::string, int> section_index;
+
+  // make_sections
+  SectionIds sec;
+  std::vector<double> line_y, line_b;  ///< strip lines: Y and tributary width (m)
+  fem::Material slab_stiffness_only;   ///< massless slab concrete of the transverse strips
+  // lay_out_stations
+  std::vector<double> span_start;  ///< m, X of each span's first springing, and the end
+  std::vector<Station> stations;
+  std::vector<int> span_panels, span_first_station;
+  // build_deck
+  std::vector<std::vector<int>> st_node;  ///< [station][line]
+  // build_supports
+  std::vector<std::array<int, 2>> springing;  ///< [span i (n_spans: the end)][rib]
+  int bearings = 0;
+  // build_ribs
+  int suspenders = 0, columns = 0, ties = 0, braces = 0;
+  std::vector<int> rib_nodes_all;
+  // name_lanes_and_probes
+  int main_span = 0;
+  // write_figures
+  double gamma = 1.0;  ///< slab joint fixity factor of the main span
 };
 
-double length(const fem::Model& m, int i, int j) {
-  return (m.nodes[j].position - m.nodes[i].position).norm();
-}
-
-}  // namespace
-
-double cfst_arch_axis_z(const CfstArchParameters& p, int span, double s) {
-  const double L = p.spans_m.at(span);
-  const double f = p.rise_to_span.at(span) * L;
-  const double xi = (2.0 * s - L) / L;  // -1 at the first springing, 0 at the crown, 1 at the last
-  const double z0 = -p.springing_below_deck_m;
-  const double mm = p.arch_axis_coefficient;
-  if (p.axis == ArchAxis::kParabola || mm - 1.0 < 1e-9) return z0 + f * (1.0 - xi * xi);
-  // Catenary arch axis, measured down from the crown: y = f / (m - 1) (cosh(k xi) - 1),
-  // k = arccosh(m); the curve of thrust under a dead load growing from g_crown at the
-  // crown to m g_crown at the springing (Chinese arch practice; e.g. Shao Xudong (ed.),
-  // Bridge Engineering (Qiaoliang Gongcheng), China Communications Press, ch. on arch
-  // axis; JTG/T D65-06-2015 cl. 5.2 on CFST arch axes).
-  const double k = std::acosh(mm);
-  return z0 + f - f / (mm - 1.0) * (std::cosh(k * xi) - 1.0);
-}
-
-GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
-  check_parameters(p);
-  Builder b(p);
-  fem::Model& m = b.m;
-  const int n_spans = static_cast<int>(p.spans_m.size());
-  const double B = p.rib_spacing_m;
-  const double t = p.deck.thickness_m;
-  const Vector3d ex = Vector3d::UnitX(), ez = Vector3d::UnitZ();
-  const double rib_y[2] = {-0.5 * B, 0.5 * B};
-
-  // ---- materials and sections -------------------------------------------------------
+// ---- sections ------------------------------------------------------------------------
+void ArchBuilder::make_sections() {
   const fem::Material rib_steel = preset(p.ribs.steel, "ribs.steel");
   const fem::Material rib_concrete = preset(p.ribs.concrete, "ribs.concrete");
   const fem::Material slab_concrete = preset(p.deck.concrete, "deck.concrete");
@@ -186,9 +223,9 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
                                        p.ribs.tube_wall_m, p.ribs.height_m, p.ribs.web_thickness_m,
                                        p.ribs.webs_filled);
   rib_section = fem::with_added_mass(rib_section, p.ribs.lacing_mass_kg_m);
-  const int sec_rib = b.section(rib_section);
-  const int sec_brace = b.section(fem::hollow_circle_section(
-      "rib-brace", brace_steel, p.bracing.tube_diameter_m, p.bracing.tube_wall_m));
+  sec.rib = section(rib_section);
+  sec.brace = section(fem::hollow_circle_section("rib-brace", brace_steel,
+                                                 p.bracing.tube_diameter_m, p.bracing.tube_wall_m));
   // Suspender: an axial member of effective steel area pi d^2 / 4 and modulus E.
   const double a_susp = std::numbers::pi * p.suspenders.diameter_m * p.suspenders.diameter_m / 4.0;
   fem::Section susp;
@@ -202,40 +239,34 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
   susp.EIy = susp.EIz =
       p.suspenders.modulus_pa * std::numbers::pi * std::pow(p.suspenders.diameter_m, 4) / 64.0;
   susp.GJ = susp.EIy / 1.3;
-  const int sec_susp = b.section(susp);
-  const int sec_cross = b.section(fem::rectangle_section(
-      "cross-beam", beam_concrete, p.cross_beams.width_m, p.cross_beams.height_m));
+  sec.suspender = section(susp);
+  sec.cross = section(fem::rectangle_section("cross-beam", beam_concrete, p.cross_beams.width_m,
+                                             p.cross_beams.height_m));
   // Column: local y = Z x X = -Y (across), local z = X (along the bridge).
-  const int sec_column = b.section(
+  sec.column = section(
       fem::rectangle_section("column", column_concrete, p.columns.width_m, p.columns.depth_m));
-  const int sec_pier =
-      b.section(fem::rectangle_section("pier", pier_concrete, p.piers.depth_m, p.piers.width_m));
-  const int sec_cap = b.section(
+  sec.pier =
+      section(fem::rectangle_section("pier", pier_concrete, p.piers.depth_m, p.piers.width_m));
+  sec.cap = section(
       fem::rectangle_section("pier-cap", pier_concrete, p.piers.cap_width_m, p.piers.cap_height_m));
 
-  // Slab grillage (Hambly, Bridge Deck Behaviour, 2nd ed., 1991, sec. 5.3): each strip
-  // of width b has I = b t^3 / 12 and torsion constant J = b t^3 / 6 (half the plate's
-  // twisting stiffness to each direction). In-plane the strip keeps I = t b^3 / 12.
+  // Slab grillage (Hambly, Bridge Deck Behaviour, 2nd ed., 1991, sec. 5.3): strip lines
+  // from rib to rib, each carrying the slab of its tributary width.
   const int n_lines = p.deck.strip_lines;
   const double line_dy = B / (n_lines - 1);
-  std::vector<double> line_y(n_lines), line_b(n_lines);
+  line_y.resize(n_lines);
+  line_b.resize(n_lines);
   for (int l = 0; l < n_lines; ++l) {
     line_y[l] = -0.5 * B + l * line_dy;
     line_b[l] = (l == 0 || l == n_lines - 1) ? 0.5 * line_dy : line_dy;
   }
-  auto strip = [&](const std::string& name, const fem::Material& mat, double width) {
-    fem::Section s =
-        fem::generic_section(name, mat, width * t, width * t * t * t / 12.0,
-                             t * width * width * width / 12.0, width * t * t * t / 6.0);
-    // Only the strip's own twist: the slab's rotation about X is carried by the
-    // translations of the neighbouring lines, so the b^3 term would count it twice.
-    s.polar_inertia_per_length = mat.density * width * t * t * t / 12.0;
-    return s;
-  };
   const double pavement_kg_m2 = p.deck.pavement_thickness_m * p.deck.pavement_density_kg_m3;
-  std::vector<int> sec_slab(n_lines), sec_joint(n_lines), sec_girder(n_lines, -1);
+  sec.slab.assign(n_lines, -1);
+  sec.joint.assign(n_lines, -1);
+  sec.girder.assign(n_lines, -1);
   const LongitudinalBeams lb = p.longitudinal_beams.kind;
   const auto& gp = p.longitudinal_beams;
+  const double t = p.deck.thickness_m;
   for (int l = 0; l < n_lines; ++l) {
     const double added =
         pavement_kg_m2 * line_b[l] + ((l == 0 || l == n_lines - 1) ? p.deck.edge_mass_kg_m : 0.0);
@@ -246,7 +277,7 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
           fmt::format("deck-composite-{}", l), girder_steel, slab_concrete, gp.height_m,
           gp.flange_width_m, gp.web_thickness_m, gp.flange_thickness_m, line_b[l], t);
       c = fem::with_added_mass(c, added);
-      sec_slab[l] = sec_joint[l] = b.section(c);
+      sec.slab[l] = sec.joint[l] = section(c);
       continue;
     }
     fem::Section s = fem::with_added_mass(
@@ -254,28 +285,43 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
     fem::Section j = s;
     j.name = fmt::format("deck-slab-joint-{}", l);
     j.EIy *= p.deck.joint_stiffness_ratio;
-    sec_slab[l] = b.section(s);
-    sec_joint[l] = b.section(j);
+    sec.slab[l] = section(s);
+    sec.joint[l] = section(j);
     if (lb == LongitudinalBeams::kSteel)
-      sec_girder[l] = b.section(fem::i_girder_section("longitudinal-beam", girder_steel,
-                                                      gp.height_m, gp.flange_width_m,
-                                                      gp.web_thickness_m, gp.flange_thickness_m));
+      sec.girder[l] = section(fem::i_girder_section("longitudinal-beam", girder_steel, gp.height_m,
+                                                    gp.flange_width_m, gp.web_thickness_m,
+                                                    gp.flange_thickness_m));
   }
   // Transverse strips carry stiffness only: all the slab mass is on the longitudinal lines.
-  const fem::Material slab_stiffness_only =
-      fem::make_material(slab_concrete.name + "-massless", slab_concrete.E,
-                         slab_concrete.E / (2.0 * slab_concrete.G) - 1.0, 0.0);
-  auto transverse_section = [&](double width) {
-    return b.section(
-        strip(fmt::format("deck-slab-transverse-{:.4f}", width), slab_stiffness_only, width));
-  };
+  slab_stiffness_only = fem::make_material(slab_concrete.name + "-massless", slab_concrete.E,
+                                           slab_concrete.E / (2.0 * slab_concrete.G) - 1.0, 0.0);
+}
 
-  // ---- stations ----------------------------------------------------------------------
-  std::vector<double> span_start(n_spans + 1, 0.0);
+// A slab strip of width b and thickness t (Hambly 1991, sec. 5.3): I = b t^3 / 12 and
+// torsion constant J = b t^3 / 6 (half the plate's twisting stiffness to each direction).
+// In-plane the strip keeps I = t b^3 / 12.
+fem::Section ArchBuilder::strip(const std::string& name, const fem::Material& mat,
+                                double width) const {
+  const double t = p.deck.thickness_m;
+  fem::Section s = fem::generic_section(name, mat, width * t, width * t * t * t / 12.0,
+                                        t * width * width * width / 12.0, width * t * t * t / 6.0);
+  // Only the strip's own twist: the slab's rotation about X is carried by the
+  // translations of the neighbouring lines, so the b^3 term would count it twice.
+  s.polar_inertia_per_length = mat.density * width * t * t * t / 12.0;
+  return s;
+}
+
+int ArchBuilder::transverse_section(double width) {
+  return section(
+      strip(fmt::format("deck-slab-transverse-{:.4f}", width), slab_stiffness_only, width));
+}
+
+// ---- stations --------------------------------------------------------------------------
+void ArchBuilder::lay_out_stations() {
+  span_start.assign(n_spans + 1, 0.0);
   for (int i = 0; i < n_spans; ++i) span_start[i + 1] = span_start[i] + p.spans_m[i];
-  std::vector<Station> stations;
-  std::vector<int> span_panels(n_spans);
-  std::vector<int> span_first_station(n_spans);
+  span_panels.resize(n_spans);
+  span_first_station.resize(n_spans);
   for (int i = 0; i < n_spans; ++i) {
     // An even number of panels puts a cross beam at the crown and keeps the layout
     // symmetric about it.
@@ -298,21 +344,24 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
       stations.push_back(st);
     }
   }
-  const int n_st = static_cast<int>(stations.size());
+}
 
-  // ---- deck: station nodes, cross beams, slab lines ----------------------------------
-  std::vector<std::vector<int>> st_node(n_st, std::vector<int>(n_lines));
+// ---- deck: station nodes, cross beams, slab lines ----------------------------------------
+void ArchBuilder::build_deck() {
+  const Vector3d ez = Vector3d::UnitZ();
+  const int n_lines = p.deck.strip_lines;
+  const int n_st = static_cast<int>(stations.size());
+  st_node.assign(n_st, std::vector<int>(n_lines));
   for (int k = 0; k < n_st; ++k)
-    for (int l = 0; l < n_lines; ++l) st_node[k][l] = b.node({stations[k].x, line_y[l], 0.0});
+    for (int l = 0; l < n_lines; ++l) st_node[k][l] = node({stations[k].x, line_y[l], 0.0});
   for (int k = 0; k < n_st; ++k)
     for (int l = 0; l + 1 < n_lines; ++l)
-      b.beam(st_node[k][l], st_node[k][l + 1], sec_cross, ez, g::kCrossBeam);
+      beam(st_node[k][l], st_node[k][l + 1], sec.cross, ez, g::kCrossBeam);
 
-  fem::Deck& deck = b.out.deck;
+  fem::Deck& deck = out.deck;
   deck.lines.resize(n_lines);
   for (int l = 0; l < n_lines; ++l) deck.lines[l].y = line_y[l];
   const double e = p.deck.joint_width_m;
-  int transverse_count = 0;
   for (int k = 0; k + 1 < n_st; ++k) {
     const double x0 = stations[k].x, x1 = stations[k + 1].x, P = x1 - x0;
     const int n_sub =
@@ -324,45 +373,45 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
     xs.push_back(x1 - 0.5 * e);
     std::vector<std::vector<int>> own(xs.size(), std::vector<int>(n_lines));
     for (std::size_t j = 0; j < xs.size(); ++j)
-      for (int l = 0; l < n_lines; ++l) own[j][l] = b.node({xs[j], line_y[l], 0.0});
+      for (int l = 0; l < n_lines; ++l) own[j][l] = node({xs[j], line_y[l], 0.0});
     for (int l = 0; l < n_lines; ++l) {
       std::vector<int> seq{st_node[k][l]};
       for (std::size_t j = 0; j < xs.size(); ++j) seq.push_back(own[j][l]);
       seq.push_back(st_node[k + 1][l]);
       for (std::size_t q = 0; q + 1 < seq.size(); ++q) {
         const bool joint = (q == 0 || q + 2 == seq.size());
-        const int id = b.beam(seq[q], seq[q + 1], joint ? sec_joint[l] : sec_slab[l], ez,
-                              joint ? g::kSlabJoint : g::kSlab);
+        const int id = beam(seq[q], seq[q + 1], joint ? sec.joint[l] : sec.slab[l], ez,
+                            joint ? g::kSlabJoint : g::kSlab);
         deck.lines[l].beams.push_back(id);
-        if (sec_girder[l] >= 0) b.beam(seq[q], seq[q + 1], sec_girder[l], ez, g::kLongitudinalBeam);
+        if (sec.girder[l] >= 0) beam(seq[q], seq[q + 1], sec.girder[l], ez, g::kLongitudinalBeam);
       }
     }
     for (std::size_t j = 0; j < xs.size(); ++j) {
       const double w = (j == 0 || j + 1 == xs.size()) ? 0.5 * e + 0.5 * h : h;
-      const int sec = transverse_section(w);
-      for (int l = 0; l + 1 < n_lines; ++l) {
-        b.beam(own[j][l], own[j][l + 1], sec, ez, g::kSlabTransverse);
-        ++transverse_count;
-      }
+      const int s = transverse_section(w);
+      for (int l = 0; l + 1 < n_lines; ++l)
+        beam(own[j][l], own[j][l + 1], s, ez, g::kSlabTransverse);
     }
   }
   deck.x_start = stations.front().x;
   deck.x_end = stations.back().x;
   deck.width = p.deck.carriageway_width_m;
-  deck.surface_z_offset = 0.5 * t + p.deck.pavement_thickness_m;
+  deck.surface_z_offset = 0.5 * p.deck.thickness_m + p.deck.pavement_thickness_m;
+}
 
-  // ---- piers and abutment springings ------------------------------------------------
-  // springing[i][r]: node where span i's rib r starts (i = n_spans: end of the last span).
-  std::vector<std::array<int, 2>> springing(n_spans + 1);
-  int bearings = 0;
+// ---- piers, abutment springings and bearings -----------------------------------------------
+void ArchBuilder::build_supports() {
+  const Vector3d ex = Vector3d::UnitX(), ez = Vector3d::UnitZ();
+  const int n_st = static_cast<int>(stations.size());
+  springing.resize(n_spans + 1);
   for (int i = 0; i <= n_spans; ++i) {
     const double x = span_start[i];
     const bool abutment = (i == 0 || i == n_spans);
     const int station = (i == n_spans) ? n_st - 1 : span_first_station[i];
     for (int r = 0; r < 2; ++r) {
-      const int sp = b.node({x, rib_y[r], -p.springing_below_deck_m});
+      const int sp = node({x, rib_y(r), -p.springing_below_deck_m});
       springing[i][r] = sp;
-      const int deck_node = st_node[station][r == 0 ? 0 : n_lines - 1];
+      const int deck_node = deck_edge_node(station, r);
       fem::Spring bearing;
       bearing.group = g::kBearing;
       bearing.stiffness = {
@@ -372,35 +421,36 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
         m.supports.push_back({sp, fem::kAllDofs});
         bearing.node_i = deck_node;  // deck end on abutment bearings (to ground)
       } else {
-        const int base = b.node({x, rib_y[r], -p.springing_below_deck_m - p.piers.height_m});
+        const int base = node({x, rib_y(r), -p.springing_below_deck_m - p.piers.height_m});
         m.supports.push_back({base, fem::kAllDofs});
         const int n_pier = std::max(2, static_cast<int>(std::ceil(p.piers.height_m / 4.0)));
-        b.chain(base, sp, n_pier, sec_pier, ex, g::kPier);
-        const int head = b.node({x, rib_y[r], -p.piers.bearing_gap_m});
-        b.chain(sp, head, 2, sec_pier, ex, g::kPier);
+        chain(base, sp, n_pier, sec.pier, ex, g::kPier);
+        const int head = node({x, rib_y(r), -p.piers.bearing_gap_m});
+        chain(sp, head, 2, sec.pier, ex, g::kPier);
         bearing.node_i = head;
         bearing.node_j = deck_node;
       }
       m.springs.push_back(bearing);
       ++bearings;
     }
-    if (!abutment) b.chain(springing[i][0], springing[i][1], 2, sec_cap, ez, g::kPierCap);
+    if (!abutment) chain(springing[i][0], springing[i][1], 2, sec.cap, ez, g::kPierCap);
   }
+}
 
-  // ---- ribs, suspenders, columns, rigid ties, bracing -------------------------------
-  int suspenders = 0, columns = 0, ties = 0, braces = 0;
-  std::vector<int> rib_nodes_all;
+// ---- ribs, suspenders, columns, rigid ties, bracing ----------------------------------------
+void ArchBuilder::build_ribs() {
+  const Vector3d ex = Vector3d::UnitX(), ez = Vector3d::UnitZ();
   for (int i = 0; i < n_spans; ++i) {
     const int n = span_panels[i];
     const int k0 = span_first_station[i];
-    // rib_at[r][j]: rib node under/over station k0 + j.
+    // rib_at[j][r]: rib node under/over station k0 + j.
     std::vector<std::array<int, 2>> rib_at(n + 1);
     for (int r = 0; r < 2; ++r) {
       rib_at[0][r] = springing[i][r];
       rib_at[n][r] = springing[i + 1][r];
       for (int j = 1; j < n; ++j)
         rib_at[j][r] =
-            b.node({stations[k0 + j].x, rib_y[r], cfst_arch_axis_z(p, i, stations[k0 + j].s)});
+            node({stations[k0 + j].x, rib_y(r), cfst_arch_axis_z(p, i, stations[k0 + j].s)});
       for (int j = 0; j < n; ++j) {
         const double s0 = p.spans_m[i] * j / n, s1 = p.spans_m[i] * (j + 1) / n;
         const double chord = length(m, rib_at[j][r], rib_at[j + 1][r]);
@@ -411,9 +461,9 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
           int next = rib_at[j + 1][r];
           if (q < sub) {
             const double s = s0 + (s1 - s0) * q / sub;
-            next = b.node({span_start[i] + s, rib_y[r], cfst_arch_axis_z(p, i, s)});
+            next = node({span_start[i] + s, rib_y(r), cfst_arch_axis_z(p, i, s)});
           }
-          b.beam(prev, next, sec_rib, ez, g::kRib);
+          beam(prev, next, sec.rib, ez, g::kRib);
           rib_nodes_all.push_back(next);
           prev = next;
         }
@@ -423,19 +473,19 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
     for (int j = 1; j < n; ++j) {
       const double z = cfst_arch_axis_z(p, i, stations[k0 + j].s);
       for (int r = 0; r < 2; ++r) {
-        const int deck_node = st_node[k0 + j][r == 0 ? 0 : n_lines - 1];
+        const int deck_node = deck_edge_node(k0 + j, r);
         const int rib = rib_at[j][r];
         if (z >= p.suspenders.min_length_m) {
           fem::Truss tr;
           tr.node_i = deck_node;
           tr.node_j = rib;
-          tr.section = sec_susp;
+          tr.section = sec.suspender;
           tr.group = g::kSuspender;
           m.trusses.push_back(tr);
           ++suspenders;
         } else if (z <= -p.suspenders.min_length_m) {
           const int sub = -z > 5.0 ? 2 : 1;
-          b.chain(rib, deck_node, sub, sec_column, ex, g::kColumn);
+          chain(rib, deck_node, sub, sec.column, ex, g::kColumn);
           ++columns;
         } else {
           // Where the rib passes through the deck plane the cross beam is built into it.
@@ -446,8 +496,7 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
       // Braces symmetric about the crown, only with traffic clearance beneath.
       const int from_crown = std::abs(2 * j - n) / 2;
       if (z >= p.bracing.clearance_m && from_crown % p.bracing.every_n_stations == 0) {
-        const std::vector<int> c =
-            b.chain(rib_at[j][0], rib_at[j][1], 2, sec_brace, ez, g::kBracing);
+        const std::vector<int> c = chain(rib_at[j][0], rib_at[j][1], 2, sec.brace, ez, g::kBracing);
         brace_mid[j] = c[1];
         ++braces;
       }
@@ -463,17 +512,20 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
         const int from = left_half ? at[q] : at[q + 1];
         const int to = left_half ? at[q + 1] : at[q];
         for (int r = 0; r < 2; ++r) {
-          b.beam(brace_mid[from], rib_at[to][r], sec_brace, ez, g::kBracing);
+          beam(brace_mid[from], rib_at[to][r], sec.brace, ez, g::kBracing);
           ++braces;
         }
       }
     }
   }
+}
 
-  // ---- lanes, probes, node sets -----------------------------------------------------
+// ---- lanes, probes, node sets --------------------------------------------------------------
+void ArchBuilder::name_lanes_and_probes() {
   for (std::size_t i = 0; i < p.deck.lane_y_m.size(); ++i)
-    b.out.lanes.push_back({fmt::format("lane-{}", i + 1), p.deck.lane_y_m[i]});
-  int main_span = 0;
+    out.lanes.push_back({fmt::format("lane-{}", i + 1), p.deck.lane_y_m[i]});
+  // The main span: the longest, and of equally long ones the one nearest the middle.
+  main_span = 0;
   for (int i = 1; i < n_spans; ++i) {
     const double mid = 0.5 * (n_spans - 1);
     if (p.spans_m[i] > p.spans_m[main_span] ||
@@ -481,20 +533,19 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
       main_span = i;
   }
   const double x_mid = span_start[main_span] + 0.5 * p.spans_m[main_span];
-  b.out.probes.push_back({"main-span-centre", x_mid, 0.0});
-  {
-    std::vector<int> deck_nodes;
-    for (const auto& line : deck.lines)
-      for (int id : line.beams) deck_nodes.push_back(m.beams[id].node_i);
-    m.node_sets["deck"] = deck_nodes;
-    m.node_sets["rib"] = rib_nodes_all;
-  }
+  out.probes.push_back({"main-span-centre", x_mid, 0.0});
+  std::vector<int> deck_nodes;
+  for (const auto& line : out.deck.lines)
+    for (int id : line.beams) deck_nodes.push_back(m.beams[id].node_i);
+  m.node_sets["deck"] = deck_nodes;
+  m.node_sets["rib"] = rib_nodes_all;
+}
 
-  // ---- figures and assumptions ------------------------------------------------------
-  GeneratedBridge& o = b.out;
-  o.kind = "cfst-arch";
+// ---- description: figures ------------------------------------------------------------------
+void ArchBuilder::write_figures() {
+  out.kind = "cfst-arch";
   auto fig = [&](std::string name, double v, std::string unit) {
-    o.figures.push_back({std::move(name), v, std::move(unit)});
+    out.figures.push_back({std::move(name), v, std::move(unit)});
   };
   for (int i = 0; i < n_spans; ++i) {
     fig(fmt::format("span {}", i + 1), p.spans_m[i], "m");
@@ -503,7 +554,7 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
   }
   fig("total length", span_start.back(), "m");
   fig("rib spacing", B, "m");
-  fig("cross beams", n_st, "");
+  fig("cross beams", static_cast<double>(stations.size()), "");
   fig("suspenders", suspenders, "");
   fig("columns on the ribs", columns, "");
   fig("rib-deck rigid ties", ties, "");
@@ -533,13 +584,17 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
   // Equivalent fixity factor of the slab joint, gamma = 1 / (1 + 3 EI / (k L)) with the
   // joint's rotational stiffness k = ratio EI / e (semi-rigid joint; Monforton & Wu,
   // J. Struct. Div. ASCE 89(ST6), 1963): 0 is a hinge, 1 full continuity.
-  const double gamma = lb == LongitudinalBeams::kComposite
-                           ? 1.0
-                           : 1.0 / (1.0 + 3.0 * e / (p.deck.joint_stiffness_ratio * P_main));
+  gamma = p.longitudinal_beams.kind == LongitudinalBeams::kComposite
+              ? 1.0
+              : 1.0 / (1.0 + 3.0 * p.deck.joint_width_m / (p.deck.joint_stiffness_ratio * P_main));
   fig("slab joint fixity factor (main span)", gamma, "");
-  (void)transverse_count;
+}
 
-  auto say = [&](std::string s) { o.assumptions.push_back(std::move(s)); };
+// ---- description: assumptions, written from the parameters ---------------------------------
+void ArchBuilder::write_assumptions() {
+  const LongitudinalBeams lb = p.longitudinal_beams.kind;
+  const auto& gp = p.longitudinal_beams;
+  auto say = [&](std::string s) { out.assumptions.push_back(std::move(s)); };
   say("The paper (section 4) gives spans 127 + 148 + 127 m, a 0.25 m deck on cross beams with "
       "concrete only at the "
       "joints and no longitudinal beams, and 0.10 m suspenders; every other dimension below is an "
@@ -599,7 +654,7 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
                   "strips at every slab node (Hambly 1991: I = b t^3/12, J = b t^3/6; transverse "
                   "strips massless so the "
                   "slab mass is counted once).",
-                  t, p.deck.concrete, n_lines));
+                  p.deck.thickness_m, p.deck.concrete, p.deck.strip_lines));
   // A deck continuous over the cross beams (fixity 1, the composite variant) is not the
   // weak cast joint the sentence below describes (issue 14: the bullet contradicted itself).
   if (gamma >= 0.995)
@@ -617,7 +672,7 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
         "(equivalent fixity factor {:.2f} in the main span: weak but not zero "
         "continuity, as a cast joint without "
         "continuous top reinforcement); axial, lateral and torsional continuity kept.",
-        e, p.deck.joint_stiffness_ratio, gamma));
+        p.deck.joint_width_m, p.deck.joint_stiffness_ratio, gamma));
   say(fmt::format(
       "Deck meshed with elements of at most {} m inside each panel (at least 3 plus the two joint "
       "elements), so local slab modes between cross beams are represented.",
@@ -683,7 +738,29 @@ GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
                     "unloaded geometry).",
                     fmt::join(steels, ", ")));
   }
-  return o;
+}
+
+}  // namespace
+
+double cfst_arch_axis_z(const CfstArchParameters& p, int span, double s) {
+  const double L = p.spans_m.at(span);
+  const double f = p.rise_to_span.at(span) * L;
+  const double xi = (2.0 * s - L) / L;  // -1 at the first springing, 0 at the crown, 1 at the last
+  const double z0 = -p.springing_below_deck_m;
+  const double mm = p.arch_axis_coefficient;
+  if (p.axis == ArchAxis::kParabola || mm - 1.0 < 1e-9) return z0 + f * (1.0 - xi * xi);
+  // Catenary arch axis, measured down from the crown: y = f / (m - 1) (cosh(k xi) - 1),
+  // k = arccosh(m); the curve of thrust under a dead load growing from g_crown at the
+  // crown to m g_crown at the springing (Chinese arch practice; e.g. Shao Xudong (ed.),
+  // Bridge Engineering (Qiaoliang Gongcheng), China Communications Press, ch. on arch
+  // axis; JTG/T D65-06-2015 cl. 5.2 on CFST arch axes).
+  const double k = std::acosh(mm);
+  return z0 + f - f / (mm - 1.0) * (std::cosh(k * xi) - 1.0);
+}
+
+GeneratedBridge generate_cfst_arch(const CfstArchParameters& p) {
+  check_parameters(p);
+  return ArchBuilder(p).build();
 }
 
 }  // namespace vbi::bridges

@@ -3,9 +3,7 @@
 // name file:line:column and the key path, and the files `vbi run` writes.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <sys/file.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,8 +17,6 @@
 
 #include "vbi/core/version.h"
 #include "vbi_process.h"
-
-extern char** environ;
 
 namespace {
 
@@ -448,6 +444,32 @@ TEST(CliRun, LeftoversOfAKilledRunAreRemovedAndNothingElse) {
   EXPECT_TRUE(fs::exists(out / ".mine"));
   EXPECT_TRUE(fs::exists(out / "notes.tmp"));
   EXPECT_TRUE(fs::exists(out / "histories" / "ok.csv"));
+}
+
+// vbi modal writes through the same locked, staged output folder as vbi run (issue 16):
+// a folder another run holds is bad input and gets nothing, a finished run leaves its
+// files and no staging folder.
+TEST(CliModal, WritesThroughTheStagedOutputFolder) {
+  TempDir dir;
+  fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  int fd = ::open((out / ".vbi-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  Result locked = run_vbi({"modal", scene.string(), "--out", out.string(), "--quiet"});
+  ::close(fd);
+  EXPECT_EQ(locked.exit_code, 2) << locked.out << locked.err;
+  EXPECT_TRUE(contains(locked.err, "another vbi run is writing there")) << locked.err;
+  EXPECT_FALSE(fs::exists(out / "modes.json"));
+
+  Result r = run_vbi({"modal", scene.string(), "--out", out.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto modes = nlohmann::json::parse(slurp(out / "modes.json"));
+  EXPECT_FALSE(modes.empty());
+  EXPECT_TRUE(fs::is_directory(out / "modes"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string().rfind(".vbi-staging-", 0), 0u) << e.path();
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "mode_cache_options.h"
 #include "vbi/core/log.h"
+#include "vbi/core/output_folder.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
 
@@ -19,7 +20,11 @@ struct ModalArgs {
 
 int run(const ModalArgs& args) {
   auto study = simulation::load_study(args.scene);
-  simulation::run_modal(study, args.out, 10, args.cache.dir());
+  // As vbi run: the folder is checked and locked before the solve, the files are staged and
+  // appear together, and a failed run leaves the previous results as they were.
+  OutputFolder folder(args.out);
+  simulation::run_modal(study, folder.staging(), 10, args.cache.dir());
+  folder.commit();
   log::info("modes written to {}", (args.out / "modes.json").string());
   return 0;
 }

@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <set>
 
@@ -59,15 +59,12 @@ double length(const fem::Model& m, int i, int j) {
 class CfstArch : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    original_ = new GeneratedBridge(generate_cfst_arch(CfstArchParameters{}));
+    original_ = std::make_unique<GeneratedBridge>(generate_cfst_arch(CfstArchParameters{}));
   }
-  static void TearDownTestSuite() {
-    delete original_;
-    original_ = nullptr;
-  }
-  static GeneratedBridge* original_;
+  static void TearDownTestSuite() { original_.reset(); }
+  static std::unique_ptr<GeneratedBridge> original_;
 };
-GeneratedBridge* CfstArch::original_ = nullptr;
+std::unique_ptr<GeneratedBridge> CfstArch::original_;
 
 TEST_F(CfstArch, SpansAndRisesOfTheRibs) {
   const CfstArchParameters p;
@@ -162,14 +159,13 @@ TEST_F(CfstArch, SuspendersAtEveryCrossBeamWhereTheRibIsAbove) {
   // 148 m / 30 panels and 127 m / 26 panels: spacing near the nominal 5 m.
   EXPECT_NEAR(148.0 / panels(p, 1), 4.933, 1e-3);
   EXPECT_NEAR(127.0 / panels(p, 0), 4.885, 1e-3);
-  std::printf("suspenders: %zu (spacing %.3f m main, %.3f m side)\n", m.trusses.size(),
-              148.0 / panels(p, 1), 127.0 / panels(p, 0));
+  RecordProperty("suspenders", static_cast<int>(m.trusses.size()));
 }
 
 TEST_F(CfstArch, EveryNodeIsConnectedAndSelfWeightSolves) {
   const fem::Model& m = original_->model;
   for (const auto& f : original_->figures)
-    std::printf("  %s: %g %s\n", f.name.c_str(), f.value, f.unit.c_str());
+    RecordProperty(f.name, fmt::format("{:g} {}", f.value, f.unit));
   std::vector<int> uses(m.nodes.size(), 0);
   for (const auto& b : m.beams) ++uses[b.node_i], ++uses[b.node_j];
   for (const auto& t : m.trusses) ++uses[t.node_i], ++uses[t.node_j];
@@ -202,15 +198,14 @@ TEST_F(CfstArch, EveryNodeIsConnectedAndSelfWeightSolves) {
   double umax = 0.0;
   for (int n = 0; n < static_cast<int>(m.nodes.size()); ++n)
     umax = std::max(umax, std::abs(u[6 * n + 2]));
-  std::printf(
-      "self-weight %.0f kN: deflection at main-span centre %.1f mm, largest vertical %.1f mm\n",
-      weight / 1e3, wc * 1e3, umax * 1e3);
+  RecordProperty("self_weight_kN", fmt::format("{:.0f}", weight / 1e3));
+  RecordProperty("self_weight_w_centre_mm", fmt::format("{:.1f}", wc * 1e3));
+  RecordProperty("self_weight_w_largest_mm", fmt::format("{:.1f}", umax * 1e3));
   // A hingeless arch of this size deflects some cm under its own weight; a mechanism
   // or a missing connection would give metres or more.
   EXPECT_LT(wc, 0.0);
   EXPECT_LT(umax, 0.5);
-  std::printf("model: %zu nodes, %d DOFs, %d free DOFs, %zu beams, %zu trusses\n", m.nodes.size(),
-              m.dof_count(), sys.reduced_size(), m.beams.size(), m.trusses.size());
+  RecordProperty("free_dofs", sys.reduced_size());
 }
 
 TEST_F(CfstArch, TotalMassIsTheSumOfTheParts) {
@@ -268,12 +263,12 @@ TEST_F(CfstArch, TotalMassIsTheSumOfTheParts) {
   const double bracing = brace_length * rho_s * kPi * (bd * bd - bi * bi) / 4.0;
   const double hand = deck + cross + ribs + suspenders + columns + piers + caps + bracing;
   const double model = fem::total_mass(m);
-  std::printf(
-      "mass (t): deck %.0f, cross beams %.0f, ribs %.0f, suspenders %.1f, columns %.0f, piers "
-      "%.0f, "
-      "caps %.0f, bracing %.0f; hand %.0f, model %.0f\n",
-      deck / 1e3, cross / 1e3, ribs / 1e3, suspenders / 1e3, columns / 1e3, piers / 1e3, caps / 1e3,
-      bracing / 1e3, hand / 1e3, model / 1e3);
+  RecordProperty("mass_t",
+                 fmt::format("deck {:.0f}, cross beams {:.0f}, ribs {:.0f}, suspenders "
+                             "{:.1f}, columns {:.0f}, piers {:.0f}, caps {:.0f}, bracing "
+                             "{:.0f}; hand {:.0f}, model {:.0f}",
+                             deck / 1e3, cross / 1e3, ribs / 1e3, suspenders / 1e3, columns / 1e3,
+                             piers / 1e3, caps / 1e3, bracing / 1e3, hand / 1e3, model / 1e3));
   EXPECT_NEAR(model / hand, 1.0, 1e-3);
 }
 
@@ -419,6 +414,9 @@ TEST(CfstArchInput, InconsistentParametersAreRejected) {
 struct Response {
   std::vector<double> f;
   double w_truck = 0.0, w_point = 0.0;
+  /// The truck's deflection at the probe by Maxwell-Betti: the sum over the wheels of the
+  /// wheel load times the deflection under that wheel from a unit load at the probe.
+  double w_truck_reciprocal = 0.0;
 };
 Response analyse(const GeneratedBridge& b) {
   const fem::AssembledModel sys = fem::assemble(b.model);
@@ -430,25 +428,29 @@ Response analyse(const GeneratedBridge& b) {
   // A three-axle truck of 300 kN (60 + 120 + 120 kN, axles 4.0 m and 1.4 m apart, track
   // 1.8 m, the lighter axle ahead) centred on the probe, and a 300 kN point load.
   const double xc = b.probes[0].x, yc = b.probes[0].y;
-  auto load = [&](const std::vector<std::array<double, 3>>& wheels) {
+  auto field = [&](const std::vector<std::array<double, 3>>& wheels) {
     Eigen::VectorXd f = Eigen::VectorXd::Zero(b.model.dof_count());
     for (const auto& w : wheels) {
       const auto pw = fem::deck_point_weights(b.model, b.deck, w[0], w[1]);
       for (const auto& [dof, c] : pw.vertical) f[dof] -= c * w[2];
     }
-    const Eigen::VectorXd u = fem::solve_static(b.model, sys, f);
-    return fem::apply(fem::deck_point_weights(b.model, b.deck, xc, yc).vertical, u);
+    return Eigen::VectorXd(fem::solve_static(b.model, sys, f));
+  };
+  auto at = [&](const Eigen::VectorXd& u, double x, double y) {
+    return fem::apply(fem::deck_point_weights(b.model, b.deck, x, y).vertical, u);
   };
   std::vector<std::array<double, 3>> truck;
   for (const auto& [dx, P] :
        std::vector<std::pair<double, double>>{{2.7, 60e3}, {-1.3, 120e3}, {-2.7, 120e3}})
     for (double dy : {-0.9, 0.9}) truck.push_back({xc + dx, yc + dy, 0.5 * P});
-  out.w_truck = load(truck);
-  out.w_point = load({{xc, yc, 300e3}});
+  out.w_truck = at(field(truck), xc, yc);
+  const Eigen::VectorXd u_point = field({{xc, yc, 300e3}});
+  out.w_point = at(u_point, xc, yc);
+  for (const auto& w : truck) out.w_truck_reciprocal += w[2] / 300e3 * at(u_point, w[0], w[1]);
   return out;
 }
 
-TEST(CfstArchDynamics, FrequenciesAndTruckDeflectionArePlausible) {
+TEST(CfstArchDynamics, FrequenciesAndTruckDeflection) {
   struct Case {
     const char* name;
     CfstArchParameters p;
@@ -470,28 +472,59 @@ TEST(CfstArchDynamics, FrequenciesAndTruckDeflectionArePlausible) {
   std::vector<Response> res;
   for (const auto& c : cases) {
     res.push_back(analyse(generate_cfst_arch(c.p)));
+    const Response& r = res.back();
     // Recorded in the gtest output (XML/JSON properties), not printed.
-    RecordProperty(fmt::format("{}_w_truck_mm", c.name),
-                   fmt::format("{:.3f}", res.back().w_truck * 1e3));
-    RecordProperty(fmt::format("{}_w_point_mm", c.name),
-                   fmt::format("{:.3f}", res.back().w_point * 1e3));
-    RecordProperty(fmt::format("{}_f_hz", c.name),
-                   fmt::format("{:.3f}", fmt::join(res.back().f, " ")));
+    RecordProperty(fmt::format("{}_w_truck_mm", c.name), fmt::format("{:.3f}", r.w_truck * 1e3));
+    RecordProperty(fmt::format("{}_w_point_mm", c.name), fmt::format("{:.3f}", r.w_point * 1e3));
+    RecordProperty(fmt::format("{}_f_hz", c.name), fmt::format("{:.3f}", fmt::join(r.f, " ")));
+    ASSERT_EQ(r.f.size(), 10u) << c.name;
+    EXPECT_TRUE(std::is_sorted(r.f.begin(), r.f.end())) << c.name;
+    // Maxwell-Betti (K symmetric, the same deck interpolation for loads and readings):
+    // exact up to round-off of the sparse solve.
+    EXPECT_NEAR(r.w_truck_reciprocal, r.w_truck, 1e-9 * std::abs(r.w_truck)) << c.name;
+    // The wheels stand off the probe, where the deflection under a point load is largest:
+    // the truck deflects the probe less than its whole weight on it would.
+    EXPECT_LT(r.w_point, r.w_truck) << c.name;
+    EXPECT_LT(r.w_truck, 0.0) << c.name;
   }
   const Response& o = res[0];
-  ASSERT_EQ(o.f.size(), 10u);
   // Published first frequencies of 100-200 m CFST arches lie around 0.4-1.5 Hz (first
-  // lateral usually lowest); anything outside 0.2-3 Hz would mean a modelling error.
-  EXPECT_GT(o.f[0], 0.2);
-  EXPECT_LT(o.f[0], 3.0);
-  EXPECT_LT(o.f[9], 6.0);
-  // Paper: -6.2 mm dynamic at mid main span under one truck; the static value must be
-  // of the order of millimetres.
-  EXPECT_LT(o.w_truck, -0.5e-3);
-  EXPECT_GT(o.w_truck, -30e-3);
+  // lateral usually lowest; Chen & Wang 2009, cited in the assumptions). The mesh error of
+  // the study's mesh is bounded by CfstArchMesh.StudyMeshAgainstTheFinerMesh below.
+  EXPECT_GT(o.f[0], 0.4);
+  EXPECT_LT(o.f[0], 1.5);
   // Every variant stiffens the deck: the static deflection drops.
   for (std::size_t k = 1; k < res.size(); ++k)
     EXPECT_GT(res[k].w_truck, o.w_truck) << cases[k].name;
+}
+
+// The study's mesh (7 strip lines, 1.5 m slab, 2.5 m rib elements) against the finer mesh
+// of docs/mesh-convergence.md (9 lines, 0.75 m, 1.25 m) of the same structure: the
+// frequencies converge from above (a displacement FE model with consistent mass; 0.2 %
+// allowed, the 7- and 9-line grillages not being nested) and the study mesh is within
+// 2.5 % on the lowest ten and within 1 % on the static truck and point-load deflections.
+// Measured: frequencies +1.03, +0.16, +0.82, +1.07, +0.25, +0.14, +0.45, +2.25, +0.42,
+// +1.75 %; w_truck -0.62 %, w_point -0.08 % (the study mesh is stiffer).
+TEST(CfstArchMesh, StudyMeshAgainstTheFinerMesh) {
+  CfstArchParameters fine;
+  fine.deck.strip_lines = 9;
+  fine.deck.element_length_m = 0.75;
+  fine.mesh.rib_element_m = 1.25;
+  const Response s = analyse(generate_cfst_arch(CfstArchParameters{}));
+  const Response f = analyse(generate_cfst_arch(fine));
+  ASSERT_EQ(s.f.size(), 10u);
+  ASSERT_EQ(f.f.size(), 10u);
+  for (std::size_t i = 0; i < s.f.size(); ++i) {
+    const double rel = (s.f[i] - f.f[i]) / f.f[i];
+    RecordProperty(fmt::format("mode{}_study_minus_fine_pct", i + 1),
+                   fmt::format("{:+.3f}", 100 * rel));
+    EXPECT_GT(rel, -0.002) << "mode " << i + 1 << ": " << s.f[i] << " Hz against " << f.f[i];
+    EXPECT_LT(rel, 0.025) << "mode " << i + 1 << ": " << s.f[i] << " Hz against " << f.f[i];
+  }
+  RecordProperty("w_truck_study_minus_fine_pct",
+                 fmt::format("{:+.3f}", 100 * (s.w_truck - f.w_truck) / f.w_truck));
+  EXPECT_NEAR(s.w_truck, f.w_truck, 0.01 * std::abs(f.w_truck));
+  EXPECT_NEAR(s.w_point, f.w_point, 0.01 * std::abs(f.w_point));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../simulation/paper_beam.h"
 #include "vbi_process.h"
 
 namespace {
@@ -43,15 +44,8 @@ std::set<fs::path> files_under(const fs::path& dir) {
 void write_study(const fs::path& dir) {
   // The paper's two-axle vehicle on the 30 m beam (scenes/verification/paper-two-axle.toml),
   // few modes and a coarse step to keep it quick, on a class C road.
-  std::ofstream(dir / "base.toml") << R"(title = "two-axle vehicle on a rough road"
-[bridge]
-type = "simple-beam"
-length_m = 30.0
-E_Pa = 2.94e10
-I_m4 = 8.65
-mass_per_length_kg_m = 3.6e4
-poisson = 0.2
-elements = 40
+  std::ofstream(dir / "base.toml") << "title = \"two-axle vehicle on a rough road\"\n"
+                                   << vbi::test::paper_beam_bridge(40) << R"(poisson = 0.2
 [[vehicles]]
 preset = "two-axle-bar"
 speed_m_s = 27.78

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "paper_beam.h"
 #include "vbi/scene/document.h"
 #include "vbi/simulation/run_case.h"
 #include "vbi/simulation/scene_input.h"
@@ -12,15 +13,7 @@
 namespace vbi::simulation {
 namespace {
 
-const std::string kBeam = R"(
-[bridge]
-type = "simple-beam"
-length_m = 30.0
-E_Pa = 2.94e10
-I_m4 = 8.65
-mass_per_length_kg_m = 3.6e4
-elements = 30
-[analysis]
+const std::string kBeam = test::paper_beam_bridge(30) + R"([analysis]
 modes = 16
 damping_ratio = 0.0
 steps_per_period = 30.0

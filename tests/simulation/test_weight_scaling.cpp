@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "paper_beam.h"
 #include "vbi/simulation/run_case.h"
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/weight_scaling.h"
@@ -20,15 +21,7 @@ void write(const fs::path& p, const std::string& text) { std::ofstream(p) << tex
 TEST(WeightScaling, LinearBridgeScalesExactlyWithWeight) {
   const fs::path dir = fs::temp_directory_path() / "vbi-test-weight-scaling";
   fs::create_directories(dir);
-  write(dir / "beam.toml", R"(
-[bridge]
-type = "simple-beam"
-length_m = 30.0
-E_Pa = 2.94e10
-I_m4 = 8.65
-mass_per_length_kg_m = 3.6e4
-elements = 20
-[[vehicles]]
+  write(dir / "beam.toml", test::paper_beam_bridge(20) + R"([[vehicles]]
 name = "light"
 speed_m_s = 20.0
 [vehicles.model]

@@ -10,6 +10,7 @@
 
 #include "vbi/core/atomic_file.h"
 #include "vbi/core/log.h"
+#include "vbi/linsolve/compressed.h"
 
 namespace vbi::fem {
 namespace {
@@ -61,12 +62,7 @@ class Hash128 {
 
 void hash_sparse(Hash128& h, const Eigen::SparseMatrix<double>& A_in) {
   Eigen::SparseMatrix<double> storage;
-  const Eigen::SparseMatrix<double>* A = &A_in;
-  if (!A_in.isCompressed()) {
-    storage = A_in;
-    storage.makeCompressed();
-    A = &storage;
-  }
+  const Eigen::SparseMatrix<double>* A = &linsolve::compressed(A_in, storage);
   h.value(static_cast<std::int64_t>(A->rows()));
   h.value(static_cast<std::int64_t>(A->cols()));
   h.value(static_cast<std::int64_t>(A->nonZeros()));

@@ -8,6 +8,7 @@
 #include "cholmod_session.h"
 #include "cholmod_view.h"
 #include "vbi/core/error.h"
+#include "vbi/linsolve/compressed.h"
 
 namespace vbi::linsolve {
 
@@ -43,15 +44,6 @@ CholmodFactor::CholmodFactor() : impl_(std::make_unique<Impl>()) {}
 CholmodFactor::~CholmodFactor() = default;
 CholmodFactor::CholmodFactor(CholmodFactor&&) noexcept = default;
 CholmodFactor& CholmodFactor::operator=(CholmodFactor&&) noexcept = default;
-
-namespace {
-const SparseMatrix& compressed(const SparseMatrix& A, SparseMatrix& storage) {
-  if (A.isCompressed()) return A;
-  storage = A;
-  storage.makeCompressed();
-  return storage;
-}
-}  // namespace
 
 void CholmodFactor::factor(const SparseMatrix& A) {
   if (A.rows() != A.cols())

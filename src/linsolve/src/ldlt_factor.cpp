@@ -9,6 +9,7 @@
 #include "cholmod_session.h"
 #include "cholmod_view.h"
 #include "vbi/core/error.h"
+#include "vbi/linsolve/compressed.h"
 
 namespace vbi::linsolve {
 
@@ -31,12 +32,7 @@ void CholmodLdlt::factor(const Eigen::SparseMatrix<double>& A_in) {
     throw SolverError(
         fmt::format("cannot factor a {} x {} matrix: not square", A_in.rows(), A_in.cols()));
   Eigen::SparseMatrix<double> storage;
-  const Eigen::SparseMatrix<double>* A = &A_in;
-  if (!A_in.isCompressed()) {
-    storage = A_in;
-    storage.makeCompressed();
-    A = &storage;
-  }
+  const Eigen::SparseMatrix<double>* A = &compressed(A_in, storage);
   Impl& m = *impl_;
   cholmod_sparse s = detail::cholmod_view(*A);
   cholmod_common& common = m.session.common;

@@ -4,5 +4,5 @@ vbi_add_test(test_coupled SOURCES test_coupled.cpp DEPS vbi::simulation vbi::sce
 vbi_add_test(test_verification SOURCES test_verification.cpp DEPS vbi::simulation vbi::fem LABELS verification TIMEOUT 1200)
 vbi_add_test(test_arch_truncation SOURCES test_arch_truncation.cpp DEPS vbi::simulation LABELS verification TIMEOUT 1200)
 vbi_add_test(test_comfort SOURCES test_comfort.cpp DEPS vbi::simulation LABELS unit)
-vbi_add_test(test_accelerating SOURCES test_accelerating.cpp DEPS vbi::simulation LABELS verification TIMEOUT 600)
+vbi_add_test(test_accelerating SOURCES test_accelerating.cpp DEPS vbi::simulation fmt::fmt LABELS verification TIMEOUT 600)
 vbi_add_test(test_weight_scaling SOURCES test_weight_scaling.cpp DEPS vbi::simulation LABELS unit)

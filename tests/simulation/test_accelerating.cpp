@@ -1,10 +1,10 @@
 // Vehicles that accelerate (issue 12): the accelerating damped sprung mass over a ramp
 // against the independent modal-series RK4 reference with x(t) = v0 t + a t^2 / 2
 // (reference.h), and the run's end time following the motion law.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 
 #include "reference.h"
 #include "vbi/simulation/run_case.h"
@@ -43,10 +43,10 @@ TEST(Accelerating, SprungMassOverRampMatchesModalSeriesWithinHalfPercent) {
   const auto ref = reference(true);
   const double w = r.probes.at("midspan").deflection_min_m;
   const double acc = r.vehicles.at(0).body_vertical_acceleration_absmax_m_s2;
-  std::printf("midspan w: vbi %.6e m, reference %.6e m (%+.3f %%)\n", w, ref.w_mid_min,
-              100.0 * (w / ref.w_mid_min - 1.0));
-  std::printf("sprung-mass |a|max: vbi %.6f, reference %.6f m/s^2 (%+.3f %%)\n", acc,
-              ref.body_acc_absmax, 100.0 * (acc / ref.body_acc_absmax - 1.0));
+  RecordProperty("w_vbi_minus_reference_pct",
+                 fmt::format("{:+.3f}", 100.0 * (w / ref.w_mid_min - 1.0)));
+  RecordProperty("acc_vbi_minus_reference_pct",
+                 fmt::format("{:+.3f}", 100.0 * (acc / ref.body_acc_absmax - 1.0)));
   EXPECT_NEAR(w / ref.w_mid_min, 1.0, 0.005) << w << " vs " << ref.w_mid_min;
   EXPECT_NEAR(acc / ref.body_acc_absmax, 1.0, 0.005) << acc << " vs " << ref.body_acc_absmax;
   EXPECT_EQ(r.vehicles.at(0).contact_losses, 0);
@@ -72,8 +72,12 @@ TEST(Accelerating, ConstantSpeedDiffersFromTheAcceleratingRunByFarMoreThanTheTol
 // The deck-slope (convective) term of the tyre damper (issue 12 item 2): the rate of the deck
 // height under a moving wheel is d/dt w(x(t), t) = w_t + x' w_x. With the large 4e5 N s/m damper
 // of the verification vehicle at a constant 25 m/s on a smooth road, leaving out x' w_x moves the
-// sprung-mass acceleration peak by about 2.6 %, so the 0.5 % check against the reference
-// with the term detects it. Both bridge forms carry the term.
+// sprung-mass acceleration peak by -2.59 %, so the 0.5 % check against the reference
+// with the term detects it. Both bridge forms carry the term. Issue 12 said "about 6 %": the
+// change is that of the peak of a small signal (0.035 m/s^2 on the smooth road), and it
+// depends on the motion: by the same reference, at constant 10 / 25 / 40 m/s it is +0.44 /
+// -2.59 / +1.54 %, accelerating at 10 m/s^2 from those speeds -5.07 / -8.94 / -8.88 %, and
+// over the 10 mm ramp, where the road dominates, at most 0.16 % (docs/vehicle-motion.md).
 testing::ReferenceResult smooth_reference(bool deck_slope_in_damper) {
   testing::ReferenceBeam beam{kL, 3.5e10 * 1.3901, 18358.0, 40};
   testing::ReferenceVehicle veh{5750.0, 0.0, {{0.0, 0.0, 1595e3, 4e5}}};
@@ -95,9 +99,8 @@ RealisationResult smooth_run(Representation form) {
 TEST(DeckSlopeInTyreDamper, ReferenceWithoutTheTermDiffersBySeveralPercent) {
   const auto with = smooth_reference(true), without = smooth_reference(false);
   const double change = without.body_acc_absmax / with.body_acc_absmax - 1.0;
-  std::printf("reference |a|max: with term %.6f, without %.6f m/s^2 (%+.3f %%)\n",
-              with.body_acc_absmax, without.body_acc_absmax, 100.0 * change);
-  // About 2.6 % measured: several times the 0.5 % tolerance of the next tests, so they fail
+  RecordProperty("without_minus_with_pct", fmt::format("{:+.3f}", 100.0 * change));
+  // -2.59 % measured: several times the 0.5 % tolerance of the next tests, so they fail
   // without the term.
   EXPECT_GT(std::abs(change), 0.02);
 }
@@ -107,11 +110,11 @@ void expect_matches_reference_with_term(Representation form, const char* name) {
   const auto ref = smooth_reference(true);
   const double w = r.probes.at("midspan").deflection_min_m;
   const double acc = r.vehicles.at(0).body_vertical_acceleration_absmax_m_s2;
-  std::printf(
-      "%s: midspan w vbi %.6e, reference %.6e m (%+.3f %%); |a|max vbi %.6f, reference "
-      "%.6f m/s^2 (%+.3f %%)\n",
-      name, w, ref.w_mid_min, 100.0 * (w / ref.w_mid_min - 1.0), acc, ref.body_acc_absmax,
-      100.0 * (acc / ref.body_acc_absmax - 1.0));
+  ::testing::Test::RecordProperty(fmt::format("{}_w_vbi_minus_reference_pct", name),
+                                  fmt::format("{:+.3f}", 100.0 * (w / ref.w_mid_min - 1.0)));
+  ::testing::Test::RecordProperty(
+      fmt::format("{}_acc_vbi_minus_reference_pct", name),
+      fmt::format("{:+.3f}", 100.0 * (acc / ref.body_acc_absmax - 1.0)));
   EXPECT_NEAR(w / ref.w_mid_min, 1.0, 0.005) << w << " vs " << ref.w_mid_min;
   EXPECT_NEAR(acc / ref.body_acc_absmax, 1.0, 0.005) << acc << " vs " << ref.body_acc_absmax;
   EXPECT_EQ(r.vehicles.at(0).contact_losses, 0);
@@ -130,7 +133,7 @@ TEST(DeckSlopeInTyreDamper, ModalAndFullFormsAgree) {
   const RealisationResult f = smooth_run(Representation::kFull);
   const double am = m.vehicles.at(0).body_vertical_acceleration_absmax_m_s2;
   const double af = f.vehicles.at(0).body_vertical_acceleration_absmax_m_s2;
-  std::printf("|a|max modal %.6f, full %.6f m/s^2 (%+.3f %%)\n", am, af, 100.0 * (af / am - 1.0));
+  RecordProperty("full_minus_modal_pct", fmt::format("{:+.3f}", 100.0 * (af / am - 1.0)));
   EXPECT_NEAR(af / am, 1.0, 0.005);
   EXPECT_NEAR(f.probes.at("midspan").deflection_min_m / m.probes.at("midspan").deflection_min_m,
               1.0, 0.005);

@@ -216,8 +216,10 @@ TEST(CalculixExport, StraightRibMemberBendingWithinATenthOfAPercent) {
 // representable (docs/calculix-export.md); the first three modes (rib lateral) agree
 // within 0.5 %, and the first 20 within 5 %. The larger differences (up to 4.6 %, CalculiX
 // higher, on modes 4, 6, 8, 12, 13 and 18) are not explained yet: they are not the stiff
-// arms (a 100 times softer arm material leaves them unchanged) and they shrink to 1.9 %
-// when the polar inertia arms are left out (docs/calculix-export.md, "Open").
+// arms (a 100 times softer arm material leaves them unchanged), not the ties as penalty arms
+// (< 0.001 % in vbi), not mass lumping (vbi's own lumped mass moves them -0.9..+0.8 %), and
+// they shrink to 1.9 % when the polar inertia arms are left out (docs/calculix-export.md,
+// "Open").
 TEST(CalculixExport, CoarseArch) {
   if (!have_ccx()) GTEST_SKIP() << "ccx (Debian package calculix-ccx) is not installed";
   const Model m =

@@ -80,6 +80,12 @@ load_N = 2.5e5
   EXPECT_NE(s.find("weight^1.00"), std::string::npos) << s;
   EXPECT_NE(s.find("needs a truck of 400 kN"), std::string::npos) << s;
   EXPECT_NE(s.find("closes 50 %"), std::string::npos) << s;
+  // The rest: 4 - 2.5 = 1.5 light-truck deflections, 37.5 % of the "paper", 60 % more weight.
+  EXPECT_NE(s.find("(38 % of the paper's value) would take a truck 60 % heavier than the 250 kN"),
+            std::string::npos)
+      << s;
+  // Both are moving forces of different weight: nothing but weight differs.
+  EXPECT_EQ(s.find("differ in more than weight"), std::string::npos) << s;
   // One weight only: no scaling.
   outcomes.pop_back();
   EXPECT_FALSE(comparison::truck_weight_scaling(study, outcomes, "midspan").has_value());

@@ -46,6 +46,7 @@ std::optional<nlohmann::json> truck_weight_scaling(const StudySpec& study,
   struct Row {
     std::string name, vehicle;
     double weight, w, v, a;
+    bool moving_force;
   };
   std::vector<Row> rows;
   for (const auto& c : outcomes) {
@@ -56,7 +57,7 @@ std::optional<nlohmann::json> truck_weight_scaling(const StudySpec& study,
     const auto& v = c.spec->vehicles.front();
     rows.push_back({c.spec->name, v.preset.empty() ? v.model.name : v.preset, weight_N(v.model),
                     p->second.deflection_min_m, p->second.velocity_absmax_m_s,
-                    p->second.acceleration_absmax_m_s2});
+                    p->second.acceleration_absmax_m_s2, v.model.moving_force});
   }
   std::sort(rows.begin(), rows.end(),
             [](const Row& x, const Row& y) { return x.weight < y.weight; });
@@ -83,6 +84,13 @@ std::optional<nlohmann::json> truck_weight_scaling(const StudySpec& study,
       "~ weight^{:.2f}, acceleration ~ weight^{:.2f}).",
       probe, hi.weight / 1e3, hi.vehicle, 1e3 * hi.w, lo.weight / 1e3, lo.vehicle, 1e3 * lo.w,
       hi.w / lo.w, weight_ratio, exponent(lo.w, hi.w), exponent(lo.v, hi.v), exponent(lo.a, hi.a));
+  // Vehicles with suspensions differ in more than weight; only the deflection, mostly
+  // quasi-static, follows the weight alone (the velocity and acceleration peaks depend on
+  // the vehicles' frequencies against the bridge's). Moving forces differ in weight only.
+  if (!(lo.moving_force && hi.moving_force))
+    s += " The two vehicles differ in more than weight (suspension, axle layout), so the "
+         "velocity and acceleration exponents mix weight with their dynamics; the deflection is "
+         "the response that scales with weight.";
   auto pv = study.paper_values.find(study.baseline);
   if (pv != study.paper_values.end() && pv->second.deflection_min_m < 0 && lo.w < 0 && hi.w < 0) {
     const double paper = pv->second.deflection_min_m;
@@ -101,9 +109,12 @@ std::optional<nlohmann::json> truck_weight_scaling(const StudySpec& study,
           1e3 * std::abs(hi.w - paper));
     else
       s += fmt::format(
-          " the heavier truck closes {:.0f} % of the {:.3f} mm gap from the lighter one, and "
-          "{:.3f} mm remain that weight within this range does not explain.",
-          100.0 * closed, 1e3 * std::abs(paper - lo.w), 1e3 * std::abs(paper - hi.w));
+          " the heavier truck closes {:.0f} % of the {:.3f} mm gap from the lighter one; the "
+          "{:.3f} mm that remain ({:.0f} % of the paper's value) would take a truck {:.0f} % "
+          "heavier than the {:.0f} kN one.",
+          100.0 * closed, 1e3 * std::abs(paper - lo.w), 1e3 * std::abs(paper - hi.w),
+          100.0 * std::abs((paper - hi.w) / paper), 100.0 * (w_star_hi / hi.weight - 1.0),
+          hi.weight / 1e3);
   }
   out["explanation"] = s;
   return out;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -164,8 +165,12 @@ TEST_F(CfstArch, SuspendersAtEveryCrossBeamWhereTheRibIsAbove) {
 
 TEST_F(CfstArch, EveryNodeIsConnectedAndSelfWeightSolves) {
   const fem::Model& m = original_->model;
-  for (const auto& f : original_->figures)
-    RecordProperty(f.name, fmt::format("{:g} {}", f.value, f.unit));
+  for (const auto& f : original_->figures) {
+    std::string key = f.name;
+    for (char& c : key)
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    RecordProperty(key, fmt::format("{:g} {}", f.value, f.unit));
+  }
   std::vector<int> uses(m.nodes.size(), 0);
   for (const auto& b : m.beams) ++uses[b.node_i], ++uses[b.node_j];
   for (const auto& t : m.trusses) ++uses[t.node_i], ++uses[t.node_j];

@@ -7,11 +7,11 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/calculix.h"
@@ -59,15 +59,18 @@ std::vector<double> vbi_frequencies(const Model& model, int modes) {
   return {res.frequency_hz.data(), res.frequency_hz.data() + res.frequency_hz.size()};
 }
 
-/// Prints the comparison (for the record) and returns the relative differences.
+/// Records the comparison (gtest properties, in the XML/JSON output) and returns the
+/// relative differences.
 std::vector<double> compare(const std::string& name, const std::vector<double>& vbi,
                             const std::vector<double>& ccx, std::size_t n) {
   std::vector<double> rel;
-  std::cout << name << ": mode, vbi [Hz], CalculiX [Hz], difference [%]\n";
+  std::string key = name;
+  std::replace(key.begin(), key.end(), ' ', '_');
   for (std::size_t i = 0; i < n && i < vbi.size() && i < ccx.size(); ++i) {
     rel.push_back((ccx[i] - vbi[i]) / vbi[i]);
-    std::cout << fmt::format("  {:>3} {:>12.5f} {:>12.5f} {:>+9.3f}\n", i + 1, vbi[i], ccx[i],
-                             100.0 * rel.back());
+    ::testing::Test::RecordProperty(fmt::format("{}_mode{}", key, i + 1),
+                                    fmt::format("vbi {:.5f} Hz, CalculiX {:.5f} Hz, {:+.3f} %",
+                                                vbi[i], ccx[i], 100.0 * rel.back()));
   }
   return rel;
 }
@@ -227,7 +230,8 @@ TEST(CalculixExport, CoarseArch) {
   const auto f_vbi = vbi_frequencies(m, 20);
   CalculixDeck deck;
   const auto f_ccx = ccx_frequencies(m, "arch-coarse", 20, &deck);
-  for (const auto& n : deck.notes) std::cout << "note: " << n << "\n";
+  for (std::size_t i = 0; i < deck.notes.size(); ++i)
+    RecordProperty(fmt::format("note{}", i + 1), deck.notes[i]);
   const auto rel = compare("coarse arch", f_vbi, f_ccx, 20);
   ASSERT_EQ(rel.size(), 20u);
   for (std::size_t i = 0; i < rel.size(); ++i)

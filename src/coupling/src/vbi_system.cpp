@@ -256,7 +256,8 @@ void VbiSystem::modal_influence(const Vector& dinv) {
     for (int i = 0; i < nc; ++i)
       if (!q_valid_ || channels_.moved(i)) {
         Q_.middleRows(4 * i, 4).noalias() = C.middleCols(4 * i, 4).transpose() * DC_;
-        Q_.middleCols(4 * i, 4) = Q_.middleRows(4 * i, 4).transpose();
+        // The two blocks overlap in Q_ii: evaluate first (Eigen asserts on the aliasing).
+        Q_.middleCols(4 * i, 4) = Q_.middleRows(4 * i, 4).transpose().eval();
       }
   q_valid_ = true;
   const Vector& pw = channels_.powers();

@@ -123,6 +123,24 @@ void BM_ArchModesBelow(benchmark::State& state) {
   state.counters["dofs"] = sys.reduced_size();
 }
 
+// Spectrum slicing of the arch below f_max with window_modes = arg 1: small windows need
+// more factorizations, large ones a longer Lanczos basis to orthogonalise against.
+void BM_ArchSliceWindow(benchmark::State& state) {
+  const AssembledModel& sys = arch_system();
+  const double lambda_max =
+      std::pow(2.0 * std::numbers::pi * static_cast<double>(state.range(0)), 2);
+  vbi::linsolve::SliceOptions options;
+  options.window_modes = static_cast<int>(state.range(1));
+  Eigen::Index modes = 0;
+  for (auto _ : state) {
+    vbi::linsolve::EigenPairs ep = vbi::linsolve::sliced_eigenpairs(sys.K, sys.M, -1.0, lambda_max,
+                                                                    sys.reduced_size(), options);
+    modes = ep.values.size();
+    benchmark::DoNotOptimize(ep);
+  }
+  state.counters["modes"] = static_cast<double>(modes);
+}
+
 // All modes below f_max of the arch through fem::modal_analysis: arg 1 = 0 solves, 1
 // reads the eigenpairs from a mode cache filled beforehand (the warm start of a study).
 void BM_ArchModalAnalysis(benchmark::State& state) {
@@ -166,6 +184,12 @@ BENCHMARK(BM_ArchModesBelow)
     ->Args({12, 1})
     ->Args({30, 1})
     ->Args({30, 0})
+    ->Iterations(1);
+BENCHMARK(BM_ArchSliceWindow)
+    ->Unit(benchmark::kSecond)
+    ->ArgNames({"f_max_hz", "window"})
+    ->ArgsProduct({{20}, {16, 24, 32}})
+    ->Args({45, 24})
     ->Iterations(1);
 BENCHMARK(BM_ArchModalAnalysis)
     ->Unit(benchmark::kSecond)

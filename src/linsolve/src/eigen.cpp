@@ -129,6 +129,45 @@ class LdltShiftInvert {
   const Eigen::MatrixXd* V_;
 };
 
+/// y = M x for Spectra's B-products. Spectra's Lanczos step asks for M f twice for the
+/// same residual f (its norm, then the orthogonality test), so the last two products are
+/// remembered and a repeated vector is answered by a copy. M is symmetric, so the product
+/// is taken row by row (M^T x on the column-major storage): contiguous dot products
+/// instead of scattered column updates.
+class MassProduct {
+ public:
+  using Scalar = double;
+  explicit MassProduct(const SpMat& M) : M_(M) {
+    for (auto& e : seen_) e.x.resize(M.rows()), e.y.resize(M.rows());
+  }
+  Eigen::Index rows() const { return M_.rows(); }
+  Eigen::Index cols() const { return M_.cols(); }
+  void perform_op(const double* x_in, double* y_out) const {
+    const Eigen::Index n = M_.rows();
+    for (Entry& e : seen_)
+      if (e.valid && std::equal(x_in, x_in + n, e.x.data())) {
+        std::copy(e.y.data(), e.y.data() + n, y_out);
+        return;
+      }
+    Entry& e = seen_[next_];
+    next_ = 1 - next_;
+    e.x = Eigen::Map<const Eigen::VectorXd>(x_in, n);
+    e.y.noalias() = M_.transpose() * e.x;
+    e.valid = true;
+    std::copy(e.y.data(), e.y.data() + n, y_out);
+  }
+
+ private:
+  struct Entry {
+    Eigen::VectorXd x, y;
+    bool valid = false;
+  };
+  const SpMat& M_;
+  // A memo of pure products: perform_op stays logically const, as Spectra requires.
+  mutable Entry seen_[2];
+  mutable int next_ = 0;
+};
+
 /// Eigenpairs found around one shift. Every eigenvalue with |lambda - sigma| < radius
 /// is among `values` (Lanczos nearest-to-sigma selection), which is what the Sturm
 /// checks then confirm.
@@ -179,11 +218,10 @@ class Slicer {
       }
     }
     LdltShiftInvert op(K_, M_, f_, deflate);
-    Spectra::SparseGenMatProd<double> bop(M_);
+    MassProduct bop(M_);
     Eigen::Index ncv = std::min<Eigen::Index>(n, 2 * static_cast<Eigen::Index>(nev) + 1);
     for (int attempt = 0; attempt < 3; ++attempt) {
-      Spectra::SymGEigsShiftSolver<LdltShiftInvert, Spectra::SparseGenMatProd<double>,
-                                   Spectra::GEigsMode::ShiftInvert>
+      Spectra::SymGEigsShiftSolver<LdltShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert>
           solver(op, bop, nev, ncv, sigma);
       solver.init();
       solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10, Spectra::SortRule::SmallestAlge);
@@ -366,18 +404,29 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
         take = 0, cut = 0.5 * (b + top);
         below_cut = slicer.count_below(cut, top);
       } else if (take < 0) {
-        // Cut in the widest relative gap of the upper part; the N-th wanted mode must be
-        // below the cut. Cutting in a gap keeps clusters inside one window (so the
-        // windows' vectors stay M-orthogonal) and K - cut M well away from singular.
+        // Cut in a wide relative gap of the upper part; the N-th wanted mode must be below
+        // the cut. Cutting in a gap keeps clusters inside one window (so the windows'
+        // vectors stay M-orthogonal) and K - cut M well away from singular. Of the gaps at
+        // least a quarter as wide as the widest, the highest is taken: a cut near the top
+        // keeps more of the window's converged pairs (36 windows instead of 43 for the
+        // arch's 539 modes below 20 Hz, bench_fem BM_ArchSliceWindow).
         const int first = remaining <= p ? std::max(remaining, (p + 1) / 2) : (p + 1) / 2;
-        double best = -1.0;
-        for (int i = std::max(first, 1); i <= p; ++i) {
+        auto rel_gap = [&](int i) {
           const double lo = val(i - 1);
           const double hi = i < p ? val(i) : top;
-          if (!real_gap(lo, hi)) continue;
-          const double g = (hi - lo) / std::max({std::abs(lo), std::abs(hi), 1e-300});
-          if (g > best) best = g, take = i, cut = 0.5 * (lo + hi);
-        }
+          if (!real_gap(lo, hi)) return -1.0;
+          return (hi - lo) / std::max({std::abs(lo), std::abs(hi), 1e-300});
+        };
+        double best = -1.0;
+        for (int i = std::max(first, 1); i <= p; ++i) best = std::max(best, rel_gap(i));
+        constexpr double kGapFraction = 0.25;
+        if (best > 0.0)
+          for (int i = p; i >= std::max(first, 1); --i)
+            if (rel_gap(i) >= kGapFraction * best) {
+              take = i;
+              cut = 0.5 * (val(i - 1) + (i < p ? val(i) : top));
+              break;
+            }
         if (take < 0) break;  // no gap: a wider window is needed
         below_cut = slicer.count_below(cut, take < p ? val(take) : top);
       }
@@ -407,14 +456,15 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
       throw SolverError(fmt::format(
           "spectrum slicing found no verifiable cut above {:g}; raise window_modes", b));
     }
-    // Next shift: the window half-width at the density just seen, so its lower reach
-    // falls a little below the new b.
+    // Next shift: 0.7 of the window half-width at the density just seen, so its lower
+    // reach falls a little below the new b. (At 0.8 about one window in six fell short of
+    // b where the spectrum thins and had to be solved again closer.)
     int above = 0;
     for (Eigen::Index j = 0; j < w.values.size(); ++j) above += w.values[j] >= w.sigma ? 1 : 0;
     const double top = w.sigma + w.radius;
     const double density =
         static_cast<double>(std::max(above, 1)) / std::max(top - w.sigma, 1e-300);
-    offset = 0.8 * 0.5 * static_cast<double>(m) / density;
+    offset = 0.7 * 0.5 * static_cast<double>(m) / density;
   }
 
   const auto count =

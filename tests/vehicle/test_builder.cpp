@@ -1,11 +1,12 @@
 // The truck builder (vbi/vehicle/builder.h): the built 12-DOF truck's eigenfrequencies,
 // computed here from its assembled M and K, equal the targets; its static axle loads
 // (solved by assemble() on a rigid road) equal the inputs.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 #include "vbi/core/error.h"
@@ -53,9 +54,7 @@ TEST(TruckBuilder, FrequenciesFromMAndKMatchTheTargets) {
   EXPECT_NEAR(picked[1], 2.0, 1e-6);
   EXPECT_NEAR(picked[2], 10.0, 1e-6);
   EXPECT_NEAR(picked[3], 12.0, 1e-6);
-  std::printf("12-DOF frequencies (Hz):");
-  for (double x : f) std::printf(" %.3f", x);
-  std::printf("\n");
+  ::testing::Test::RecordProperty("frequencies_hz", fmt::format("{:.3f}", fmt::join(f, " ")));
 }
 
 TEST(TruckBuilder, StaticAxleLoadsAreTheInputs) {

@@ -2,7 +2,8 @@
 // Draws one frame of a simulation: the bridge with its deformation amplified and
 // coloured, the vehicles with their own motion, the sky, the water and the text.
 //
-// Typical use from the time loop (an observer with a cadence of steps per frame):
+// Frames are drawn after the solve, from the states the run stored at the frame cadence
+// (media::render_outputs does this, one Renderer per worker thread). Typical use:
 //   double amp = settings.amplification > 0 ? settings.amplification
 //                : automatic_amplification(model, max_abs_displacement_over_run);
 //   Renderer r(model, deck, settings, amp);

@@ -2,6 +2,9 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdio>
+#include <optional>
+#include <tuple>
 #include <memory>
 
 #include "commands.h"
@@ -17,6 +20,12 @@
 #include "vbi/simulation/scene_input.h"
 #include "vbi/simulation/study.h"
 
+#ifdef VBI_HAVE_MPI
+#include <unistd.h>
+
+#include "mpi_run.h"
+#endif
+
 namespace vbi::cli {
 
 namespace fs = std::filesystem;
@@ -31,8 +40,30 @@ struct RunArgs {
   int realisations = 0;
   std::string representation;
   ModeCacheArgs cache;
-  int jobs = 0;  ///< 0: every core
+  int jobs = 0;       ///< 0: every core
+  std::string shard;  ///< "K/N", or empty
 };
+
+// --shard K/N: 1 <= K <= N.
+std::pair<int, int> parse_shard(const std::string& text) {
+  int k = 0, n = 0;
+  char slash = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &rest) != 3 || slash != '/' ||
+      n < 1 || k < 1 || k > n)
+    throw InputError(fmt::format(
+        "--shard {}: expected K/N with 1 <= K <= N (shard K of N, e.g. --shard 2/8)", text));
+  return {k, n};
+}
+
+// The stale files of an earlier run in a folder this run writes too.
+bool stale_output(const fs::path& dir, const std::string& file) {
+  // Frames of a longer earlier run; vbi's own names only (frames/CASE/frame_NNNNN.png).
+  if (*dir.begin() == "frames")
+    return file.rfind("frame_", 0) == 0 && file.size() == 15 && file.substr(11) == ".png";
+  // Task results of an earlier shard run (tasks/task-NNNNNN.cbor).
+  return dir == "tasks" && file.rfind("task-", 0) == 0 && file.size() == 16 &&
+         file.substr(11) == ".cbor";
+}
 
 // Runs one stage after the solve and gives its wall time with --verbose (bench/study reads it).
 template <class Stage>
@@ -44,6 +75,12 @@ void timed(const char* name, Stage&& stage) {
 }
 
 int run(const RunArgs& args) {
+#ifdef VBI_HAVE_MPI
+  // Under mpirun every rank reads the scene; rank 0 alone reports and writes.
+  std::optional<mpi::Session> session;
+  if (mpi::launched_by_mpi()) session.emplace();
+  if (session && session->rank() > 0) log::set_level(log::Level::kQuiet);
+#endif
   fs::path scene = args.scene.empty() ? simulation::default_study_path() : fs::path(args.scene);
   if (args.scene.empty())
     log::info("no scene given: running the built-in arch bridge reinforcement study ({})",
@@ -71,18 +108,59 @@ int run(const RunArgs& args) {
   options.scene_display = args.scene.empty() ? "scenes/shenyang-arch/study.toml" : args.scene;
   log::info("{}: {} case{} -> {}", study.title, study.cases.size(),
             study.cases.size() == 1 ? "" : "s", args.out.string());
+  if (!args.shard.empty()) {
+    std::tie(options.shard_index, options.shard_count) = parse_shard(args.shard);
+    // A shard holds task results only: `vbi merge` writes the report of the whole run.
+    options.render = false;
+  }
+#ifdef VBI_HAVE_MPI
+  if (session && session->size() > 1) {
+    if (!args.shard.empty())
+      throw InputError("--shard splits a run for batch schedulers; under mpirun the ranks "
+                       "share the tasks already: leave --shard out");
+    if (session->rank() > 0) {
+      session->serve(study, options);
+      return 0;
+    }
+  }
+#endif
   // Checked, locked and cleaned before anything is solved; the results appear together.
-  OutputFolder folder(args.out);
-  const auto result = simulation::run_study(study, folder.staging(), options);
-  if (args.render)
-    timed("render", [&] { media::render_outputs(folder.staging(), study, result.outcomes); });
-  if (args.report) timed("report", [&] { report::write_report(folder.staging()); });
-  folder.commit([](const fs::path& dir, const std::string& file) {
-    // Frames of a longer earlier run; vbi's own names only (frames/CASE/frame_NNNNN.png).
-    return *dir.begin() == "frames" && file.rfind("frame_", 0) == 0 && file.size() == 15 &&
-           file.substr(11) == ".png";
-  });
-  log::info("results written to {}", args.out.string());
+  std::optional<OutputFolder> folder;
+  fs::path shared_cache;  // a mode cache for the MPI ranks when --no-cache left none
+  try {
+    folder.emplace(args.out);
+#ifdef VBI_HAVE_MPI
+    if (session && session->size() > 1) {
+      if (options.mode_cache.empty()) {
+        // Named like a staging folder, so that a killed run's copy is removed by the next.
+        shared_cache = folder->root() / fmt::format("{}modes-{}", OutputFolder::kStagingPrefix,
+                                                    static_cast<long>(::getpid()));
+        options.mode_cache = shared_cache;
+      }
+      options.executor = session->master(study, options.mode_cache);
+      log::info("{} MPI ranks share the tasks", session->size());
+    }
+#endif
+    const auto result = simulation::run_study(study, folder->staging(), options);
+    if (!shared_cache.empty()) fs::remove_all(shared_cache);
+    if (args.render && args.shard.empty())
+      timed("render", [&] { media::render_outputs(folder->staging(), study, result.outcomes); });
+    if (args.report && args.shard.empty())
+      timed("report", [&] { report::write_report(folder->staging()); });
+    folder->commit(stale_output);
+  } catch (...) {
+#ifdef VBI_HAVE_MPI
+    if (session) session->release_workers();
+#endif
+    std::error_code ec;
+    if (!shared_cache.empty()) fs::remove_all(shared_cache, ec);
+    throw;
+  }
+  if (!args.shard.empty())
+    log::info("shard {} written to {}; join the shards with `vbi merge`", args.shard,
+              args.out.string());
+  else
+    log::info("results written to {}", args.out.string());
   return 0;
 }
 
@@ -110,6 +188,9 @@ Command add_run_command(CLI::App& parent) {
                   "worker threads for cases and realisations (default: every core); the "
                   "results are the same for any count")
       ->check(CLI::Range(1, 1024));
+  cmd->add_option("--shard", args->shard,
+                  "K/N: solve every N-th task starting at the K-th and write them for `vbi merge` "
+                  "(batch array jobs)");
   return {cmd, [args] { return run(*args); }};
 }
 

@@ -22,6 +22,7 @@ Command add_validate_command(CLI::App& parent);
 Command add_report_command(CLI::App& parent);
 Command add_export_command(CLI::App& parent);
 Command add_compare_command(CLI::App& parent);
+Command add_merge_command(CLI::App& parent);
 
 /// Every subcommand, in the order `vbi --help` lists them.
 const std::vector<AddCommand>& all_commands();

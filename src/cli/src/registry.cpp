@@ -10,6 +10,7 @@ const std::vector<AddCommand>& all_commands() {
       add_report_command,
       add_export_command,
       add_compare_command,
+      add_merge_command,
   };
   return commands;
 }

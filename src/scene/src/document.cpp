@@ -246,6 +246,11 @@ bool Table::has(std::string_view key) const {
   return false;
 }
 
+bool Table::is_table(std::string_view key) const {
+  const toml::node* n = node(key);
+  return n != nullptr && n->is_table();
+}
+
 std::vector<std::string> Table::keys() const {
   std::vector<std::string> out;
   for (const auto* layer : layers_)

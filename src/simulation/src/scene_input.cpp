@@ -18,6 +18,7 @@
 #include "vbi/simulation/bridge_input.h"
 #include "vbi/simulation/motion_input.h"
 #include "vbi/simulation/road_input.h"
+#include "vbi/simulation/sweep.h"
 #include "vbi/simulation/vehicle_input.h"
 #include "vbi/simulation/work_estimate.h"
 
@@ -449,8 +450,10 @@ StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
     s.title = root.string("title", path.stem().string());
     std::string name = check_scene_name(root, path);
     s.cases.push_back(read_case(root, name));
+    const SweepSpec sweep = read_sweep(root);
     root.finish();
     check_work(s.cases.back(), estimate_work(s.cases.back()));
+    apply_sweep(s, sweep);
     return s;
   }
   s.is_study = true;
@@ -509,7 +512,7 @@ StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
     // Keys of the case's scene that no reader asked for; a study file holding the scene
     // itself also has the study's keys, read below.
     merged.accept({"cases", "schemes", "baseline", "paper", "side_by_side", "monte_carlo",
-                   "assumptions", "title"});
+                   "assumptions", "title", "sweep"});
     merged.finish();
     s.cases.push_back(std::move(c));
   }
@@ -548,10 +551,12 @@ StudySpec load_study(const fs::path& path, const scene::FileSource& source) {
       r->fail("case", fmt::format("no case is named \"{}\"", s.side_by_side));
     r->finish();
   }
+  const SweepSpec sweep = read_sweep(root);
   // Scene keys of a study file that holds the shared scene itself were checked per case.
   root.accept({"bridge", "vehicles", "road", "analysis", "render", "probes", "label", "description",
                "name"});
   root.finish();
+  apply_sweep(s, sweep);
   return s;
 }
 

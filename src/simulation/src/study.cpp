@@ -28,6 +28,8 @@
 #include "vbi/simulation/comfort.h"
 #include "vbi/simulation/comparison.h"
 #include "vbi/simulation/outputs.h"
+#include "vbi/simulation/sweep.h"
+#include "vbi/simulation/task_io.h"
 #include "vbi/simulation/weight_scaling.h"
 
 namespace vbi::simulation {
@@ -159,6 +161,14 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
   j["label"] = spec.label;
   j["description"] = spec.description;
   j["scene_file"] = spec.scene_file.string();
+  if (spec.sweep) {
+    json values = json::object();
+    for (const auto& [key, value] : spec.sweep->values) values[key] = value;
+    j["sweep"] = {{"base_case", spec.sweep->base_case},
+                  {"point", spec.sweep->point},
+                  {"values", values},
+                  {"speed_km_h", spec.sweep->speed_km_h}};
+  }
   const auto& modes = prep.modes();
   std::vector<double> f(modes.frequency_hz.data(),
                         modes.frequency_hz.data() + modes.frequency_hz.size());
@@ -208,12 +218,15 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
     for (const auto& x : c.realisations) seeds.push_back(x.seed);
     r["seeds"] = seeds;
     for (const auto& [name, m] : primary.probes) {
-      std::vector<double> dmin, vmax, amax;
+      std::vector<double> dmin, vmax, amax, daf;
+      bool daf_known = true;
       for (const auto& x : c.realisations) {
         const auto& pm = x.probes.at(name);
         dmin.push_back(pm.deflection_min_m);
         vmax.push_back(pm.velocity_absmax_m_s);
         amax.push_back(pm.acceleration_absmax_m_s2);
+        daf.push_back(pm.daf);
+        daf_known = daf_known && std::isfinite(pm.daf);
       }
       auto entry = [](const std::vector<double>& v) {
         const comparison::SampleStats s = comparison::sample_stats(v);
@@ -222,6 +235,8 @@ json case_json(const CaseOutcome& c, const StudySpec& study) {
       r[name] = {{"deflection_min_m", entry(dmin)},
                  {"velocity_absmax_m_s", entry(vmax)},
                  {"acceleration_absmax_m_s2", entry(amax)}};
+      // Beyond the contract: the DAF seed by seed, for the DAF-against-speed curves.
+      if (daf_known) r[name]["daf"] = entry(daf);
     }
     j["realisations"] = r;
   }
@@ -338,12 +353,6 @@ void for_each_task(tbb::task_arena& arena, std::size_t n, Body&& body) {
     if (e) std::rethrow_exception(e);
 }
 
-// One integration task: realisation `k` of case `c`.
-struct RunTask {
-  std::size_t c = 0;
-  int k = 0;
-};
-
 // The case's files and its summary.json entry (everything but the study-wide parts).
 json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* base,
                  const StudySpec& study) {
@@ -387,6 +396,41 @@ json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* b
 
 }  // namespace
 
+CaseSpec effective_case(const CaseSpec& c, const StudyOptions& options) {
+  CaseSpec s = c;
+  if (options.realisations_override > 0) s.monte_carlo.realisations = options.realisations_override;
+  if (options.representation_override == "modal") s.analysis.representation = Representation::kModal;
+  if (options.representation_override == "full") s.analysis.representation = Representation::kFull;
+  return s;
+}
+
+std::vector<StudyTask> study_tasks(const StudySpec& study, const StudyOptions& options) {
+  std::vector<int> counts;
+  int most = 0;
+  for (const auto& c : study.cases) {
+    counts.push_back(std::max(1, effective_case(c, options).monte_carlo.realisations));
+    most = std::max(most, counts.back());
+  }
+  // Realisation-major order: the primaries (histories, frames, the largest tasks) first.
+  std::vector<StudyTask> tasks;
+  for (int k = 0; k < most; ++k)
+    for (std::size_t i = 0; i < counts.size(); ++i)
+      if (k < counts[i]) tasks.push_back({i, k});
+  return tasks;
+}
+
+RealisationResult run_study_task(const PreparedCase& prepared, int realisation,
+                                 const StudyOptions& options,
+                                 const std::function<void(long)>& on_step) {
+  const auto& s = prepared.spec();
+  const unsigned seed0 = s.monte_carlo.first_seed.value_or(prepared.base_seed());
+  RunOptions ro;
+  ro.record_history = realisation == 0;
+  ro.frame_rate = (realisation == 0 && options.render && s.render.enabled) ? s.render.fps : 0.0;
+  ro.on_step = on_step;
+  return run_realisation(prepared, seed0 + static_cast<unsigned>(realisation), ro);
+}
+
 StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOptions& options) {
   StudyResult result;
   auto& outcomes = result.outcomes;
@@ -402,16 +446,8 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
   outcomes.resize(n_cases);
   std::vector<PhaseTimes> times(n_cases);
   PhaseTimes wall;
-  for (std::size_t i = 0; i < n_cases; ++i) {
-    auto s = std::make_shared<CaseSpec>(study.cases[i]);
-    if (options.realisations_override > 0)
-      s->monte_carlo.realisations = options.realisations_override;
-    if (options.representation_override == "modal")
-      s->analysis.representation = Representation::kModal;
-    if (options.representation_override == "full")
-      s->analysis.representation = Representation::kFull;
-    outcomes[i].spec = s;
-  }
+  for (std::size_t i = 0; i < n_cases; ++i)
+    outcomes[i].spec = std::make_shared<CaseSpec>(effective_case(study.cases[i], options));
 
   // Modal analysis of every case, cases in parallel; done first so that the progress line
   // can count steps.
@@ -432,8 +468,6 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
   wall.modal = seconds_since(t_modal);
 
   long total_steps = 0;
-  std::vector<RunTask> tasks;
-  int most_realisations = 0;
   for (std::size_t i = 0; i < n_cases; ++i) {
     const auto& c = outcomes[i];
     const auto& s = *c.spec;
@@ -443,44 +477,59 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
                  c.prepared->steps());
     const int n = std::max(1, s.monte_carlo.realisations);
     total_steps += c.prepared->steps() * n;
-    most_realisations = std::max(most_realisations, n);
     outcomes[i].realisations.resize(static_cast<std::size_t>(n));
   }
-  // Realisation-major order: the primaries (histories, frames, the largest tasks) first.
   // Realisations of one case may run at once: run_realisation reads the PreparedCase only.
-  for (int k = 0; k < most_realisations; ++k)
-    for (std::size_t i = 0; i < n_cases; ++i)
-      if (k < static_cast<int>(outcomes[i].realisations.size())) tasks.push_back({i, k});
+  const std::vector<StudyTask> tasks = study_tasks(study, options);
+  const bool sharded = options.shard_count > 0;
+  // This run's tasks: all of them, or every N-th for shard K/N (--shard).
+  std::vector<std::size_t> mine;
+  for (std::size_t t = 0; t < tasks.size(); ++t)
+    if (!sharded || t % static_cast<std::size_t>(options.shard_count) ==
+                        static_cast<std::size_t>(options.shard_index - 1))
+      mine.push_back(t);
 
   std::vector<double> task_seconds(tasks.size());
+  std::vector<RealisationResult> results(tasks.size());
   const auto t_integration = Clock::now();
   {
     Progress progress("solving", static_cast<double>(total_steps));
     std::atomic<long> done{0};
-    for_each_task(arena, tasks.size(), [&](std::size_t t) {
-      const auto [i, k] = tasks[t];
-      auto& c = outcomes[i];
-      const auto& s = *c.spec;
-      const unsigned seed0 = s.monte_carlo.first_seed.value_or(c.prepared->base_seed());
-      RunOptions ro;
-      ro.record_history = k == 0;
-      ro.frame_rate = (k == 0 && options.render && s.render.enabled) ? s.render.fps : 0.0;
+    auto run_task = [&](std::size_t t) {
+      const auto& task = tasks[t];
+      const auto& c = outcomes[task.case_index];
       long reported = 0;  // steps of this task already added to `done`
-      ro.on_step = [&](long step) {
+      auto on_step = [&](long step) {
         if (step % 256 != 0 || step <= reported) return;
         const long add = step - reported;
         reported = step;
         progress.update(static_cast<double>(done.fetch_add(add) + add));
       };
       const auto t_run = Clock::now();
-      c.realisations[static_cast<std::size_t>(k)] =
-          run_realisation(*c.prepared, seed0 + static_cast<unsigned>(k), ro);
+      RealisationResult r = run_study_task(*c.prepared, task.realisation, options, on_step);
       task_seconds[t] = seconds_since(t_run);
       done.fetch_add(c.prepared->steps() - reported);
-    });
+      return r;
+    };
+    if (options.executor && !sharded) {
+      options.executor(tasks, run_task, results);
+    } else {
+      for_each_task(arena, mine.size(),
+                    [&](std::size_t m) { results[mine[m]] = run_task(mine[m]); });
+    }
   }
   wall.integration = seconds_since(t_integration);
-  for (std::size_t t = 0; t < tasks.size(); ++t) times[tasks[t].c].integration += task_seconds[t];
+  if (sharded) {
+    std::vector<std::pair<std::size_t, const RealisationResult*>> done;
+    for (std::size_t t : mine) done.emplace_back(t, &results[t]);
+    write_shard(out, study, options, tasks.size(), done);
+    return result;
+  }
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    times[tasks[t].case_index].integration += task_seconds[t];
+    outcomes[tasks[t].case_index].realisations[static_cast<std::size_t>(tasks[t].realisation)] =
+        std::move(results[t]);
+  }
   for (const auto& c : outcomes)
     for (const auto& r : c.realisations)
       if (r.unsettled_contact_steps > 0)
@@ -505,11 +554,20 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
   const CaseOutcome* base = nullptr;
   for (const auto& c : outcomes)
     if (c.spec->name == study.baseline) base = &c;
+  // A sweep compares each point with the baseline case at the same point.
+  auto base_of = [&](const CaseOutcome& c) -> const CaseOutcome* {
+    if (!c.spec->sweep || !base || !base->spec->sweep) return base;
+    for (const auto& b : outcomes)
+      if (b.spec->sweep && b.spec->sweep->base_case == base->spec->sweep->base_case &&
+          b.spec->sweep->point == c.spec->sweep->point)
+        return &b;
+    return nullptr;
+  };
   // Every case's files in parallel; its summary entry goes into its own slot.
   std::vector<json> case_entries(n_cases);
   for_each_task(arena, n_cases, [&](std::size_t i) {
     const auto t_case = Clock::now();
-    case_entries[i] = case_output(out, outcomes[i], base, study);
+    case_entries[i] = case_output(out, outcomes[i], base_of(outcomes[i]), study);
     times[i].output = seconds_since(t_case);
   });
   json cases_json = json::array();
@@ -525,6 +583,7 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
     total.output += times[i].output;
     cases_json.push_back(std::move(j));
   }
+  if (json sw = sweep_summary(study, cases_json); !sw.is_null()) summary["sweep"] = sw;
   summary["cases"] = std::move(cases_json);
   if (!study.schemes.empty()) {
     json schemes = json::array();

@@ -55,6 +55,8 @@ class Table {
 
   const std::string& path() const { return path_; }
   bool has(std::string_view key) const;
+  /// True when `key` is set to a table (a value that may be a list or a range table).
+  bool is_table(std::string_view key) const;
   std::vector<std::string> keys() const;
 
   double number(std::string_view key, const Range& range) const;

@@ -3,9 +3,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <tuple>
-#include <memory>
 
 #include "commands.h"
 #include "mode_cache_options.h"
@@ -48,8 +48,8 @@ struct RunArgs {
 std::pair<int, int> parse_shard(const std::string& text) {
   int k = 0, n = 0;
   char slash = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &rest) != 3 || slash != '/' ||
-      n < 1 || k < 1 || k > n)
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &rest) != 3 || slash != '/' || n < 1 ||
+      k < 1 || k > n)
     throw InputError(fmt::format(
         "--shard {}: expected K/N with 1 <= K <= N (shard K of N, e.g. --shard 2/8)", text));
   return {k, n};
@@ -116,8 +116,9 @@ int run(const RunArgs& args) {
 #ifdef VBI_HAVE_MPI
   if (session && session->size() > 1) {
     if (!args.shard.empty())
-      throw InputError("--shard splits a run for batch schedulers; under mpirun the ranks "
-                       "share the tasks already: leave --shard out");
+      throw InputError(
+          "--shard splits a run for batch schedulers; under mpirun the ranks "
+          "share the tasks already: leave --shard out");
     if (session->rank() > 0) {
       session->serve(study, options);
       return 0;

@@ -65,10 +65,9 @@ void set_inflight(const std::string& text) {
   g_inflight_len = n;
 }
 
-std::string task_name(const StudySpec& study, const std::vector<StudyTask>& tasks,
-                      std::size_t t) {
-  return fmt::format("task {} (case {}, realisation {})", t,
-                     study.cases[tasks[t].case_index].name, tasks[t].realisation);
+std::string task_name(const StudySpec& study, const std::vector<StudyTask>& tasks, std::size_t t) {
+  return fmt::format("task {} (case {}, realisation {})", t, study.cases[tasks[t].case_index].name,
+                     tasks[t].realisation);
 }
 
 void check(int rc, const char* what) {
@@ -79,9 +78,9 @@ void send_task(int rank, std::int64_t t) {
   check(MPI_Send(&t, 1, MPI_INT64_T, rank, kTask, MPI_COMM_WORLD), "MPI_Send");
 }
 
-// Test hook (docs/sweeps-and-clusters.md): VBI_MPI_FAULT=fail:T makes a worker's task T
-// throw, kill:T makes the worker die on it, so that the tests can check what a failed
-// task and a dead rank leave behind.
+// Test hook (docs/sweeps-and-clusters.md): VBI_MPI_FAULT=fail:T makes task T throw,
+// kill:T makes the rank solving it die, so that the tests can check what a failed task
+// and a dead rank leave behind. Read only in MPI runs.
 void inject_fault(std::int64_t t) {
   const char* f = std::getenv("VBI_MPI_FAULT");
   if (f == nullptr) return;
@@ -123,9 +122,9 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
     released_ = true;  // from here on the workers are stopped below, whatever happens
     const std::string dir = cache_dir.string();
     for (int w = 1; w < size_; ++w)
-      check(MPI_Send(dir.data(), static_cast<int>(dir.size()), MPI_CHAR, w, kConfig,
-                     MPI_COMM_WORLD),
-            "MPI_Send");
+      check(
+          MPI_Send(dir.data(), static_cast<int>(dir.size()), MPI_CHAR, w, kConfig, MPI_COMM_WORLD),
+          "MPI_Send");
     std::signal(SIGTERM, on_stop_signal);
     std::signal(SIGINT, on_stop_signal);
 
@@ -154,6 +153,7 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
       while (auto t = take()) {
         local_task = static_cast<long>(*t);
         try {
+          inject_fault(static_cast<std::int64_t>(*t));
           results[*t] = run_task(*t);
         } catch (const std::exception& e) {
           fail(*t, 0, e.what());
@@ -222,8 +222,8 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
         q.erase(std::remove(q.begin(), q.end(), static_cast<std::size_t>(t)), q.end());
         if (buf[0] == 'R') {
           try {
-            results[t] = simulation::decode_result(buf.substr(9),
-                                                   fmt::format("the result from rank {}", w));
+            results[t] =
+                simulation::decode_result(buf.substr(9), fmt::format("the result from rank {}", w));
           } catch (const std::exception& e) {
             fail(t, w, e.what());
           }

@@ -399,7 +399,8 @@ json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* b
 CaseSpec effective_case(const CaseSpec& c, const StudyOptions& options) {
   CaseSpec s = c;
   if (options.realisations_override > 0) s.monte_carlo.realisations = options.realisations_override;
-  if (options.representation_override == "modal") s.analysis.representation = Representation::kModal;
+  if (options.representation_override == "modal")
+    s.analysis.representation = Representation::kModal;
   if (options.representation_override == "full") s.analysis.representation = Representation::kFull;
   return s;
 }

@@ -125,9 +125,10 @@ void apply_value(CaseSpec& c, const SweepDimension& d, std::size_t i) {
     if (it == lanes.end()) {
       std::vector<std::string> names;
       for (const auto& l : lanes) names.push_back(l.name);
-      fail_at(d, i,
-              fmt::format("case \"{}\": the bridge has no lane \"{}\"; its lanes: {}", c.name,
-                          value, names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+      fail_at(
+          d, i,
+          fmt::format("case \"{}\": the bridge has no lane \"{}\"; its lanes: {}", c.name, value,
+                      names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
     }
     for (auto& vs : c.vehicles) {
       double old_y = 0;
@@ -218,8 +219,8 @@ SweepSpec read_sweep(const Table& root) {
   double points = 1;
   for (const auto& d : s.dimensions) points *= static_cast<double>(d.values.size());
   if (points > static_cast<double>(kMaxSweepPoints))
-    t.fail(s.dimensions.back().key, fmt::format("the sweep has {:.3g} points; at most {}", points,
-                                                kMaxSweepPoints));
+    t.fail(s.dimensions.back().key,
+           fmt::format("the sweep has {:.3g} points; at most {}", points, kMaxSweepPoints));
   return s;
 }
 
@@ -244,9 +245,9 @@ std::vector<CaseSpec> expand_sweep(const CaseSpec& base, const SweepSpec& sweep)
       name += name_part(d.key, d.values[i]);
     }
     if (auto why = path_component_problem(name); !why.empty())
-      throw InputError(sweep.dimensions.front().where, sweep.dimensions.front().key_path,
-                       fmt::format("the generated case name \"{}\" cannot name files: {}", name,
-                                   why));
+      throw InputError(
+          sweep.dimensions.front().where, sweep.dimensions.front().key_path,
+          fmt::format("the generated case name \"{}\" cannot name files: {}", name, why));
     c.name = name;
     point.speed_km_h = c.vehicles.empty() ? 0.0 : c.vehicles.front().speed_m_s * 3.6;
     // The value as written, not as converted back from m/s (60 km/h, not 60.000000000000014).
@@ -328,9 +329,7 @@ json sweep_summary(const StudySpec& study, const json& cases) {
   // realisation count, per probe: the seed points at one speed pool their realisations.
   struct Key {
     std::string base, group;
-    bool operator<(const Key& o) const {
-      return std::tie(base, group) < std::tie(o.base, o.group);
-    }
+    bool operator<(const Key& o) const { return std::tie(base, group) < std::tie(o.base, o.group); }
   };
   std::map<Key, std::map<double, std::vector<const json*>>> groups;
   std::vector<Key> order;

@@ -57,7 +57,7 @@ std::string encode_result(const RealisationResult& r) {
   j["seed"] = r.seed;
   json probes = json::object();
   for (const auto& [name, m] : r.probes)
-    probes[name] = {m.deflection_min_m,    m.deflection_max_m,        m.velocity_absmax_m_s,
+    probes[name] = {m.deflection_min_m,         m.deflection_max_m,        m.velocity_absmax_m_s,
                     m.acceleration_absmax_m_s2, m.deflection_static_min_m, m.daf};
   j["probes"] = probes;
   json vehicles = json::array();
@@ -163,28 +163,29 @@ void write_shard(const fs::path& dir, const StudySpec& study, const StudyOptions
   json names = json::array();
   for (const auto& task : study_tasks(study, options))
     names.push_back({study.cases[task.case_index].name, task.realisation});
-  json m = {{"vbi_version", kVersion},
-            {"scene", options.scene_display.empty() ? study.scene_file.string()
-                                                    : options.scene_display},
-            {"scene_path", fs::absolute(study.scene_file).string()},
-            {"fingerprint", study_fingerprint(study, options)},
-            {"shard", {options.shard_index, options.shard_count}},
-            {"tasks_total", total_tasks},
-            {"task_names", names},
-            {"tasks", tasks},
-            {"options",
-             {{"realisations", options.realisations_override},
-              {"representation", options.representation_override},
-              {"render", options.render}}}};
+  json m = {
+      {"vbi_version", kVersion},
+      {"scene", options.scene_display.empty() ? study.scene_file.string() : options.scene_display},
+      {"scene_path", fs::absolute(study.scene_file).string()},
+      {"fingerprint", study_fingerprint(study, options)},
+      {"shard", {options.shard_index, options.shard_count}},
+      {"tasks_total", total_tasks},
+      {"task_names", names},
+      {"tasks", tasks},
+      {"options",
+       {{"realisations", options.realisations_override},
+        {"representation", options.representation_override},
+        {"render", options.render}}}};
   write_file_atomic(dir / "shard.json", m.dump(1) + "\n");
 }
 
 json read_shard_manifest(const fs::path& dir) {
   const auto text = read_file(dir / "shard.json");
   if (!text)
-    throw InputError(fmt::format("{}: not a shard folder (no shard.json; make one with "
-                                 "`vbi run SCENE --shard K/N --out {}`)",
-                                 dir.string(), dir.string()));
+    throw InputError(
+        fmt::format("{}: not a shard folder (no shard.json; make one with "
+                    "`vbi run SCENE --shard K/N --out {}`)",
+                    dir.string(), dir.string()));
   try {
     json m = json::parse(*text);
     for (const char* key : {"vbi_version", "scene", "scene_path", "fingerprint", "shard",
@@ -192,8 +193,8 @@ json read_shard_manifest(const fs::path& dir) {
       if (!m.contains(key)) throw InputError(fmt::format("shard.json has no \"{}\"", key));
     return m;
   } catch (const json::exception& e) {
-    throw InputError(fmt::format("{}/shard.json: not a shard manifest ({})", dir.string(),
-                                 e.what()));
+    throw InputError(
+        fmt::format("{}/shard.json: not a shard manifest ({})", dir.string(), e.what()));
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}/shard.json: {}", dir.string(), e.what()));
   }
@@ -208,9 +209,10 @@ TaskExecutor shard_reader(const std::vector<fs::path>& dirs, const StudySpec& st
   for (const auto& d : dirs) {
     const json m = read_shard_manifest(d);
     if (m["vbi_version"] != kVersion)
-      throw InputError(fmt::format("{}: made by vbi {}, this is vbi {}: shards of one run come "
-                                   "from one version",
-                                   d.string(), m["vbi_version"].get<std::string>(), kVersion));
+      throw InputError(
+          fmt::format("{}: made by vbi {}, this is vbi {}: shards of one run come "
+                      "from one version",
+                      d.string(), m["vbi_version"].get<std::string>(), kVersion));
     if (m["fingerprint"] != fingerprint || m["tasks_total"].get<std::size_t>() != total)
       throw InputError(fmt::format(
           "{}: the shard comes from a different scene or options (scene {}, fingerprint {}; "
@@ -227,8 +229,8 @@ TaskExecutor shard_reader(const std::vector<fs::path>& dirs, const StudySpec& st
       const auto i = t.get<std::size_t>();
       if (i >= total) throw InputError(fmt::format("{}: task {} out of range", d.string(), i));
       if (!source[i].empty())
-        throw InputError(fmt::format("task {} is in two shards, {} and {}", i,
-                                     source[i].string(), d.string()));
+        throw InputError(
+            fmt::format("task {} is in two shards, {} and {}", i, source[i].string(), d.string()));
       source[i] = d;
     }
   }
@@ -236,8 +238,8 @@ TaskExecutor shard_reader(const std::vector<fs::path>& dirs, const StudySpec& st
   for (std::size_t t = 0; t < total; ++t)
     if (source[t].empty())
       throw InputError(fmt::format(
-          "no shard holds task {} (case {}, realisation {}); shards given: {}; is one missing?",
-          t, study.cases[names[t].case_index].name, names[t].realisation, dirs.size()));
+          "no shard holds task {} (case {}, realisation {}); shards given: {}; is one missing?", t,
+          study.cases[names[t].case_index].name, names[t].realisation, dirs.size()));
   return [source](const std::vector<StudyTask>&, const RunTaskFn&,
                   std::vector<RealisationResult>& results) {
     for (std::size_t t = 0; t < source.size(); ++t) {

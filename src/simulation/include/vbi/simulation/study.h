@@ -24,9 +24,9 @@ struct StudyTask {
 using RunTaskFn = std::function<RealisationResult(std::size_t t)>;
 /// Replaces run_study's local loop over the tasks (MPI ranks, merging shards): fills
 /// results[t] for every task, or throws. `run_task` solves one task here.
-using TaskExecutor = std::function<void(const std::vector<StudyTask>& tasks,
-                                        const RunTaskFn& run_task,
-                                        std::vector<RealisationResult>& results)>;
+using TaskExecutor =
+    std::function<void(const std::vector<StudyTask>& tasks, const RunTaskFn& run_task,
+                       std::vector<RealisationResult>& results)>;
 
 struct StudyOptions {
   bool render = true;             ///< record the primary realisation's frames (drawn by vbi::media)

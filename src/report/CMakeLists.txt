@@ -5,7 +5,7 @@ vbi_add_module(report
   SOURCES src/report.cpp src/results.cpp src/analysis.cpp src/sections_model.cpp
           src/sections_response.cpp src/sections_summary.cpp src/media.cpp src/thumbnail.cpp
           src/html.cpp src/json_view.cpp src/csv.cpp src/decimate.cpp src/ticks.cpp
-          src/base64.cpp src/svg_plot.cpp
+          src/base64.cpp src/svg_plot.cpp src/sections_sweep.cpp
   PUBLIC_DEPS vbi::core
   PRIVATE_DEPS vbi::road PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)
 find_package(JPEG QUIET)

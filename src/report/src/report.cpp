@@ -54,6 +54,7 @@ void write_report(const fs::path& results_dir) {
   // contents (the results contract requires <section id="summary"> there).
   const std::string summary = section_summary(r);
   if (study && !r.schemes.empty()) add("ranking", "Ranking of the schemes", section_ranking(r));
+  add("sweep", "Responses against speed", section_sweep(r));
   add("paper-comparison", "Against the paper", section_paper(r));
   add("comfort", "Comfort", section_comfort(r));
   if (study) {

@@ -37,4 +37,7 @@ std::string section_comfort(Results& r);
 // media.cpp
 std::string section_media(Results& r);
 
+// sections_sweep.cpp: DAF and peak acceleration against speed (a [sweep] study)
+std::string section_sweep(Results& r);
+
 }  // namespace vbi::report

@@ -133,13 +133,29 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
       int rank;
       std::string message;
     };
-    std::mutex mutex;  // guards `next` and `failure`
-    std::size_t next = 0;
+    std::mutex mutex;  // guards `taken`, `first_free`, `remaining` and `failure`
+    std::vector<char> taken(tasks.size(), 0);
+    std::size_t first_free = 0, remaining = tasks.size();
     std::optional<Failure> failure;
-    auto take = [&]() -> std::optional<std::size_t> {
+    // The next task: the lowest one not handed out, or, for a worker, the lowest one of a
+    // case it still holds prepared (`warm`), so that it does not re-read a bridge's modes
+    // (225 MB for the arch) for every task of a realisation-major list. The order tasks
+    // are solved in does not change the results: they are stored by index.
+    auto take = [&](const std::deque<std::size_t>* warm) -> std::optional<std::size_t> {
       std::lock_guard<std::mutex> lock(mutex);
-      if (failure || next >= tasks.size()) return std::nullopt;
-      return next++;
+      if (failure || remaining == 0) return std::nullopt;
+      while (taken[first_free]) ++first_free;
+      std::size_t pick = first_free;
+      if (warm != nullptr && !warm->empty())
+        for (std::size_t t = first_free; t < tasks.size(); ++t)
+          if (!taken[t] &&
+              std::find(warm->begin(), warm->end(), tasks[t].case_index) != warm->end()) {
+            pick = t;
+            break;
+          }
+      taken[pick] = 1;
+      --remaining;
+      return pick;
     };
     auto fail = [&](std::size_t t, int rank, std::string message) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -150,7 +166,7 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
     std::atomic<bool> local_done{false};
     std::atomic<long> local_task{-1};
     std::thread local([&] {
-      while (auto t = take()) {
+      while (auto t = take(nullptr)) {
         local_task = static_cast<long>(*t);
         try {
           inject_fault(static_cast<std::int64_t>(*t));
@@ -178,13 +194,23 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
           text += fmt::format("  rank {}: {}\n", w, task_name(study, tasks, t));
       set_inflight(text);
     };
+    // Each worker's prepared cases as it will hold them, least recently used first: the
+    // worker's own cache (serve) sees the tasks in the order they are sent here.
+    std::vector<std::deque<std::size_t>> warm(static_cast<std::size_t>(size_));
     auto feed = [&](int w) {
       auto& q = out[static_cast<std::size_t>(w)];
+      auto& cases = warm[static_cast<std::size_t>(w)];
       while (static_cast<int>(q.size()) < kPrefetch) {
-        auto t = take();
+        auto t = take(&cases);
         if (!t) break;
         send_task(w, static_cast<std::int64_t>(*t));
         q.push_back(*t);
+        const std::size_t c = tasks[*t].case_index;
+        if (auto it = std::find(cases.begin(), cases.end(), c); it != cases.end())
+          cases.erase(it);
+        else if (cases.size() >= kPreparedKept)
+          cases.pop_front();
+        cases.push_back(c);
       }
       if (q.empty() && !stopped[static_cast<std::size_t>(w)]) {
         send_task(w, -1);

@@ -21,7 +21,7 @@ using scene::Table;
 namespace {
 
 // A sweep larger than this is a typo (a step of 0.001 km/h), not a study.
-constexpr std::size_t kMaxSweepPoints = 100000;
+constexpr std::size_t kMaxSweepPoints = 10000;
 
 std::string number_text(double v) { return fmt::format("{:g}", v); }
 

@@ -91,18 +91,20 @@ RealisationResult decode_result(const std::string& bytes, const std::string& wha
   try {
     const json j = json::from_cbor(bytes);
     r.seed = j.at("seed").get<unsigned>();
-    for (const auto& [name, m] : j.at("probes").items()) {
-      ProbeMaxima p;
-      auto num = [&](std::size_t i) {
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    for (const auto& item : j.at("probes").items()) {
+      const json& m = item.value();
+      auto num = [&m](std::size_t i) {
         return m.at(i).is_number() ? m.at(i).get<double>() : std::nan("");
       };
+      ProbeMaxima p;
       p.deflection_min_m = num(0);
       p.deflection_max_m = num(1);
       p.velocity_absmax_m_s = num(2);
       p.acceleration_absmax_m_s2 = num(3);
       p.deflection_static_min_m = num(4);
       p.daf = num(5);
-      r.probes[name] = p;
+      r.probes[item.key()] = p;
     }
     for (const auto& v : j.at("vehicles")) {
       VehicleOutcome o;

@@ -254,9 +254,13 @@ std::string render_line_plot(const LinePlot& plot) {
         "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#777777\" "
         "stroke-width=\"1\" stroke-dasharray=\"3 3\"/>",
         num(px(mx)), num(top), num(top + ph));
+    // Labels run right of their line, or left of it, one line lower (clear of the previous
+    // marker's label), when they would leave the plot area (about 6 px per character).
+    const bool left_of = px(mx) + 3 + 6.0 * static_cast<double>(m.label.size()) > left + pw;
     if (!m.label.empty())
-      svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555555\">{}</text>\n",
-                         num(px(mx) + 3), num(top + 11), html_escape(m.label));
+      svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555555\"{}>{}</text>\n",
+                         num(left_of ? px(mx) - 3 : px(mx) + 3), num(left_of ? top + 23 : top + 11),
+                         left_of ? " text-anchor=\"end\"" : "", html_escape(m.label));
   }
   // Reference values (a paper's peaks): dashed horizontal lines labelled at the right.
   for (const auto& rline : plot.references) {
@@ -281,13 +285,19 @@ std::string render_line_plot(const LinePlot& plot) {
     }
     const double vx = px(data[i].x[k]), vy = py(data[i].y[k]);
     const double shown = plot.log_y ? std::pow(10.0, data[i].y[k]) : data[i].y[k];
+    // The value beside the ring, kept inside the plot area: left of the ring near the right
+    // edge (a peak at the deck's end), above it near the bottom, below it near the top.
+    const bool flip_x = vx + 50 > left + pw;
+    double ty = vy + (data[i].y[k] < 0 ? 14 : -6);
+    if (ty > top + ph - 2) ty = vy - 6;
+    if (ty < top + 12) ty = vy + 14;
     svg += fmt::format(
         "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"none\" stroke=\"{}\" "
         "stroke-width=\"1.8\"/><text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"{}\" "
-        "font-weight=\"bold\">{:.3g}</text>\n",
-        num(vx), num(vy), s.stroke.empty() ? colour(s.colour) : s.stroke, num(vx + 6),
-        num(vy + (data[i].y[k] < 0 ? 14 : -6)), s.stroke.empty() ? colour(s.colour) : s.stroke,
-        shown);
+        "font-weight=\"bold\"{}>{:.3g}</text>\n",
+        num(vx), num(vy), s.stroke.empty() ? colour(s.colour) : s.stroke,
+        num(flip_x ? vx - 6 : vx + 6), num(ty), s.stroke.empty() ? colour(s.colour) : s.stroke,
+        flip_x ? " text-anchor=\"end\"" : "", shown);
   }
 
   // Frame, ticks and labels.

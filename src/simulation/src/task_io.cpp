@@ -79,6 +79,12 @@ std::string encode_result(const RealisationResult& r) {
     frames.push_back({{"t", f.t}, {"bridge", vector_json(f.bridge)}, {"vehicles", fv}});
   }
   j["frames"] = frames;
+  j["envelope"] = {{"x", r.envelope.x_m},
+                   {"y", r.envelope.y_m},
+                   {"every", r.envelope.every_steps},
+                   {"w_min", r.envelope.w_min_m},
+                   {"w_max", r.envelope.w_max_m},
+                   {"a", r.envelope.a_absmax_m_s2}};
   j["dt_s"] = r.dt_s;
   j["steps"] = r.steps;
   j["unsettled"] = r.unsettled_contact_steps;
@@ -125,6 +131,13 @@ RealisationResult decode_result(const std::string& bytes, const std::string& wha
       for (const auto& v : f.at("vehicles")) fr.vehicles.push_back(vector_from(v));
       r.frames.push_back(std::move(fr));
     }
+    const json& e = j.at("envelope");
+    r.envelope.x_m = e.at("x").get<std::vector<double>>();
+    r.envelope.y_m = e.at("y").get<double>();
+    r.envelope.every_steps = e.at("every").get<long>();
+    r.envelope.w_min_m = e.at("w_min").get<std::vector<double>>();
+    r.envelope.w_max_m = e.at("w_max").get<std::vector<double>>();
+    r.envelope.a_absmax_m_s2 = e.at("a").get<std::vector<double>>();
     r.dt_s = j.at("dt_s").get<double>();
     r.steps = j.at("steps").get<long>();
     r.unsettled_contact_steps = j.at("unsettled").get<long>();

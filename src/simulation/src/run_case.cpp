@@ -72,35 +72,59 @@ double pass_time(const coupling::VehicleInstance& v, const fem::Deck& deck, doub
 
 }  // namespace
 
-PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache)
-    : spec_(spec) {
+std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
+                                                     const std::filesystem::path& mode_cache) {
   const auto& bridge = *spec.bridge;
   fem::validate_deck(bridge.model, bridge.deck);
-  system_ = fem::assemble(bridge.model);
+  auto r = std::make_shared<BridgeAnalysis>();
+  r->system = fem::assemble(bridge.model);
   const auto& a = spec.analysis;
 
   const fem::ModalSelection selection{a.modes, a.max_frequency_hz};
   std::optional<fem::ModeCache> cache;
   if (!mode_cache.empty()) cache.emplace(mode_cache);
-  modes_ = fem::selected_modes(bridge.model, system_, selection, cache ? &*cache : nullptr);
-  modes_used_ = fem::retained_mode_count(modes_, selection);
-  Damping damping = resolve_damping(a, modes_, modes_used_);
-  double f_high = modes_.frequency_hz[modes_used_ - 1];
+  r->modes = fem::selected_modes(bridge.model, r->system, selection, cache ? &*cache : nullptr);
+  r->modes_used = fem::retained_mode_count(r->modes, selection);
+  const int used = r->modes_used;
+  Damping damping = resolve_damping(a, r->modes, used);
+  const double f_high = r->modes.frequency_hz[used - 1];
   if (a.representation == Representation::kModal) {
-    // The retained modes by reference (leading columns): no copy of the whole result.
-    const Eigen::VectorXd omega = modes_.omega.head(modes_used_);
+    // The retained modes by reference (leading columns): no copy of the whole result. The
+    // analysis lives on the heap and is never moved, so the reference stays valid.
+    const Eigen::VectorXd omega = r->modes.omega.head(used);
     Eigen::VectorXd zeta = damping.rayleigh
                                ? coupling::rayleigh_modal_damping(omega, damping.a0, damping.a1)
-                               : Eigen::VectorXd::Constant(modes_used_, damping.ratio);
-    bridge_ = std::make_unique<coupling::ModalBridge>(modes_.shapes_full.leftCols(modes_used_),
-                                                      omega, zeta);
+                               : Eigen::VectorXd::Constant(used, damping.ratio);
+    r->bridge =
+        std::make_unique<coupling::ModalBridge>(r->modes.shapes_full.leftCols(used), omega, zeta);
   } else {
-    bridge_ = std::make_unique<coupling::FullBridge>(system_, damping.a0, damping.a1, f_high);
+    r->bridge = std::make_unique<coupling::FullBridge>(r->system, damping.a0, damping.a1, f_high);
   }
 
   // The reduced-DOF shapes served the modal analysis only (the runs and outputs use the
   // full-DOF ones): dropped to bound a case's memory (issue 11).
-  modes_.shapes = Eigen::MatrixXd();
+  r->modes.shapes = Eigen::MatrixXd();
+  return r;
+}
+
+bool same_bridge_analysis(const CaseSpec& a, const CaseSpec& b) {
+  const AnalysisSpec& x = a.analysis;
+  const AnalysisSpec& y = b.analysis;
+  return a.bridge == b.bridge && x.representation == y.representation && x.modes == y.modes &&
+         x.max_frequency_hz == y.max_frequency_hz && x.damping.ratio == y.damping.ratio &&
+         x.damping.rayleigh_hz == y.damping.rayleigh_hz;
+}
+
+PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache)
+    : PreparedCase(spec, analyse_bridge(spec, mode_cache)) {}
+
+PreparedCase::PreparedCase(const CaseSpec& spec, std::shared_ptr<const BridgeAnalysis> analysis)
+    : spec_(spec), analysis_(std::move(analysis)) {
+  const auto& bridge = *spec.bridge;
+  const auto& a = spec.analysis;
+  const fem::ModalResult& modes = analysis_->modes;
+  const coupling::BridgeRepresentation& representation = *analysis_->bridge;
+  const double f_high = modes.frequency_hz[analysis_->modes_used - 1];
 
   for (const auto& vs : spec.vehicles) {
     coupling::VehicleInstance vi;
@@ -117,12 +141,12 @@ PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mo
   }
 
   // The envelopes' stations: those of the deck-modes CSV (docs/results-format.md).
-  deck_line_ = DeckLine(bridge.model, bridge.deck, *bridge_,
+  deck_line_ = DeckLine(bridge.model, bridge.deck, representation,
                         spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y, 201);
 
   // Time step from the highest frequency the run must resolve: retained bridge modes and vehicle
   // modes.
-  coupling::VbiSystem probe_system(bridge.model, bridge.deck, *bridge_, vehicles_, nullptr);
+  coupling::VbiSystem probe_system(bridge.model, bridge.deck, representation, vehicles_, nullptr);
   double f_resolve = std::max(f_high, probe_system.highest_vehicle_frequency_hz());
   double dt_auto = 1.0 / (a.steps_per_period * f_resolve);
   dt_ = a.dt_s > 0 ? a.dt_s : dt_auto;
@@ -139,14 +163,14 @@ PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mo
         "exceeds its limit",
         spec.name, a.newmark.beta, a.newmark.gamma, dt_);
   // A vehicle stopping on the bridge: two periods of the first mode for the deck's rebound.
-  const double settle_s = 2.0 / modes_.frequency_hz[0];
+  const double settle_s = 2.0 / modes.frequency_hz[0];
   double t_end = 0;
   for (const auto& v : vehicles_) t_end = std::max(t_end, pass_time(v, bridge.deck, settle_s));
   if (!(t_end > 0))
     throw InputError("no vehicle reaches the end of the deck: check start_m and direction");
   t_end += a.tail_s;
   const double steps = std::ceil(t_end / dt_ - 1e-9);
-  check_work(spec, estimate_work(spec, steps, bridge_->size()));  // the real figure, unsolved
+  check_work(spec, estimate_work(spec, steps, representation.size()));  // the real figure, unsolved
   steps_ = std::max<long>(1, std::lround(steps));
 
   if (a.quasi_static) {
@@ -161,7 +185,7 @@ PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mo
     for (const auto& p : bridge.probes) {
       auto w = fem::deck_point_weights(bridge.model, bridge.deck, p.x, p.y);
       if (!w.on_deck) continue;  // reported when the run records the probe
-      coupling::InfluenceLine line(bridge.model, system_, bridge.deck, w.vertical);
+      coupling::InfluenceLine line(bridge.model, analysis_->system, bridge.deck, w.vertical);
       auto hist = coupling::quasi_static_history(line, vehicles_, times);
       static_min_[p.name] = *std::min_element(hist.begin(), hist.end());
     }

@@ -455,15 +455,35 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
   // can count steps.
   const auto t_modal = Clock::now();
   {
-    Progress progress("analysing", static_cast<double>(n_cases));
+    // Cases that differ only in what a sweep varies (speed, seed, lane, vehicle) share one
+    // bridge analysis: each distinct one is analysed once, then every case is prepared on it.
+    std::vector<std::size_t> leader(n_cases);
+    std::vector<std::size_t> leaders;
+    for (std::size_t i = 0; i < n_cases; ++i) {
+      leader[i] = i;
+      for (std::size_t j : leaders)
+        if (same_bridge_analysis(*outcomes[j].spec, *outcomes[i].spec)) {
+          leader[i] = j;
+          break;
+        }
+      if (leader[i] == i) leaders.push_back(i);
+    }
+    std::vector<std::shared_ptr<const BridgeAnalysis>> analyses(n_cases);
+    Progress progress("analysing", static_cast<double>(leaders.size() + n_cases));
     std::atomic<long> prepared{0};
+    for_each_task(arena, leaders.size(), [&](std::size_t k) {
+      const std::size_t i = leaders[k];
+      log::verbose("{}: assembling and analysing the bridge", outcomes[i].spec->name);
+      const auto t_case = Clock::now();
+      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache);
+      times[i].modal = seconds_since(t_case);
+      progress.update(static_cast<double>(++prepared));
+    });
     for_each_task(arena, n_cases, [&](std::size_t i) {
       auto& c = outcomes[i];
-      const auto& s = *c.spec;
-      log::verbose("{}: assembling and analysing the bridge", s.name);
       const auto t_case = Clock::now();
-      c.prepared = std::make_unique<PreparedCase>(s, options.mode_cache);
-      times[i].modal = seconds_since(t_case);
+      c.prepared = std::make_unique<PreparedCase>(*c.spec, analyses[leader[i]]);
+      times[i].modal += seconds_since(t_case);
       progress.update(static_cast<double>(++prepared));
     });
   }

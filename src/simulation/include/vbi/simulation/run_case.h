@@ -55,20 +55,43 @@ struct RealisationResult {
   long unsettled_contact_steps = 0;
 };
 
-/// Bridge analysis shared by every realisation of a case. Once built it is only read, so
+/// A bridge's analysis: the assembled model, its modes and the coupled representation
+/// built from them, hundreds of MB for the arch. Read-only once built. Cases with the same
+/// bridge and the same modal and damping keys (the points of a sweep over speeds, seeds,
+/// lanes or vehicles) share one, so a 77-point sweep holds 7 of them, not 77.
+struct BridgeAnalysis {
+  fem::AssembledModel system;
+  /// `shapes` (reduced DOFs) is released after set-up, `shapes_full` kept.
+  fem::ModalResult modes;
+  int modes_used = 0;  ///< modes retained by the modal representation
+  std::unique_ptr<coupling::BridgeRepresentation> bridge;
+};
+
+/// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
+std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
+                                                     const std::filesystem::path& mode_cache = {});
+
+/// True when analyse_bridge gives the same result for both: the same bridge object and the
+/// same representation, mode selection and damping.
+bool same_bridge_analysis(const CaseSpec& a, const CaseSpec& b);
+
+/// Everything shared by the realisations of a case. Once built it is only read, so
 /// run_realisation may be called on one PreparedCase from several threads at once.
 class PreparedCase {
  public:
   /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
   explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {});
+  /// On an analysis of spec's bridge (same_bridge_analysis with the case it was made for).
+  PreparedCase(const CaseSpec& spec, std::shared_ptr<const BridgeAnalysis> analysis);
   const CaseSpec& spec() const { return spec_; }
-  const fem::AssembledModel& system() const { return system_; }
+  const fem::AssembledModel& system() const { return analysis_->system; }
   /// The case's modes; `shapes` (reduced DOFs) is released after set-up, `shapes_full` kept.
-  const fem::ModalResult& modes() const { return modes_; }
+  const fem::ModalResult& modes() const { return analysis_->modes; }
   /// Modes retained by the modal representation.
-  int modes_used() const { return modes_used_; }
+  int modes_used() const { return analysis_->modes_used; }
   /// Read-only after construction: runs on several threads share it.
-  const coupling::BridgeRepresentation& bridge() const { return *bridge_; }
+  const coupling::BridgeRepresentation& bridge() const { return *analysis_->bridge; }
+  const std::shared_ptr<const BridgeAnalysis>& analysis() const { return analysis_; }
   /// The coupled vehicles, assembled and placed.
   const std::vector<coupling::VehicleInstance>& vehicles() const { return vehicles_; }
   double dt_s() const { return dt_; }
@@ -85,10 +108,7 @@ class PreparedCase {
 
  private:
   const CaseSpec& spec_;
-  fem::AssembledModel system_;
-  fem::ModalResult modes_;
-  int modes_used_ = 0;
-  std::unique_ptr<coupling::BridgeRepresentation> bridge_;
+  std::shared_ptr<const BridgeAnalysis> analysis_;
   std::vector<coupling::VehicleInstance> vehicles_;
   double dt_ = 0;
   long steps_ = 0;

@@ -24,6 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using vbi::test::Process;
+using vbi::test::run_program;
 using vbi::test::run_vbi;
 using vbi::test::slurp;
 using vbi::test::TempDir;
@@ -186,45 +187,6 @@ TEST(Shards, MergedEqualSerialAndForeignShardsAreRefused) {
 }
 
 #ifdef VBI_MPIEXEC
-// Runs `exe` (looked up on PATH) with `args` and extra environment, capturing its output.
-Process run_program(const std::string& exe, const std::vector<std::string>& args,
-                    const std::vector<std::string>& env) {
-  TempDir capture;
-  const std::string out_file = (capture.path() / "stdout").string();
-  const std::string err_file = (capture.path() / "stderr").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  std::vector<std::string> argv_s{exe};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s(env);
-  for (char** e = environ; *e != nullptr; ++e) env_s.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, exe.c_str(), &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  Process r;
-  if (rc != 0) {
-    ADD_FAILURE() << "posix_spawnp(" << exe << ") failed: " << rc;
-    return r;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-  }
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.out = slurp(out_file);
-  r.err = slurp(err_file);
-  return r;
-}
-
 // mpirun VBI_EXE ARGS with OpenMPI's run-as-root permission (CI runs as root).
 Process mpirun(int np, const std::vector<std::string>& args, const std::string& fault = "") {
   std::vector<std::string> env{"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"};

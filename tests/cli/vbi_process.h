@@ -57,9 +57,10 @@ struct Process {
   std::string err;     ///< stderr
 };
 
-/// Runs VBI_EXE with `args`; `env` ("NAME=value") is added to this process's environment.
-inline Process run_vbi(const std::vector<std::string>& args,
-                       const std::vector<std::string>& env = {}) {
+/// Runs `exe` (a path, or a name looked up on PATH) with `args`; `env` ("NAME=value") is
+/// added to this process's environment. Captures stdout and stderr.
+inline Process run_program(const std::string& exe, const std::vector<std::string>& args,
+                           const std::vector<std::string>& env = {}) {
   TempDir capture;
   const std::string out_file = (capture.path() / "stdout").string();
   const std::string err_file = (capture.path() / "stderr").string();
@@ -69,7 +70,7 @@ inline Process run_vbi(const std::vector<std::string>& args,
                                    0644);
   posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                    0644);
-  std::vector<std::string> argv_s{VBI_EXE};
+  std::vector<std::string> argv_s{exe};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
@@ -80,11 +81,11 @@ inline Process run_vbi(const std::vector<std::string>& args,
   for (auto& e : env_s) envp.push_back(e.data());
   envp.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, VBI_EXE, &actions, nullptr, argv.data(), envp.data());
+  const int rc = posix_spawnp(&pid, exe.c_str(), &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   Process r;
   if (rc != 0) {
-    ADD_FAILURE() << "posix_spawn(" << VBI_EXE << ") failed: " << rc;
+    ADD_FAILURE() << "posix_spawnp(" << exe << ") failed: " << rc;
     return r;
   }
   int status = 0;
@@ -94,6 +95,12 @@ inline Process run_vbi(const std::vector<std::string>& args,
   r.out = slurp(out_file);
   r.err = slurp(err_file);
   return r;
+}
+
+/// Runs VBI_EXE with `args`; `env` ("NAME=value") is added to this process's environment.
+inline Process run_vbi(const std::vector<std::string>& args,
+                       const std::vector<std::string>& env = {}) {
+  return run_program(VBI_EXE, args, env);
 }
 
 }  // namespace vbi::test

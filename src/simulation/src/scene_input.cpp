@@ -203,7 +203,7 @@ VehicleSpec read_vehicle_entry(const Table& t, const bridges::GeneratedBridge& b
         "it is set down on the bridge, not driven onto it",
         t.location("start_m").to_string(), t.key_path("start_m"),
         std::max(0.0, std::min(first, deck_length)));
-  if (std::abs(v.lane_y) > 0.5 * bridge.deck.width + 1e-9 && bridge.deck.width > 0)
+  if (!bridge.deck.carries(v.lane_y))
     t.fail("lane_offset_m",
            fmt::format("the vehicle centreline at y = {:g} m lies outside the {:g} m wide deck",
                        v.lane_y, bridge.deck.width));

@@ -136,7 +136,7 @@ void apply_value(CaseSpec& c, const SweepDimension& d, std::size_t i) {
         if (l.name == vs.lane) old_y = l.y;
       vs.lane_y = it->y + (vs.lane_y - old_y);  // keeps the vehicle's lane_offset_m
       vs.lane = value;
-      if (std::abs(vs.lane_y) > 0.5 * c.bridge->deck.width + 1e-9 && c.bridge->deck.width > 0)
+      if (!c.bridge->deck.carries(vs.lane_y))
         fail_at(d, i,
                 fmt::format("case \"{}\": in lane \"{}\" vehicle \"{}\" runs at y = {:g} m, "
                             "outside the {:g} m wide deck",

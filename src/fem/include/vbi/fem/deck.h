@@ -2,6 +2,7 @@
 // The driving surface of a bridge: longitudinal lines of beam elements (a
 // single spine, or the longitudinal members of a deck grillage) at fixed lateral
 // positions. Wheels, probes and the drawn slab locate points on it.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct Deck {
   double x_end = 0.0;             ///< m, global X where it ends
   double width = 0.0;             ///< m, carriageway width (drawing; lanes must lie within)
   double surface_z_offset = 0.0;  ///< m, road surface above the deck line nodes (drawing)
+
+  /// True when a vehicle centreline at lateral position y (m) lies within the carriageway;
+  /// a deck without a width (0) holds every y.
+  bool carries(double y) const { return width <= 0 || std::abs(y) <= 0.5 * width + 1e-9; }
 };
 
 /// Weights of the deck's vertical (Z) and lateral (Y) displacement at (x, y).

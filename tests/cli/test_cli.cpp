@@ -387,17 +387,26 @@ TEST(CliRun, OutThatIsAFileIsBadInputBeforeSolving) {
   EXPECT_EQ(slurp(file), "a file\n");
 }
 
+// Runs vbi with `args` while this process holds the output folder's lock, as another
+// vbi run writing there would.
+Result run_vbi_while_locked(const fs::path& out, const std::vector<std::string>& args) {
+  fs::create_directories(out);
+  const int fd = ::open((out / ".vbi-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd < 0 || ::flock(fd, LOCK_EX) != 0) {
+    ADD_FAILURE() << "cannot lock " << out;
+    if (fd >= 0) ::close(fd);
+    return {};
+  }
+  Result r = run_vbi(args);
+  ::close(fd);
+  return r;
+}
+
 TEST(CliRun, LockedOutIsBadInput) {
   TempDir dir;
   fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
   const fs::path out = dir.path() / "out";
-  fs::create_directories(out);
-  // Another run holds the folder's lock.
-  int fd = ::open((out / ".vbi-lock").c_str(), O_RDWR | O_CREAT, 0644);
-  ASSERT_GE(fd, 0);
-  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
-  Result r = run_vbi({"run", scene.string(), "--out", out.string(), "--quiet"});
-  ::close(fd);
+  Result r = run_vbi_while_locked(out, {"run", scene.string(), "--out", out.string(), "--quiet"});
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, "another vbi run is writing there")) << r.err;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
@@ -453,12 +462,8 @@ TEST(CliModal, WritesThroughTheStagedOutputFolder) {
   TempDir dir;
   fs::path scene = dir.write("ok.toml", joined(valid_scene_lines()));
   const fs::path out = dir.path() / "out";
-  fs::create_directories(out);
-  int fd = ::open((out / ".vbi-lock").c_str(), O_RDWR | O_CREAT, 0644);
-  ASSERT_GE(fd, 0);
-  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
-  Result locked = run_vbi({"modal", scene.string(), "--out", out.string(), "--quiet"});
-  ::close(fd);
+  Result locked =
+      run_vbi_while_locked(out, {"modal", scene.string(), "--out", out.string(), "--quiet"});
   EXPECT_EQ(locked.exit_code, 2) << locked.out << locked.err;
   EXPECT_TRUE(contains(locked.err, "another vbi run is writing there")) << locked.err;
   EXPECT_FALSE(fs::exists(out / "modes.json"));

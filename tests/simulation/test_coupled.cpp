@@ -5,10 +5,9 @@
 
 #include <cmath>
 
+#include "case_text.h"
 #include "paper_beam.h"
-#include "vbi/scene/document.h"
 #include "vbi/simulation/run_case.h"
-#include "vbi/simulation/scene_input.h"
 
 namespace vbi::simulation {
 namespace {
@@ -19,12 +18,7 @@ damping_ratio = 0.0
 steps_per_period = 30.0
 )";
 
-CaseSpec parse_case(const std::string& text) {
-  auto doc = scene::Document::parse(text, "test.toml");
-  CaseSpec c = read_case(doc->root(), "test");
-  c.render.enabled = false;
-  return c;
-}
+using test::parse_case;
 
 RealisationResult run(const CaseSpec& spec) {
   PreparedCase prep(spec);

@@ -5,9 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vbi/scene/document.h"
+#include "case_text.h"
 #include "vbi/simulation/run_case.h"
-#include "vbi/simulation/scene_input.h"
 
 namespace vbi::simulation {
 namespace {
@@ -41,12 +40,7 @@ start_m = 0.0
 )";
 }
 
-CaseSpec parse_case(const std::string& text) {
-  auto doc = scene::Document::parse(text, "test.toml");
-  CaseSpec c = read_case(doc->root(), "test");
-  c.render.enabled = false;
-  return c;
-}
+using test::parse_case;
 
 // Static deflection (downward positive) at x of a simply supported beam under P at a:
 // Gere & Goodno, Mechanics of Materials, Appendix G, Table G-2 case 5,

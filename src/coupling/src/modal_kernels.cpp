@@ -50,6 +50,26 @@ namespace {
   }
 }
 
+// scratch = dinv * ci (4 columns of n), then out[4 j + p] = scratch_p . C_j from `from` on
+// (the vector variants hand over the remainder of the modes with partial sums in out).
+[[gnu::always_inline]] inline void scale_rows_body(int n, const double* ci, long ld,
+                                                   const double* dinv, double* scratch) {
+  for (int p = 0; p < 4; ++p)
+    for (int m = 0; m < n; ++m) scratch[p * n + m] = dinv[m] * ci[p * ld + m];
+}
+[[gnu::always_inline]] inline void cross_body(int n, const double* C, long ld, int ncols,
+                                              const double* scratch, double* out, int from) {
+  for (int j = 0; j < ncols; ++j) {
+    const double* cj = C + j * ld;
+    for (int p = 0; p < 4; ++p) {
+      const double* dp = scratch + p * n;
+      double sum = 0.0;
+      for (int m = from; m < n; ++m) sum += dp[m] * cj[m];
+      out[4 * j + p] += sum;
+    }
+  }
+}
+
 void horner_dots_default(int n, const double* c0, const double* c1, const double* c2,
                          const double* c3, double s, const double* d, const double* v,
                          const double* a, double* u, double* dots) {
@@ -63,6 +83,13 @@ void load_free_default(int n, const double* dinv, const double* c, const double*
 void subtract_default(int n, int nc, const double* U, long ld, const double* w, const double* dinv,
                       const double* a0, double* out) {
   subtract_body(n, nc, U, ld, w, dinv, a0, out, 0);
+}
+
+void cross_default(int n, const double* ci, const double* C, long ld, int ncols, const double* dinv,
+                   double* scratch, double* out) {
+  scale_rows_body(n, ci, ld, dinv, scratch);
+  for (int k = 0; k < 4 * ncols; ++k) out[k] = 0.0;
+  cross_body(n, C, ld, ncols, scratch, out, 0);
 }
 
 #ifdef VBI_X86_DISPATCH
@@ -140,12 +167,169 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   subtract_body(n, nc, U, ld, w, dinv, a0, out, m);
 }
 
+// AVX-512F: eight modes per register, 32 registers, so two lane groups of every chain fit
+// with room to spare; the remainder (< 16 modes) goes through the portable body.
+#define VBI_AVX512 gnu::target("avx512f,avx2,fma")
+// Through memory: GCC 12's _mm512_reduce_add_pd and _mm512_extractf64x4_pd warn
+// (-Wuninitialized on their _mm256_undefined_pd) inside a target function.
+[[VBI_AVX512]] double hsum512(__m512d x) {
+  alignas(64) double t[8];
+  _mm512_store_pd(t, x);
+  return ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
+}
+[[VBI_AVX512]] void horner_dots_avx512(int n, const double* c0, const double* c1, const double* c2,
+                                       const double* c3, double s, const double* d, const double* v,
+                                       const double* a, double* u, double* dots) {
+  const __m512d S = _mm512_set1_pd(s), S2 = _mm512_set1_pd(2.0), S3 = _mm512_set1_pd(3.0 * s);
+  __m512d ad0 = _mm512_setzero_pd(), av0 = ad0, aa0 = ad0, al0 = ad0, ad1 = ad0, av1 = ad0,
+          aa1 = ad0, al1 = ad0;
+  int m = 0;
+  for (; m + 16 <= n; m += 16) {
+    const __m512d k30 = _mm512_loadu_pd(c3 + m), k31 = _mm512_loadu_pd(c3 + m + 8);
+    const __m512d k20 = _mm512_loadu_pd(c2 + m), k21 = _mm512_loadu_pd(c2 + m + 8);
+    const __m512d k10 = _mm512_loadu_pd(c1 + m), k11 = _mm512_loadu_pd(c1 + m + 8);
+    __m512d x0 = _mm512_fmadd_pd(k30, S, k20);
+    __m512d x1 = _mm512_fmadd_pd(k31, S, k21);
+    // dU/ds = C1 + s (2 C2 + 3 s C3)
+    __m512d g0 = _mm512_fmadd_pd(k30, S3, _mm512_mul_pd(S2, k20));
+    __m512d g1 = _mm512_fmadd_pd(k31, S3, _mm512_mul_pd(S2, k21));
+    x0 = _mm512_fmadd_pd(x0, S, k10);
+    x1 = _mm512_fmadd_pd(x1, S, k11);
+    g0 = _mm512_fmadd_pd(g0, S, k10);
+    g1 = _mm512_fmadd_pd(g1, S, k11);
+    x0 = _mm512_fmadd_pd(x0, S, _mm512_loadu_pd(c0 + m));
+    x1 = _mm512_fmadd_pd(x1, S, _mm512_loadu_pd(c0 + m + 8));
+    _mm512_storeu_pd(u + m, x0);
+    _mm512_storeu_pd(u + m + 8, x1);
+    const __m512d d0 = _mm512_loadu_pd(d + m), d1 = _mm512_loadu_pd(d + m + 8);
+    ad0 = _mm512_fmadd_pd(x0, d0, ad0);
+    ad1 = _mm512_fmadd_pd(x1, d1, ad1);
+    al0 = _mm512_fmadd_pd(g0, d0, al0);
+    al1 = _mm512_fmadd_pd(g1, d1, al1);
+    av0 = _mm512_fmadd_pd(x0, _mm512_loadu_pd(v + m), av0);
+    av1 = _mm512_fmadd_pd(x1, _mm512_loadu_pd(v + m + 8), av1);
+    aa0 = _mm512_fmadd_pd(x0, _mm512_loadu_pd(a + m), aa0);
+    aa1 = _mm512_fmadd_pd(x1, _mm512_loadu_pd(a + m + 8), aa1);
+  }
+  dots[0] = hsum512(_mm512_add_pd(ad0, ad1));
+  dots[1] = hsum512(_mm512_add_pd(av0, av1));
+  dots[2] = hsum512(_mm512_add_pd(aa0, aa1));
+  dots[3] = hsum512(_mm512_add_pd(al0, al1));
+  horner_dots_body(n, c0, c1, c2, c3, s, d, v, a, u, dots, m);
+}
+[[VBI_AVX512]] void load_free_avx512(int n, const double* dinv, const double* c, const double* k,
+                                     const double* d, const double* v, double* a0) {
+  load_free_body(n, dinv, c, k, d, v, a0);
+}
+[[VBI_AVX512]] void subtract_avx512(int n, int nc, const double* U, long ld, const double* w,
+                                    const double* dinv, const double* a0, double* out) {
+  int m = 0;
+  for (; m + 16 <= n; m += 16) {
+    __m512d l0 = _mm512_setzero_pd(), l1 = l0;
+    for (int i = 0; i < nc; ++i) {
+      const __m512d wi = _mm512_set1_pd(w[i]);
+      const double* row = U + i * ld + m;
+      l0 = _mm512_fmadd_pd(wi, _mm512_loadu_pd(row), l0);
+      l1 = _mm512_fmadd_pd(wi, _mm512_loadu_pd(row + 8), l1);
+    }
+    _mm512_storeu_pd(out + m,
+                     _mm512_fnmadd_pd(_mm512_loadu_pd(dinv + m), l0, _mm512_loadu_pd(a0 + m)));
+    _mm512_storeu_pd(out + m + 8, _mm512_fnmadd_pd(_mm512_loadu_pd(dinv + m + 8), l1,
+                                                   _mm512_loadu_pd(a0 + m + 8)));
+  }
+  subtract_body(n, nc, U, ld, w, dinv, a0, out, m);
+}
+// Two coefficient vectors C_j against the four scaled rows per pass: eight independent
+// accumulators, six loads per eight FMAs; C is streamed once.
+[[VBI_AVX512]] void cross_avx512(int n, const double* ci, const double* C, long ld, int ncols,
+                                 const double* dinv, double* scratch, double* out) {
+  scale_rows_body(n, ci, ld, dinv, scratch);
+  const double *r0 = scratch, *r1 = scratch + n, *r2 = scratch + 2 * n, *r3 = scratch + 3 * n;
+  const int vec_end = n - n % 8;
+  int j = 0;
+  for (; j + 2 <= ncols; j += 2) {
+    const double *a = C + j * ld, *b = C + (j + 1) * ld;
+    __m512d a0 = _mm512_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
+    for (int m = 0; m < vec_end; m += 8) {
+      const __m512d x = _mm512_loadu_pd(a + m), y = _mm512_loadu_pd(b + m);
+      const __m512d s0 = _mm512_loadu_pd(r0 + m), s1 = _mm512_loadu_pd(r1 + m);
+      const __m512d s2 = _mm512_loadu_pd(r2 + m), s3 = _mm512_loadu_pd(r3 + m);
+      a0 = _mm512_fmadd_pd(s0, x, a0);
+      a1 = _mm512_fmadd_pd(s1, x, a1);
+      a2 = _mm512_fmadd_pd(s2, x, a2);
+      a3 = _mm512_fmadd_pd(s3, x, a3);
+      b0 = _mm512_fmadd_pd(s0, y, b0);
+      b1 = _mm512_fmadd_pd(s1, y, b1);
+      b2 = _mm512_fmadd_pd(s2, y, b2);
+      b3 = _mm512_fmadd_pd(s3, y, b3);
+    }
+    double* o = out + 4 * j;
+    o[0] = hsum512(a0);
+    o[1] = hsum512(a1);
+    o[2] = hsum512(a2);
+    o[3] = hsum512(a3);
+    o[4] = hsum512(b0);
+    o[5] = hsum512(b1);
+    o[6] = hsum512(b2);
+    o[7] = hsum512(b3);
+  }
+  for (int k = 4 * j; k < 4 * ncols; ++k) out[k] = 0.0;
+  // The odd last column whole, and every column's remainder of the modes.
+  cross_body(n, C + j * ld, ld, ncols - j, scratch, out + 4 * j, 0);
+  cross_body(n, C, ld, j, scratch, out, vec_end);
+}
+#undef VBI_AVX512
+
+// AVX2: four modes per register; the same structure as the AVX-512 pass.
+[[gnu::target("avx2,fma")]] void cross_avx2(int n, const double* ci, const double* C, long ld,
+                                            int ncols, const double* dinv, double* scratch,
+                                            double* out) {
+  scale_rows_body(n, ci, ld, dinv, scratch);
+  const double *r0 = scratch, *r1 = scratch + n, *r2 = scratch + 2 * n, *r3 = scratch + 3 * n;
+  const int vec_end = n - n % 4;
+  int j = 0;
+  for (; j + 2 <= ncols; j += 2) {
+    const double *a = C + j * ld, *b = C + (j + 1) * ld;
+    __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
+    for (int m = 0; m < vec_end; m += 4) {
+      const __m256d x = _mm256_loadu_pd(a + m), y = _mm256_loadu_pd(b + m);
+      const __m256d s0 = _mm256_loadu_pd(r0 + m), s1 = _mm256_loadu_pd(r1 + m);
+      const __m256d s2 = _mm256_loadu_pd(r2 + m), s3 = _mm256_loadu_pd(r3 + m);
+      a0 = _mm256_fmadd_pd(s0, x, a0);
+      a1 = _mm256_fmadd_pd(s1, x, a1);
+      a2 = _mm256_fmadd_pd(s2, x, a2);
+      a3 = _mm256_fmadd_pd(s3, x, a3);
+      b0 = _mm256_fmadd_pd(s0, y, b0);
+      b1 = _mm256_fmadd_pd(s1, y, b1);
+      b2 = _mm256_fmadd_pd(s2, y, b2);
+      b3 = _mm256_fmadd_pd(s3, y, b3);
+    }
+    double* o = out + 4 * j;
+    o[0] = hsum(a0);
+    o[1] = hsum(a1);
+    o[2] = hsum(a2);
+    o[3] = hsum(a3);
+    o[4] = hsum(b0);
+    o[5] = hsum(b1);
+    o[6] = hsum(b2);
+    o[7] = hsum(b3);
+  }
+  for (int k = 4 * j; k < 4 * ncols; ++k) out[k] = 0.0;
+  cross_body(n, C + j * ld, ld, ncols - j, scratch, out + 4 * j, 0);
+  cross_body(n, C, ld, j, scratch, out, vec_end);
+}
+
 bool detect_avx2() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
+bool detect_avx512() {
+  __builtin_cpu_init();
+  return detect_avx2() && __builtin_cpu_supports("avx512f");
+}
 #else
 bool detect_avx2() { return false; }
+bool detect_avx512() { return false; }
 #endif
 
 // Decided once (a function-local static: thread-safe initialisation, no mutable state).
@@ -153,15 +337,21 @@ bool avx2() {
   static const bool yes = detect_avx2();
   return yes;
 }
+bool avx512() {
+  static const bool yes = detect_avx512();
+  return yes;
+}
 
 }  // namespace
 
 bool using_avx2() { return avx2(); }
+bool using_avx512() { return avx512(); }
 
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
                  double s, const double* d, const double* v, const double* a, double* u,
                  double* dots) {
 #ifdef VBI_X86_DISPATCH
+  if (avx512()) return horner_dots_avx512(n, c0, c1, c2, c3, s, d, v, a, u, dots);
   if (avx2()) return horner_dots_avx2(n, c0, c1, c2, c3, s, d, v, a, u, dots);
 #endif
   horner_dots_default(n, c0, c1, c2, c3, s, d, v, a, u, dots);
@@ -170,6 +360,7 @@ void horner_dots(int n, const double* c0, const double* c1, const double* c2, co
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,
                             const double* d, const double* v, double* a0) {
 #ifdef VBI_X86_DISPATCH
+  if (avx512()) return load_free_avx512(n, dinv, c, k, d, v, a0);
   if (avx2()) return load_free_avx2(n, dinv, c, k, d, v, a0);
 #endif
   load_free_default(n, dinv, c, k, d, v, a0);
@@ -178,9 +369,19 @@ void load_free_acceleration(int n, const double* dinv, const double* c, const do
 void subtract_channel_loads(int n, int nc, const double* U, long ld, const double* w,
                             const double* dinv, const double* a0, double* out) {
 #ifdef VBI_X86_DISPATCH
+  if (avx512()) return subtract_avx512(n, nc, U, ld, w, dinv, a0, out);
   if (avx2()) return subtract_avx2(n, nc, U, ld, w, dinv, a0, out);
 #endif
   subtract_default(n, nc, U, ld, w, dinv, a0, out);
+}
+
+void channel_cross_products(int n, const double* ci, const double* C, long ld, int ncols,
+                            const double* dinv, double* scratch, double* out) {
+#ifdef VBI_X86_DISPATCH
+  if (avx512()) return cross_avx512(n, ci, C, ld, ncols, dinv, scratch, out);
+  if (avx2()) return cross_avx2(n, ci, C, ld, ncols, dinv, scratch, out);
+#endif
+  cross_default(n, ci, C, ld, ncols, dinv, scratch, out);
 }
 
 }  // namespace vbi::coupling::kernels

@@ -1,9 +1,10 @@
 #pragma once
-// Hot loops of the modal coupled step over the ~1,400 modes, compiled twice: for
-// AVX2+FMA and for baseline x86-64 (SSE2), chosen once at run time by the CPU's
-// features (__builtin_cpu_supports), so the binary runs on any x86-64. Summation
-// order differs from Eigen's gemv, by round-off only (a few ulp of each product).
-// Within one machine the choice is fixed, so results do not depend on threads.
+// Hot loops of the modal coupled step over the ~1,400 modes, compiled three times: for
+// AVX-512F, for AVX2+FMA and for baseline x86-64 (SSE2), chosen once at run time by the
+// CPU's features (__builtin_cpu_supports), so the binary runs on any x86-64. Summation
+// order differs from Eigen's gemv and between the variants, by round-off only (a few ulp
+// of each product). Within one machine the choice is fixed, so results do not depend on
+// threads.
 namespace vbi::coupling::kernels {
 
 /// u[m] = c0[m] + s (c1[m] + s (c2[m] + s c3[m])) for m < n (Horner, one channel's row of
@@ -22,7 +23,16 @@ void load_free_acceleration(int n, const double* dinv, const double* c, const do
 void subtract_channel_loads(int n, int nc, const double* U, long ld, const double* w,
                             const double* dinv, const double* a0, double* out);
 
-/// Whether the AVX2+FMA variants are in use on this machine.
+/// out[4 j + p] = sum_m ci[p ld + m] dinv[m] C[j ld + m] for p < 4, j < ncols: one channel's
+/// four coefficient vectors (ci, column-major with leading dimension ld) against every
+/// coefficient vector C_j through the diagonal A^-1, i.e. 4 rows of C^T A^-1 C. `scratch`
+/// holds 4 n doubles (dinv times ci). One pass over C, no packing: C is read once.
+void channel_cross_products(int n, const double* ci, const double* C, long ld, int ncols,
+                            const double* dinv, double* scratch, double* out);
+
+/// Whether the AVX2+FMA (or wider) variants are in use on this machine.
 bool using_avx2();
+/// Whether the AVX-512F variants are in use on this machine.
+bool using_avx512();
 
 }  // namespace vbi::coupling::kernels

@@ -75,7 +75,7 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   R_.resize(nb, nc + 1);
   X_.resize(nb, 3);
   P_.resize(nc, 3);
-  DC_ = Matrix::Zero(nb, 4 * nc);
+  DC_ = Matrix::Zero(nb, 4);
   Q_ = Matrix::Zero(4 * nc, 4 * nc);
   Qrows_ = Matrix::Zero(4, 4 * nc);
   wf_ = Vector::Zero(nc);
@@ -247,22 +247,16 @@ void VbiSystem::modal_influence(const Vector& dinv) {
   const Matrix& C = channels_.coefficients();
   // Q_ij = C_i^T A^-1 C_j changes only when channel i or j enters a new interval (every
   // few hundred steps): G_ij = p_i^T Q_ij p_j then costs 16 products instead of a
-  // bridge-length dot product.
-  bool any = false;
+  // bridge-length dot product. A renewed channel's four rows of Q come from one pass over C
+  // (modal_kernels.h), without packing C into a GEMM's panels.
+  const int nb = bridge_size_;
   for (int i = 0; i < nc; ++i)
     if (!q_valid_ || channels_.moved(i)) {
-      DC_.middleCols(4 * i, 4) = dinv.asDiagonal() * C.middleCols(4 * i, 4);
-      any = true;
+      kernels::channel_cross_products(nb, C.col(4 * i).data(), C.data(), C.outerStride(), 4 * nc,
+                                      dinv.data(), DC_.data(), Qrows_.data());
+      Q_.middleRows(4 * i, 4) = Qrows_;
+      Q_.middleCols(4 * i, 4) = Qrows_.transpose();
     }
-  if (any)
-    for (int i = 0; i < nc; ++i)
-      if (!q_valid_ || channels_.moved(i)) {
-        // Through a work block: the rows and the columns share the diagonal block, so an
-        // in-place transposed copy would alias (Eigen asserts on it in debug builds).
-        Qrows_.noalias() = C.middleCols(4 * i, 4).transpose() * DC_;
-        Q_.middleRows(4 * i, 4) = Qrows_;
-        Q_.middleCols(4 * i, 4) = Qrows_.transpose();
-      }
   q_valid_ = true;
   const Vector& pw = channels_.powers();
   for (int i = 0; i < nc; ++i)

@@ -109,7 +109,7 @@ class VbiSystem : public integration::SecondOrderSystem {
   Matrix R_;      ///< full form: [-internal force | U], solved in place to [a_b0 | Y]
   Matrix X_;      ///< modal form: [d | v | a_b0]
   Matrix P_;      ///< modal form: U^T X_
-  Matrix DC_;     ///< modal form: A^-1 times the channels' coefficient vectors
+  Matrix DC_;     ///< modal form: A^-1 times one channel's four coefficient vectors
   Matrix Q_;      ///< modal form: coefficients^T A^-1 coefficients (4 count square)
   Matrix Qrows_;  ///< modal form: the 4 rows of Q_ of one channel being renewed
   bool q_valid_ = false;

@@ -50,24 +50,21 @@ namespace {
   }
 }
 
-// scratch = dinv * ci (4 columns of n), then out[4 j + p] = scratch_p . C_j from `from` on
-// (the vector variants hand over the remainder of the modes with partial sums in out).
-[[gnu::always_inline]] inline void scale_rows_body(int n, const double* ci, long ld,
-                                                   const double* dinv, double* scratch) {
-  for (int p = 0; p < 4; ++p)
-    for (int m = 0; m < n; ++m) scratch[p * n + m] = dinv[m] * ci[p * ld + m];
-}
-[[gnu::always_inline]] inline void cross_body(int n, const double* C, long ld, int ncols,
-                                              const double* scratch, double* out, int from) {
-  for (int j = 0; j < ncols; ++j) {
-    const double* cj = C + j * ld;
+// t[4 p + q] += sum_{m >= from} dinv[m] a_p[m] b_q[m] (one 4 x 4 tile of the Gram matrix).
+[[gnu::always_inline]] inline void gram_tile_body(int n, const double* const* a,
+                                                  const double* const* b, const double* dinv,
+                                                  double* t, int from) {
+  for (int m = from; m < n; ++m)
     for (int p = 0; p < 4; ++p) {
-      const double* dp = scratch + p * n;
-      double sum = 0.0;
-      for (int m = from; m < n; ++m) sum += dp[m] * cj[m];
-      out[4 * j + p] += sum;
+      const double x = dinv[m] * a[p][m];
+      for (int q = 0; q < 4; ++q) t[4 * p + q] += x * b[q][m];
     }
-  }
+}
+
+void gram_tile_default(int n, const double* const* a, const double* const* b, const double* dinv,
+                       double* t) {
+  for (int k = 0; k < 16; ++k) t[k] = 0.0;
+  gram_tile_body(n, a, b, dinv, t, 0);
 }
 
 void horner_dots_default(int n, const double* c0, const double* c1, const double* c2,
@@ -83,13 +80,6 @@ void load_free_default(int n, const double* dinv, const double* c, const double*
 void subtract_default(int n, int nc, const double* U, long ld, const double* w, const double* dinv,
                       const double* a0, double* out) {
   subtract_body(n, nc, U, ld, w, dinv, a0, out, 0);
-}
-
-void cross_default(int n, const double* ci, const double* C, long ld, int ncols, const double* dinv,
-                   double* scratch, double* out) {
-  scale_rows_body(n, ci, ld, dinv, scratch);
-  for (int k = 0; k < 4 * ncols; ++k) out[k] = 0.0;
-  cross_body(n, C, ld, ncols, scratch, out, 0);
 }
 
 #ifdef VBI_X86_DISPATCH
@@ -239,84 +229,53 @@ void cross_default(int n, const double* ci, const double* C, long ld, int ncols,
   }
   subtract_body(n, nc, U, ld, w, dinv, a0, out, m);
 }
-// Two coefficient vectors C_j against the four scaled rows per pass: eight independent
-// accumulators, six loads per eight FMAs; C is streamed once.
-[[VBI_AVX512]] void cross_avx512(int n, const double* ci, const double* C, long ld, int ncols,
-                                 const double* dinv, double* scratch, double* out) {
-  scale_rows_body(n, ci, ld, dinv, scratch);
-  const double *r0 = scratch, *r1 = scratch + n, *r2 = scratch + 2 * n, *r3 = scratch + 3 * n;
+// Sixteen accumulators, nine loads and four multiplies per sixteen FMAs.
+[[VBI_AVX512]] void gram_tile_avx512(int n, const double* const* a, const double* const* b,
+                                     const double* dinv, double* t) {
+  __m512d acc[16];
+  for (auto& x : acc) x = _mm512_setzero_pd();
   const int vec_end = n - n % 8;
-  int j = 0;
-  for (; j + 2 <= ncols; j += 2) {
-    const double *a = C + j * ld, *b = C + (j + 1) * ld;
-    __m512d a0 = _mm512_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
-    for (int m = 0; m < vec_end; m += 8) {
-      const __m512d x = _mm512_loadu_pd(a + m), y = _mm512_loadu_pd(b + m);
-      const __m512d s0 = _mm512_loadu_pd(r0 + m), s1 = _mm512_loadu_pd(r1 + m);
-      const __m512d s2 = _mm512_loadu_pd(r2 + m), s3 = _mm512_loadu_pd(r3 + m);
-      a0 = _mm512_fmadd_pd(s0, x, a0);
-      a1 = _mm512_fmadd_pd(s1, x, a1);
-      a2 = _mm512_fmadd_pd(s2, x, a2);
-      a3 = _mm512_fmadd_pd(s3, x, a3);
-      b0 = _mm512_fmadd_pd(s0, y, b0);
-      b1 = _mm512_fmadd_pd(s1, y, b1);
-      b2 = _mm512_fmadd_pd(s2, y, b2);
-      b3 = _mm512_fmadd_pd(s3, y, b3);
+  for (int m = 0; m < vec_end; m += 8) {
+    const __m512d w = _mm512_loadu_pd(dinv + m);
+    const __m512d b0 = _mm512_loadu_pd(b[0] + m), b1 = _mm512_loadu_pd(b[1] + m);
+    const __m512d b2 = _mm512_loadu_pd(b[2] + m), b3 = _mm512_loadu_pd(b[3] + m);
+    for (int p = 0; p < 4; ++p) {
+      const __m512d x = _mm512_mul_pd(w, _mm512_loadu_pd(a[p] + m));
+      acc[4 * p] = _mm512_fmadd_pd(x, b0, acc[4 * p]);
+      acc[4 * p + 1] = _mm512_fmadd_pd(x, b1, acc[4 * p + 1]);
+      acc[4 * p + 2] = _mm512_fmadd_pd(x, b2, acc[4 * p + 2]);
+      acc[4 * p + 3] = _mm512_fmadd_pd(x, b3, acc[4 * p + 3]);
     }
-    double* o = out + 4 * j;
-    o[0] = hsum512(a0);
-    o[1] = hsum512(a1);
-    o[2] = hsum512(a2);
-    o[3] = hsum512(a3);
-    o[4] = hsum512(b0);
-    o[5] = hsum512(b1);
-    o[6] = hsum512(b2);
-    o[7] = hsum512(b3);
   }
-  for (int k = 4 * j; k < 4 * ncols; ++k) out[k] = 0.0;
-  // The odd last column whole, and every column's remainder of the modes.
-  cross_body(n, C + j * ld, ld, ncols - j, scratch, out + 4 * j, 0);
-  cross_body(n, C, ld, j, scratch, out, vec_end);
+  for (int k = 0; k < 16; ++k) t[k] = hsum512(acc[k]);
+  gram_tile_body(n, a, b, dinv, t, vec_end);
 }
 #undef VBI_AVX512
 
-// AVX2: four modes per register; the same structure as the AVX-512 pass.
-[[gnu::target("avx2,fma")]] void cross_avx2(int n, const double* ci, const double* C, long ld,
-                                            int ncols, const double* dinv, double* scratch,
-                                            double* out) {
-  scale_rows_body(n, ci, ld, dinv, scratch);
-  const double *r0 = scratch, *r1 = scratch + n, *r2 = scratch + 2 * n, *r3 = scratch + 3 * n;
+[[gnu::target("avx2,fma")]] void gram_tile_avx2(int n, const double* const* a,
+                                                const double* const* b, const double* dinv,
+                                                double* t) {
+  // Sixteen accumulators fill the sixteen registers: two rows of the tile per pass.
   const int vec_end = n - n % 4;
-  int j = 0;
-  for (; j + 2 <= ncols; j += 2) {
-    const double *a = C + j * ld, *b = C + (j + 1) * ld;
-    __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
+  for (int p0 = 0; p0 < 4; p0 += 2) {
+    __m256d acc[8];
+    for (auto& x : acc) x = _mm256_setzero_pd();
     for (int m = 0; m < vec_end; m += 4) {
-      const __m256d x = _mm256_loadu_pd(a + m), y = _mm256_loadu_pd(b + m);
-      const __m256d s0 = _mm256_loadu_pd(r0 + m), s1 = _mm256_loadu_pd(r1 + m);
-      const __m256d s2 = _mm256_loadu_pd(r2 + m), s3 = _mm256_loadu_pd(r3 + m);
-      a0 = _mm256_fmadd_pd(s0, x, a0);
-      a1 = _mm256_fmadd_pd(s1, x, a1);
-      a2 = _mm256_fmadd_pd(s2, x, a2);
-      a3 = _mm256_fmadd_pd(s3, x, a3);
-      b0 = _mm256_fmadd_pd(s0, y, b0);
-      b1 = _mm256_fmadd_pd(s1, y, b1);
-      b2 = _mm256_fmadd_pd(s2, y, b2);
-      b3 = _mm256_fmadd_pd(s3, y, b3);
+      const __m256d w = _mm256_loadu_pd(dinv + m);
+      const __m256d x0 = _mm256_mul_pd(w, _mm256_loadu_pd(a[p0] + m));
+      const __m256d x1 = _mm256_mul_pd(w, _mm256_loadu_pd(a[p0 + 1] + m));
+      for (int q = 0; q < 4; ++q) {
+        const __m256d y = _mm256_loadu_pd(b[q] + m);
+        acc[q] = _mm256_fmadd_pd(x0, y, acc[q]);
+        acc[4 + q] = _mm256_fmadd_pd(x1, y, acc[4 + q]);
+      }
     }
-    double* o = out + 4 * j;
-    o[0] = hsum(a0);
-    o[1] = hsum(a1);
-    o[2] = hsum(a2);
-    o[3] = hsum(a3);
-    o[4] = hsum(b0);
-    o[5] = hsum(b1);
-    o[6] = hsum(b2);
-    o[7] = hsum(b3);
+    for (int q = 0; q < 4; ++q) {
+      t[4 * p0 + q] = hsum(acc[q]);
+      t[4 * (p0 + 1) + q] = hsum(acc[4 + q]);
+    }
   }
-  for (int k = 4 * j; k < 4 * ncols; ++k) out[k] = 0.0;
-  cross_body(n, C + j * ld, ld, ncols - j, scratch, out + 4 * j, 0);
-  cross_body(n, C, ld, j, scratch, out, vec_end);
+  gram_tile_body(n, a, b, dinv, t, vec_end);
 }
 
 bool detect_avx2() {
@@ -375,13 +334,13 @@ void subtract_channel_loads(int n, int nc, const double* U, long ld, const doubl
   subtract_default(n, nc, U, ld, w, dinv, a0, out);
 }
 
-void channel_cross_products(int n, const double* ci, const double* C, long ld, int ncols,
-                            const double* dinv, double* scratch, double* out) {
+void weighted_block(int n, const double* const* a, const double* const* b, const double* dinv,
+                    double* t) {
 #ifdef VBI_X86_DISPATCH
-  if (avx512()) return cross_avx512(n, ci, C, ld, ncols, dinv, scratch, out);
-  if (avx2()) return cross_avx2(n, ci, C, ld, ncols, dinv, scratch, out);
+  if (avx512()) return gram_tile_avx512(n, a, b, dinv, t);
+  if (avx2()) return gram_tile_avx2(n, a, b, dinv, t);
 #endif
-  cross_default(n, ci, C, ld, ncols, dinv, scratch, out);
+  gram_tile_default(n, a, b, dinv, t);
 }
 
 }  // namespace vbi::coupling::kernels

@@ -23,12 +23,11 @@ void load_free_acceleration(int n, const double* dinv, const double* c, const do
 void subtract_channel_loads(int n, int nc, const double* U, long ld, const double* w,
                             const double* dinv, const double* a0, double* out);
 
-/// out[4 j + p] = sum_m ci[p ld + m] dinv[m] C[j ld + m] for p < 4, j < ncols: one channel's
-/// four coefficient vectors (ci, column-major with leading dimension ld) against every
-/// coefficient vector C_j through the diagonal A^-1, i.e. 4 rows of C^T A^-1 C. `scratch`
-/// holds 4 n doubles (dinv times ci). One pass over C, no packing: C is read once.
-void channel_cross_products(int n, const double* ci, const double* C, long ld, int ncols,
-                            const double* dinv, double* scratch, double* out);
+/// t[4 p + q] = sum_m dinv[m] a_p[m] b_q[m] for p, q < 4: one 4 x 4 block of
+/// X^T diag(dinv) Y from four columns a_p of X and four b_q of Y (n values each), in one
+/// pass over the eight columns (sixteen accumulators).
+void weighted_block(int n, const double* const* a, const double* const* b, const double* dinv,
+                    double* t);
 
 /// Whether the AVX2+FMA (or wider) variants are in use on this machine.
 bool using_avx2();

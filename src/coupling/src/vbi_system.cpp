@@ -75,9 +75,7 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   R_.resize(nb, nc + 1);
   X_.resize(nb, 3);
   P_.resize(nc, 3);
-  DC_ = Matrix::Zero(nb, 4);
   Q_ = Matrix::Zero(4 * nc, 4 * nc);
-  Qrows_ = Matrix::Zero(4, 4 * nc);
   wf_ = Vector::Zero(nc);
   Uwf_.resize(nb);
   G_.resize(nc, nc);
@@ -201,7 +199,7 @@ void VbiSystem::prepare_step(double beta_dt2, double gamma_dt) {
   factors_.bridge = bridge_.effective(beta_dt2, gamma_dt);
   factors_.beta_dt2 = beta_dt2;
   factors_.gamma_dt = gamma_dt;
-  q_valid_ = false;
+  q_valid_ = false;  // Q is made with this step size's A^-1
   const int nv = vehicle_dofs_, nc = channels_.count();
   if (nv > 0) {
     Eigen::LDLT<Matrix> Av(Mv_ + gamma_dt * Cv_ + beta_dt2 * Kv_);
@@ -243,20 +241,31 @@ void VbiSystem::solve_forces(int na) {
 }
 
 void VbiSystem::modal_influence(const Vector& dinv) {
-  const int nc = channels_.count();
+  const int nc = channels_.count(), nb = bridge_size_;
   const Matrix& C = channels_.coefficients();
-  // Q_ij = C_i^T A^-1 C_j changes only when channel i or j enters a new interval (every
-  // few hundred steps): G_ij = p_i^T Q_ij p_j then costs 16 products instead of a
-  // bridge-length dot product. A renewed channel's four rows of Q come from one pass over C
-  // (modal_kernels.h), without packing C into a GEMM's panels.
-  const int nb = bridge_size_;
-  for (int i = 0; i < nc; ++i)
-    if (!q_valid_ || channels_.moved(i)) {
-      kernels::channel_cross_products(nb, C.col(4 * i).data(), C.data(), C.outerStride(), 4 * nc,
-                                      dinv.data(), DC_.data(), Qrows_.data());
-      Q_.middleRows(4 * i, 4) = Qrows_;
-      Q_.middleCols(4 * i, 4) = Qrows_.transpose();
+  // Q_ij = C_i^T A^-1 C_j changes only when channel i or j enters a new interval (on the
+  // arch's deck every ~90 steps, the joints' short intervals included): G_ij = p_i^T Q_ij p_j
+  // then costs 16 products instead of a bridge-length dot product. A renewed channel's 4 x 4
+  // blocks come one pass over the two channels' eight vectors each (modal_kernels.h), without
+  // packing C into a GEMM's panels; a block of two renewed channels is made once.
+  auto cols = [&](int i, const double** out) {
+    for (int p = 0; p < 4; ++p) out[p] = C.col(4 * i + p).data();
+  };
+  for (int i = 0; i < nc; ++i) {
+    const bool renew_i = !q_valid_ || channels_.moved(i);
+    if (!renew_i) continue;
+    const double *a[4], *b[4];
+    cols(i, a);
+    for (int j = 0; j < nc; ++j) {
+      if (j < i && (!q_valid_ || channels_.moved(j))) continue;  // made as block (j, i)
+      cols(j, b);
+      double t[16];
+      kernels::weighted_block(nb, a, b, dinv.data(), t);
+      for (int p = 0; p < 4; ++p)
+        for (int q = 0; q < 4; ++q)
+          Q_(4 * i + p, 4 * j + q) = Q_(4 * j + q, 4 * i + p) = t[4 * p + q];
     }
+  }
   q_valid_ = true;
   const Vector& pw = channels_.powers();
   for (int i = 0; i < nc; ++i)

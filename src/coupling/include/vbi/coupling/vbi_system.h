@@ -106,12 +106,10 @@ class VbiSystem : public integration::SecondOrderSystem {
 
   // Work arrays of one step, sized in the constructor.
   Vector ib_, av0_;
-  Matrix R_;      ///< full form: [-internal force | U], solved in place to [a_b0 | Y]
-  Matrix X_;      ///< modal form: [d | v | a_b0]
-  Matrix P_;      ///< modal form: U^T X_
-  Matrix DC_;     ///< modal form: A^-1 times one channel's four coefficient vectors
-  Matrix Q_;      ///< modal form: coefficients^T A^-1 coefficients (4 count square)
-  Matrix Qrows_;  ///< modal form: the 4 rows of Q_ of one channel being renewed
+  Matrix R_;  ///< full form: [-internal force | U], solved in place to [a_b0 | Y]
+  Matrix X_;  ///< modal form: [d | v | a_b0]
+  Matrix P_;  ///< modal form: U^T X_
+  Matrix Q_;  ///< modal form: coefficients^T A^-1 coefficients (4 count square)
   bool q_valid_ = false;
   Vector wf_, Uwf_;  ///< per channel W + F of active channels; bridge load U wf
   Matrix G_;         ///< U^T A_b^-1 U

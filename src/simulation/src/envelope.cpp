@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
+#include "envelope_kernels.h"
 #include "vbi/core/atomic_file.h"
 
 namespace vbi::simulation {
@@ -37,6 +39,7 @@ DeckLine::DeckLine(const fem::Model& model, const fem::Deck& deck,
     dense_rows_.resize(n, static_cast<Eigen::Index>(rows.size()));
     for (std::size_t i = 0; i < rows.size(); ++i)
       dense_rows_.col(static_cast<Eigen::Index>(i)) = rows[i].cast<float>();
+    zeros_ = Eigen::VectorXf::Zero(n);
   } else {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(static_cast<std::size_t>(nonzeros));
@@ -48,11 +51,17 @@ DeckLine::DeckLine(const fem::Model& model, const fem::Deck& deck,
   }
 }
 
-void DeckLine::apply(const Eigen::MatrixXf& q, Eigen::MatrixXd& out) const {
-  if (dense_)
-    out.noalias() = (dense_rows_.transpose() * q).cast<double>();
-  else
+void DeckLine::apply(const Eigen::Ref<const Eigen::MatrixXf>& q, Eigen::MatrixXd& out) const {
+  if (dense_) {
+    assert(q.rows() == dense_rows_.rows());
+    out.resize(dense_rows_.cols(), q.cols());
+    kernels::rows_dot_columns(static_cast<int>(q.rows()), static_cast<int>(dense_rows_.cols()),
+                              dense_rows_.data(), dense_rows_.outerStride(),
+                              static_cast<int>(q.cols()), q.data(), q.outerStride(), zeros_.data(),
+                              out.data(), out.outerStride());
+  } else {
     out.noalias() = sparse_rows_t_ * q.cast<double>();
+  }
 }
 
 EnvelopeObserver::EnvelopeObserver(const DeckLine& line, int bridge_size, long every, Envelope& out)
@@ -80,14 +89,9 @@ void EnvelopeObserver::flush() {
     used_ = 0;
     return;
   }
-  if (used_ < kBlock) {
-    // The last, partial block: only the columns filled.
-    line_.apply(Eigen::MatrixXf(d_.leftCols(used_)), pw_);
-    line_.apply(Eigen::MatrixXf(a_.leftCols(used_)), pa_);
-  } else {
-    line_.apply(d_, pw_);
-    line_.apply(a_, pa_);
-  }
+  // The last block may be partial: only the columns filled.
+  line_.apply(d_.leftCols(used_), pw_);
+  line_.apply(a_.leftCols(used_), pa_);
   for (Eigen::Index i = 0; i < pw_.rows(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     out_.w_min_m[k] = std::min(out_.w_min_m[k], pw_.row(i).minCoeff());

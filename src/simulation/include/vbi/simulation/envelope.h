@@ -41,7 +41,7 @@ class DeckLine {
   double y_m() const { return y_; }
   Eigen::Index size() const { return static_cast<Eigen::Index>(x_.size()); }
   /// out (stations x k) = rows^T * q (bridge size x k).
-  void apply(const Eigen::MatrixXf& q, Eigen::MatrixXd& out) const;
+  void apply(const Eigen::Ref<const Eigen::MatrixXf>& q, Eigen::MatrixXd& out) const;
 
  private:
   std::vector<double> x_;
@@ -49,9 +49,11 @@ class DeckLine {
   // A modal bridge gives dense rows (every mode moves every station: all 874 modes of the
   // coarse arch do); a full FE bridge gives a few DOFs per station. One of the two is used.
   // The dense product is the envelope's whole cost, so it runs in single precision (twice
-  // the SIMD width; 7 significant digits are far more than an envelope plot or table shows).
+  // the SIMD width; 7 significant digits are far more than an envelope plot or table shows)
+  // and through a kernel compiled for the machine's vector width (envelope_kernels.h).
   bool dense_ = true;
   Eigen::MatrixXf dense_rows_;                 ///< bridge size x stations
+  Eigen::VectorXf zeros_;                      ///< bridge size zeros: the kernel's padding
   Eigen::SparseMatrix<double> sparse_rows_t_;  ///< stations x bridge size
 };
 

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
+#include "modal_kernels.h"
 #include "vbi/core/error.h"
 #include "vbi/fem/model.h"
 
@@ -29,6 +31,16 @@ Vector BridgeRepresentation::project(const fem::DofWeights& weights) const {
   Vector out = Vector::Zero(size());
   add_projection(weights, 1.0, out);
   return out;
+}
+
+void BridgeRepresentation::add_cubic_projection(const CubicTerm* terms, int count,
+                                                Eigen::Ref<Matrix> out) const {
+  fem::DofWeights one(1);
+  for (int k = 0; k < count; ++k)
+    for (int p = 0; p < 4; ++p) {
+      one[0] = {terms[k].dof, terms[k].c[p]};
+      add_projection(one, 1.0, out.col(p));
+    }
 }
 
 ModalBridge::ModalBridge(const fem::ModalResult& modes, Vector damping_ratio)
@@ -86,6 +98,23 @@ std::shared_ptr<const EffectiveOperator> ModalBridge::effective(double beta_dt2,
 void ModalBridge::add_projection(const fem::DofWeights& weights, double scale,
                                  Eigen::Ref<Vector> out) const {
   for (const auto& [dof, w] : weights) out += (scale * w) * shapes_by_dof_.col(dof);
+}
+
+void ModalBridge::add_cubic_projection(const CubicTerm* terms, int count,
+                                       Eigen::Ref<Matrix> out) const {
+  // The rows of the DOFs are contiguous over the modes (shapes_by_dof_ columns): one pass over
+  // each, four accumulators per mode (modal_kernels.h), in chunks of a fixed size on the stack.
+  constexpr int kChunk = 32;
+  const double* rows[kChunk];
+  double c[4 * kChunk];
+  for (int k0 = 0; k0 < count; k0 += kChunk) {
+    const int k1 = std::min(count, k0 + kChunk);
+    for (int k = k0; k < k1; ++k) {
+      rows[k - k0] = shapes_by_dof_.col(terms[k].dof).data();
+      for (int p = 0; p < 4; ++p) c[4 * (k - k0) + p] = terms[k].c[p];
+    }
+    kernels::add_cubic_rows(size(), k1 - k0, rows, c, out.data(), out.outerStride());
+  }
 }
 
 Vector ModalBridge::full_displacement(const Vector& q) const {

@@ -67,6 +67,22 @@ void gram_tile_default(int n, const double* const* a, const double* const* b, co
   gram_tile_body(n, a, b, dinv, t, 0);
 }
 
+[[gnu::always_inline]] inline void cubic_rows_body(int n, int nterms, const double* const* rows,
+                                                   const double* c, double* out, long ld,
+                                                   int from) {
+  for (int m = from; m < n; ++m)
+    for (int p = 0; p < 4; ++p) {
+      double x = out[p * ld + m];
+      for (int k = 0; k < nterms; ++k) x += c[4 * k + p] * rows[k][m];
+      out[p * ld + m] = x;
+    }
+}
+
+void cubic_rows_default(int n, int nterms, const double* const* rows, const double* c, double* out,
+                        long ld) {
+  cubic_rows_body(n, nterms, rows, c, out, ld, 0);
+}
+
 void horner_dots_default(int n, const double* c0, const double* c1, const double* c2,
                          const double* c3, double s, const double* d, const double* v,
                          const double* a, double* u, double* dots) {
@@ -250,7 +266,58 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   for (int k = 0; k < 16; ++k) t[k] = hsum512(acc[k]);
   gram_tile_body(n, a, b, dinv, t, vec_end);
 }
+
+// Sixteen modes per pass: eight accumulators, each coefficient broadcast once for two loads.
+[[VBI_AVX512]] void cubic_rows_avx512(int n, int nterms, const double* const* rows, const double* c,
+                                      double* out, long ld) {
+  int m = 0;
+  for (; m + 16 <= n; m += 16) {
+    __m512d x[8];
+    for (int p = 0; p < 4; ++p) {
+      x[2 * p] = _mm512_loadu_pd(out + p * ld + m);
+      x[2 * p + 1] = _mm512_loadu_pd(out + p * ld + m + 8);
+    }
+    for (int k = 0; k < nterms; ++k) {
+      const __m512d r0 = _mm512_loadu_pd(rows[k] + m), r1 = _mm512_loadu_pd(rows[k] + m + 8);
+      for (int p = 0; p < 4; ++p) {
+        const __m512d w = _mm512_set1_pd(c[4 * k + p]);
+        x[2 * p] = _mm512_fmadd_pd(w, r0, x[2 * p]);
+        x[2 * p + 1] = _mm512_fmadd_pd(w, r1, x[2 * p + 1]);
+      }
+    }
+    for (int p = 0; p < 4; ++p) {
+      _mm512_storeu_pd(out + p * ld + m, x[2 * p]);
+      _mm512_storeu_pd(out + p * ld + m + 8, x[2 * p + 1]);
+    }
+  }
+  cubic_rows_body(n, nterms, rows, c, out, ld, m);
+}
 #undef VBI_AVX512
+
+[[gnu::target("avx2,fma")]] void cubic_rows_avx2(int n, int nterms, const double* const* rows,
+                                                 const double* c, double* out, long ld) {
+  int m = 0;
+  for (; m + 8 <= n; m += 8) {
+    __m256d x[8];
+    for (int p = 0; p < 4; ++p) {
+      x[2 * p] = _mm256_loadu_pd(out + p * ld + m);
+      x[2 * p + 1] = _mm256_loadu_pd(out + p * ld + m + 4);
+    }
+    for (int k = 0; k < nterms; ++k) {
+      const __m256d r0 = _mm256_loadu_pd(rows[k] + m), r1 = _mm256_loadu_pd(rows[k] + m + 4);
+      for (int p = 0; p < 4; ++p) {
+        const __m256d w = _mm256_set1_pd(c[4 * k + p]);
+        x[2 * p] = _mm256_fmadd_pd(w, r0, x[2 * p]);
+        x[2 * p + 1] = _mm256_fmadd_pd(w, r1, x[2 * p + 1]);
+      }
+    }
+    for (int p = 0; p < 4; ++p) {
+      _mm256_storeu_pd(out + p * ld + m, x[2 * p]);
+      _mm256_storeu_pd(out + p * ld + m + 4, x[2 * p + 1]);
+    }
+  }
+  cubic_rows_body(n, nterms, rows, c, out, ld, m);
+}
 
 [[gnu::target("avx2,fma")]] void gram_tile_avx2(int n, const double* const* a,
                                                 const double* const* b, const double* dinv,
@@ -341,6 +408,15 @@ void weighted_block(int n, const double* const* a, const double* const* b, const
   if (avx2()) return gram_tile_avx2(n, a, b, dinv, t);
 #endif
   gram_tile_default(n, a, b, dinv, t);
+}
+
+void add_cubic_rows(int n, int nterms, const double* const* rows, const double* c, double* out,
+                    long ld) {
+#ifdef VBI_X86_DISPATCH
+  if (avx512()) return cubic_rows_avx512(n, nterms, rows, c, out, ld);
+  if (avx2()) return cubic_rows_avx2(n, nterms, rows, c, out, ld);
+#endif
+  cubic_rows_default(n, nterms, rows, c, out, ld);
 }
 
 }  // namespace vbi::coupling::kernels

@@ -29,6 +29,12 @@ void subtract_channel_loads(int n, int nc, const double* U, long ld, const doubl
 void weighted_block(int n, const double* const* a, const double* const* b, const double* dinv,
                     double* t);
 
+/// out[p ld + m] += sum_k c[4 k + p] rows[k][m] for p < 4, m < n: the four coefficient
+/// vectors of a cubic from the rows of the DOFs it involves (each row read once, four
+/// accumulators per mode).
+void add_cubic_rows(int n, int nterms, const double* const* rows, const double* c, double* out,
+                    long ld);
+
 /// Whether the AVX2+FMA (or wider) variants are in use on this machine.
 bool using_avx2();
 /// Whether the AVX-512F variants are in use on this machine.

@@ -116,22 +116,20 @@ void TyreChannels::locate(std::size_t i) {
   if (d.x_hi > d.x_lo && ch.x >= d.x_lo && ch.x <= d.x_hi) {
     static const Eigen::Matrix4d kToMonomial = monomial_from_samples();
     // Each DOF's weight is a cubic in s: fit its four coefficients first, then project
-    // one row per DOF and power (a few dozen axpys instead of one per sample and power).
-    std::vector<std::pair<int, Eigen::Vector4d>> poly;
+    // each DOF's row once into the four coefficient vectors (add_cubic_projection).
+    poly_.clear();
     for (int k = 0; k < 4; ++k)
       for (const auto& [dof, w] : weights_at(d.x_lo + kSamples[k] * (d.x_hi - d.x_lo))) {
         const int this_dof = dof;  // clang 14 cannot capture a structured binding
-        auto it = std::find_if(poly.begin(), poly.end(),
-                               [this_dof](const auto& e) { return e.first == this_dof; });
-        if (it == poly.end()) it = poly.insert(poly.end(), {dof, Eigen::Vector4d::Zero()});
-        it->second += (sign * w) * kToMonomial.row(k).transpose();
+        auto it = std::find_if(poly_.begin(), poly_.end(),
+                               [this_dof](const CubicTerm& e) { return e.dof == this_dof; });
+        if (it == poly_.end()) {
+          poly_.push_back(CubicTerm{dof, {0, 0, 0, 0}});
+          it = poly_.end() - 1;
+        }
+        for (int p = 0; p < 4; ++p) it->c[p] += (sign * w) * kToMonomial(k, p);
       }
-    fem::DofWeights one(1);
-    for (const auto& [dof, c] : poly)
-      for (int p = 0; p < 4; ++p) {
-        one[0] = {dof, c[p]};
-        bridge_.add_projection(one, 1.0, coeff.col(p));
-      }
+    bridge_.add_cubic_projection(poly_.data(), static_cast<int>(poly_.size()), coeff);
     iv.x_lo = d.x_lo;
     iv.x_hi = d.x_hi;
   } else {

@@ -29,6 +29,13 @@ class EffectiveOperator {
   double beta_dt2 = 0, gamma_dt = 0;  ///< s^2, s: the coefficients it was made for
 };
 
+/// One DOF's share of a cubic along a deck interval: its weight is c[0] + c[1] s + c[2] s^2 +
+/// c[3] s^3.
+struct CubicTerm {
+  int dof = 0;
+  double c[4] = {0, 0, 0, 0};
+};
+
 class BridgeRepresentation {
  public:
   virtual ~BridgeRepresentation() = default;
@@ -46,6 +53,11 @@ class BridgeRepresentation {
   /// out += scale * project(weights), without allocating.
   virtual void add_projection(const fem::DofWeights& weights, double scale,
                               Eigen::Ref<Vector> out) const = 0;
+  /// out.col(p) += sum_k terms[k].c[p] project(unit weight on terms[k].dof) for p < 4 (out:
+  /// size x 4): the coefficient vectors of a cubic, each DOF's row read once where the form
+  /// allows it. Default: add_projection per term and power.
+  virtual void add_cubic_projection(const CubicTerm* terms, int count,
+                                    Eigen::Ref<Matrix> out) const;
   /// Full nodal displacements (6 per node) from coordinates.
   virtual Vector full_displacement(const Vector& q) const = 0;
   virtual std::string dof_name(int i) const = 0;

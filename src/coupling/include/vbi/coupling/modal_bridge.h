@@ -25,6 +25,8 @@ class ModalBridge : public BridgeRepresentation {
   Vector solve_mass(const Vector& rhs) const override { return rhs; }
   void add_projection(const fem::DofWeights& weights, double scale,
                       Eigen::Ref<Vector> out) const override;
+  void add_cubic_projection(const CubicTerm* terms, int count,
+                            Eigen::Ref<Matrix> out) const override;
   Vector full_displacement(const Vector& q) const override;
   std::string dof_name(int i) const override;
   Vector coordinate_limits(double physical) const override;

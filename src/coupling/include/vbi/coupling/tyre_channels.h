@@ -139,6 +139,7 @@ class TyreChannels {
   Matrix coeff_;   ///< bridge size x 4 count: columns 4i..4i+3 are channel i's C_0..C_3
   Vector powers_;  ///< 4 count: 1, s, s^2, s^3 of each channel (zero off the deck)
   std::vector<char> moved_;
+  std::vector<CubicTerm> poly_;  ///< work array of locate(): the DOFs of one interval
   Matrix U_, dU_, B_;
   std::vector<char> active_;  ///< per flat tyre
   std::vector<int> open_loss_;

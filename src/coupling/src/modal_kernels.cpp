@@ -183,45 +183,66 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   _mm512_store_pd(t, x);
   return ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
 }
+// Nine operations per eight modes instead of ten: the four products C_p.d give both U.d =
+// sum s^p C_p.d and the slope's (dU/ds).d = sum p s^(p-1) C_p.d, so the slope row is never
+// formed; U itself (Horner) is still stored for the load pass and dotted with v and a. The
+// remainder of the modes goes through masked loads (zeros beyond n).
 [[VBI_AVX512]] void horner_dots_avx512(int n, const double* c0, const double* c1, const double* c2,
                                        const double* c3, double s, const double* d, const double* v,
                                        const double* a, double* u, double* dots) {
-  const __m512d S = _mm512_set1_pd(s), S2 = _mm512_set1_pd(2.0), S3 = _mm512_set1_pd(3.0 * s);
-  __m512d ad0 = _mm512_setzero_pd(), av0 = ad0, aa0 = ad0, al0 = ad0, ad1 = ad0, av1 = ad0,
-          aa1 = ad0, al1 = ad0;
+  const __m512d S = _mm512_set1_pd(s);
+  __m512d p0 = _mm512_setzero_pd(), p1 = p0, p2 = p0, p3 = p0, pv = p0, pa = p0;
+  __m512d q0 = p0, q1 = p0, q2 = p0, q3 = p0, qv = p0, qa = p0;
   int m = 0;
   for (; m + 16 <= n; m += 16) {
     const __m512d k30 = _mm512_loadu_pd(c3 + m), k31 = _mm512_loadu_pd(c3 + m + 8);
     const __m512d k20 = _mm512_loadu_pd(c2 + m), k21 = _mm512_loadu_pd(c2 + m + 8);
     const __m512d k10 = _mm512_loadu_pd(c1 + m), k11 = _mm512_loadu_pd(c1 + m + 8);
-    __m512d x0 = _mm512_fmadd_pd(k30, S, k20);
-    __m512d x1 = _mm512_fmadd_pd(k31, S, k21);
-    // dU/ds = C1 + s (2 C2 + 3 s C3)
-    __m512d g0 = _mm512_fmadd_pd(k30, S3, _mm512_mul_pd(S2, k20));
-    __m512d g1 = _mm512_fmadd_pd(k31, S3, _mm512_mul_pd(S2, k21));
+    const __m512d k00 = _mm512_loadu_pd(c0 + m), k01 = _mm512_loadu_pd(c0 + m + 8);
+    const __m512d d0 = _mm512_loadu_pd(d + m), d1 = _mm512_loadu_pd(d + m + 8);
+    __m512d x0 = _mm512_fmadd_pd(k30, S, k20), x1 = _mm512_fmadd_pd(k31, S, k21);
     x0 = _mm512_fmadd_pd(x0, S, k10);
     x1 = _mm512_fmadd_pd(x1, S, k11);
-    g0 = _mm512_fmadd_pd(g0, S, k10);
-    g1 = _mm512_fmadd_pd(g1, S, k11);
-    x0 = _mm512_fmadd_pd(x0, S, _mm512_loadu_pd(c0 + m));
-    x1 = _mm512_fmadd_pd(x1, S, _mm512_loadu_pd(c0 + m + 8));
+    x0 = _mm512_fmadd_pd(x0, S, k00);
+    x1 = _mm512_fmadd_pd(x1, S, k01);
     _mm512_storeu_pd(u + m, x0);
     _mm512_storeu_pd(u + m + 8, x1);
-    const __m512d d0 = _mm512_loadu_pd(d + m), d1 = _mm512_loadu_pd(d + m + 8);
-    ad0 = _mm512_fmadd_pd(x0, d0, ad0);
-    ad1 = _mm512_fmadd_pd(x1, d1, ad1);
-    al0 = _mm512_fmadd_pd(g0, d0, al0);
-    al1 = _mm512_fmadd_pd(g1, d1, al1);
-    av0 = _mm512_fmadd_pd(x0, _mm512_loadu_pd(v + m), av0);
-    av1 = _mm512_fmadd_pd(x1, _mm512_loadu_pd(v + m + 8), av1);
-    aa0 = _mm512_fmadd_pd(x0, _mm512_loadu_pd(a + m), aa0);
-    aa1 = _mm512_fmadd_pd(x1, _mm512_loadu_pd(a + m + 8), aa1);
+    p0 = _mm512_fmadd_pd(k00, d0, p0);
+    q0 = _mm512_fmadd_pd(k01, d1, q0);
+    p1 = _mm512_fmadd_pd(k10, d0, p1);
+    q1 = _mm512_fmadd_pd(k11, d1, q1);
+    p2 = _mm512_fmadd_pd(k20, d0, p2);
+    q2 = _mm512_fmadd_pd(k21, d1, q2);
+    p3 = _mm512_fmadd_pd(k30, d0, p3);
+    q3 = _mm512_fmadd_pd(k31, d1, q3);
+    pv = _mm512_fmadd_pd(x0, _mm512_loadu_pd(v + m), pv);
+    qv = _mm512_fmadd_pd(x1, _mm512_loadu_pd(v + m + 8), qv);
+    pa = _mm512_fmadd_pd(x0, _mm512_loadu_pd(a + m), pa);
+    qa = _mm512_fmadd_pd(x1, _mm512_loadu_pd(a + m + 8), qa);
   }
-  dots[0] = hsum512(_mm512_add_pd(ad0, ad1));
-  dots[1] = hsum512(_mm512_add_pd(av0, av1));
-  dots[2] = hsum512(_mm512_add_pd(aa0, aa1));
-  dots[3] = hsum512(_mm512_add_pd(al0, al1));
-  horner_dots_body(n, c0, c1, c2, c3, s, d, v, a, u, dots, m);
+  for (; m < n; m += 8) {
+    const __mmask8 k =
+        m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
+    const __m512d k3 = _mm512_maskz_loadu_pd(k, c3 + m), k2 = _mm512_maskz_loadu_pd(k, c2 + m);
+    const __m512d k1 = _mm512_maskz_loadu_pd(k, c1 + m), k0 = _mm512_maskz_loadu_pd(k, c0 + m);
+    const __m512d d0 = _mm512_maskz_loadu_pd(k, d + m);
+    __m512d x = _mm512_fmadd_pd(k3, S, k2);
+    x = _mm512_fmadd_pd(x, S, k1);
+    x = _mm512_fmadd_pd(x, S, k0);
+    _mm512_mask_storeu_pd(u + m, k, x);
+    p0 = _mm512_fmadd_pd(k0, d0, p0);
+    p1 = _mm512_fmadd_pd(k1, d0, p1);
+    p2 = _mm512_fmadd_pd(k2, d0, p2);
+    p3 = _mm512_fmadd_pd(k3, d0, p3);
+    pv = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v + m), pv);
+    pa = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a + m), pa);
+  }
+  const double e0 = hsum512(_mm512_add_pd(p0, q0)), e1 = hsum512(_mm512_add_pd(p1, q1));
+  const double e2 = hsum512(_mm512_add_pd(p2, q2)), e3 = hsum512(_mm512_add_pd(p3, q3));
+  dots[0] = e0 + s * (e1 + s * (e2 + s * e3));
+  dots[1] = hsum512(_mm512_add_pd(pv, qv));
+  dots[2] = hsum512(_mm512_add_pd(pa, qa));
+  dots[3] = e1 + s * (2.0 * e2 + (3.0 * s) * e3);
 }
 [[VBI_AVX512]] void load_free_avx512(int n, const double* dinv, const double* c, const double* k,
                                      const double* d, const double* v, double* a0) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cubic_fit.h"
 #include "modal_kernels.h"
 
 namespace vbi::coupling {
@@ -35,22 +36,6 @@ double VehicleInstance::tyre_y(std::size_t tyre) const {
 int VehicleInstance::tyre_track(std::size_t tyre) const {
   return model.tyres[tyre].position.y() >= 0.0 ? 0 : 1;
 }
-
-namespace {
-
-// Interior sample points of an interval (in s = (x - x_lo) / (x_hi - x_lo)): away from the
-// ends, where the beam under a node is ambiguous, and well conditioned for a cubic.
-constexpr double kSamples[4] = {0.125, 0.375, 0.625, 0.875};
-
-// (V^T)^-1 with V_kp = s_k^p: maps the four sampled rows to the monomial coefficients.
-Eigen::Matrix4d monomial_from_samples() {
-  Eigen::Matrix4d Vt;
-  for (int k = 0; k < 4; ++k)
-    for (int p = 0; p < 4; ++p) Vt(p, k) = std::pow(kSamples[k], p);
-  return Vt.inverse();
-}
-
-}  // namespace
 
 TyreChannels::TyreChannels(const fem::Model& model, const fem::Deck& deck,
                            const BridgeRepresentation& bridge,
@@ -114,7 +99,8 @@ void TyreChannels::locate(std::size_t i) {
   coeff.setZero();
   moved_[i] = 1;
   if (d.x_hi > d.x_lo && ch.x >= d.x_lo && ch.x <= d.x_hi) {
-    static const Eigen::Matrix4d kToMonomial = monomial_from_samples();
+    const Eigen::Matrix4d& kToMonomial = cubic_fit::to_monomial();
+    const auto& kSamples = cubic_fit::kSamples;
     // Each DOF's weight is a cubic in s: fit its four coefficients first, then project
     // each DOF's row once into the four coefficient vectors (add_cubic_projection).
     poly_.clear();
@@ -191,14 +177,18 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
       interval_[i] = Interval{};
       moved_[i] = 1;
     }
-    if (products && !(on && interval_[i].x_hi > interval_[i].x_lo)) {
-      // Off the deck or at a beam end (rare): U is zero or constant, plain dots.
+    if (products && !on) {
+      // Off the deck U is zero: so are its products (no pass over the modes).
+      products->ud[i] = products->uv[i] = products->ua[i] = 0.0;
+      if (products->us) products->us[i] = 0.0;
+    } else if (products && !(interval_[i].x_hi > interval_[i].x_lo)) {
+      // At a beam end (rare): U is constant, plain dots.
       const Eigen::Index nb = U_.rows();
       const auto u = U_.col(col);
       products->ud[i] = u.dot(Eigen::Map<const Vector>(products->d, nb));
       products->uv[i] = u.dot(Eigen::Map<const Vector>(products->v, nb));
       products->ua[i] = u.dot(Eigen::Map<const Vector>(products->a, nb));
-      if (products->us) products->us[i] = 0.0;  // U is zero or constant: no slope
+      if (products->us) products->us[i] = 0.0;  // U is constant: no slope
     }
     ch.on_deck = on;
     if (ch.vertical && road_) {

@@ -2,7 +2,8 @@
 // The same vehicles crossing without inertia: each tyre's static load moved
 // along its path over the undeformed road. The probe response is an influence
 // line (Maxwell-Betti: solve K y = probe weights once), so a crossing costs one
-// factorization and one solve however fine the sampling.
+// factorization and one solve however fine the sampling; along each tyre's path the line
+// is a cubic per deck interval, fitted once per interval.
 #include <vector>
 
 #include "vbi/coupling/vbi_system.h"
@@ -17,6 +18,8 @@ class InfluenceLine {
                 const fem::DofWeights& probe_vertical);
   /// Probe displacement (m, up positive) under a unit downward force at (x, y) on the deck.
   double at(double x, double y) const;
+  const fem::Model& model() const { return model_; }
+  const fem::Deck& deck() const { return deck_; }
 
  private:
   const fem::Model& model_;

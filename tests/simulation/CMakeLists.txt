@@ -7,3 +7,6 @@ vbi_add_test(test_comfort SOURCES test_comfort.cpp DEPS vbi::simulation LABELS u
 vbi_add_test(test_accelerating SOURCES test_accelerating.cpp DEPS vbi::simulation fmt::fmt LABELS verification TIMEOUT 600)
 vbi_add_test(test_weight_scaling SOURCES test_weight_scaling.cpp DEPS vbi::simulation LABELS unit)
 vbi_add_test(test_envelope SOURCES test_envelope.cpp DEPS vbi::simulation vbi::scene LABELS unit)
+# The envelope's private float kernel (src/simulation/src/envelope_kernels.h).
+vbi_add_test(test_envelope_kernels SOURCES test_envelope_kernels.cpp DEPS vbi::simulation LABELS unit)
+target_include_directories(test_envelope_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src/simulation/src)

@@ -1,0 +1,130 @@
+// The modal step's vector kernels against plain loops in long double, at lengths that hit
+// every branch of each variant: shorter than one register, exact multiples of the 4-, 8- and
+// 16-mode blocks, and remainders of every size. Tolerance: a few ulp of the sum of the
+// absolute values of the terms (the worst-case round-off of a reordered sum; Higham,
+// Accuracy and Stability of Numerical Algorithms, 2nd ed., eq. 4.4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "modal_kernels.h"
+
+namespace {
+
+using namespace vbi::coupling::kernels;
+
+constexpr double kUlps = 64 * 2.2e-16;
+const int kLengths[] = {1, 3, 4, 7, 8, 9, 15, 16, 17, 31, 33, 64, 101, 1387};
+
+std::vector<double> random_vector(std::mt19937& g, int n) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (double& x : v) x = u(g);
+  return v;
+}
+
+TEST(ModalKernels, HornerDotsMatchTheCubicAndItsSlope) {
+  std::mt19937 g(1);
+  for (int n : kLengths) {
+    auto c0 = random_vector(g, n), c1 = random_vector(g, n), c2 = random_vector(g, n),
+         c3 = random_vector(g, n), d = random_vector(g, n), v = random_vector(g, n),
+         a = random_vector(g, n);
+    const double s = 0.3125;
+    std::vector<double> u(static_cast<std::size_t>(n));
+    double dots[4];
+    horner_dots(n, c0.data(), c1.data(), c2.data(), c3.data(), s, d.data(), v.data(), a.data(),
+                u.data(), dots);
+    long double ref[4] = {0, 0, 0, 0}, mag[4] = {0, 0, 0, 0};
+    for (int m = 0; m < n; ++m) {
+      const long double x = c0[m] + s * (c1[m] + s * (c2[m] + s * (long double)c3[m]));
+      const long double slope = c1[m] + s * (2.0L * c2[m] + 3.0L * s * c3[m]);
+      EXPECT_NEAR(u[m], (double)x, 8 * kUlps) << "n = " << n << ", m = " << m;
+      const long double t[4] = {x * d[m], x * v[m], x * a[m], slope * d[m]};
+      for (int k = 0; k < 4; ++k) {
+        ref[k] += t[k];
+        // The products of the four coefficients, bounded: |c_p| s^p |d| summed over p.
+        mag[k] += std::fabs(t[k]) + (std::fabs(c0[m]) + std::fabs(c1[m]) + std::fabs(c2[m]) +
+                                     3.0 * std::fabs(c3[m])) *
+                                        4.0 * std::fabs(k == 1 ? v[m] : (k == 2 ? a[m] : d[m]));
+      }
+    }
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(dots[k], (double)ref[k], kUlps * (double)mag[k]) << "n = " << n << ", k = " << k;
+  }
+}
+
+TEST(ModalKernels, ChannelLoadsAreSubtractedThroughTheDiagonal) {
+  std::mt19937 g(2);
+  for (int n : kLengths)
+    for (int nc : {1, 5, 12}) {
+      const long ld = n + 3;  // a leading dimension beyond the rows
+      auto U = random_vector(g, static_cast<int>(ld) * nc), w = random_vector(g, nc),
+           dinv = random_vector(g, n), a0 = random_vector(g, n);
+      std::vector<double> out(static_cast<std::size_t>(n));
+      subtract_channel_loads(n, nc, U.data(), ld, w.data(), dinv.data(), a0.data(), out.data());
+      for (int m = 0; m < n; ++m) {
+        long double load = 0, mag = std::fabs(a0[m]);
+        for (int i = 0; i < nc; ++i) {
+          load += (long double)w[i] * U[i * ld + m];
+          mag += std::fabs(w[i] * U[i * ld + m] * dinv[m]);
+        }
+        EXPECT_NEAR(out[m], (double)(a0[m] - dinv[m] * load), kUlps * (double)mag);
+      }
+    }
+}
+
+TEST(ModalKernels, WeightedBlockIsTheDiagonallyWeightedInnerProduct) {
+  std::mt19937 g(3);
+  for (int n : kLengths) {
+    std::vector<std::vector<double>> x, y;
+    for (int k = 0; k < 4; ++k) {
+      x.push_back(random_vector(g, n));
+      y.push_back(random_vector(g, n));
+    }
+    auto dinv = random_vector(g, n);
+    const double* a[4] = {x[0].data(), x[1].data(), x[2].data(), x[3].data()};
+    const double* b[4] = {y[0].data(), y[1].data(), y[2].data(), y[3].data()};
+    double t[16];
+    weighted_block(n, a, b, dinv.data(), t);
+    for (int p = 0; p < 4; ++p)
+      for (int q = 0; q < 4; ++q) {
+        long double ref = 0, mag = 0;
+        for (int m = 0; m < n; ++m) {
+          ref += (long double)dinv[m] * x[p][m] * y[q][m];
+          mag += std::fabs(dinv[m] * x[p][m] * y[q][m]);
+        }
+        EXPECT_NEAR(t[4 * p + q], (double)ref, kUlps * (double)mag) << n << " " << p << " " << q;
+      }
+  }
+}
+
+TEST(ModalKernels, CubicRowsAddEachTermsCoefficientsTimesItsRow) {
+  std::mt19937 g(4);
+  for (int n : kLengths)
+    for (int nterms : {1, 12, 20}) {
+      std::vector<std::vector<double>> rows;
+      std::vector<const double*> ptr;
+      for (int k = 0; k < nterms; ++k) rows.push_back(random_vector(g, n));
+      for (const auto& r : rows) ptr.push_back(r.data());
+      auto c = random_vector(g, 4 * nterms);
+      const long ld = n + 1;
+      auto out = random_vector(g, static_cast<int>(4 * ld));
+      const auto before = out;
+      add_cubic_rows(n, nterms, ptr.data(), c.data(), out.data(), ld);
+      for (int p = 0; p < 4; ++p)
+        for (int m = 0; m < n; ++m) {
+          long double ref = before[p * ld + m], mag = std::fabs(ref);
+          for (int k = 0; k < nterms; ++k) {
+            ref += (long double)c[4 * k + p] * rows[k][m];
+            mag += std::fabs(c[4 * k + p] * rows[k][m]);
+          }
+          EXPECT_NEAR(out[p * ld + m], (double)ref, kUlps * (double)mag);
+        }
+      // The padding between columns is left alone.
+      for (int p = 0; p < 4; ++p) EXPECT_EQ(out[p * ld + n], before[p * ld + n]);
+    }
+}
+
+}  // namespace

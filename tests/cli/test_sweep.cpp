@@ -103,6 +103,29 @@ TEST(Sweep, ExpandsIntoNamedCasesAndCurvesPoolTheirRealisations) {
   EXPECT_LT(worst, 1.6);
 }
 
+// The report of a sweep draws the curves over every point, and each per-case section at
+// the one point that stands for the sweep: the scene's own speed (80 km/h; seed 1, the first
+// value of the other swept key), which is point 4 of 40..120 km/h x seeds 1, 2.
+TEST(Sweep, ReportShowsEveryPointInTheCurvesAndOnePointElsewhere) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  ASSERT_EQ(serial(out).exit_code, 0);
+  const json s = summary_of(out);
+  EXPECT_EQ(s["sweep"]["reference_point"], 4);
+  const Process rep = run_vbi({"report", out.string()});
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  const std::string html = slurp(out / "report.html");
+  EXPECT_NE(html.find("one point of the sweep, 80 km/h, seed 1"), std::string::npos);
+  EXPECT_NE(html.find("10 cases"), std::string::npos);
+  // The per-case sections name the reference point's case and no other point.
+  const auto after_curves = html.find("<section id=\"comfort\"");
+  ASSERT_NE(after_curves, std::string::npos);
+  const std::string rest = html.substr(after_curves);
+  EXPECT_NE(rest.find("beam@80kmh@seed1"), std::string::npos);
+  for (const char* other : {"beam@40kmh@seed1", "beam@80kmh@seed2", "beam@120kmh@seed2"})
+    EXPECT_EQ(rest.find(other), std::string::npos) << other;
+}
+
 TEST(Sweep, BadKeysNameFileLineColumnAndKeyPath) {
   TempDir tmp;
   const std::string base = slurp(kScene);

@@ -37,9 +37,22 @@ const Case& Results::reference_case() const {
   return is_study() ? *find_case(baseline) : cases.front();
 }
 
+const Case* Results::find_any_case(const std::string& name) const {
+  if (const Case* c = find_case(name)) return c;
+  for (const auto& c : sweep_cases)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
 int Results::colour_of(const std::string& case_name) const {
   for (std::size_t i = 0; i < cases.size(); ++i)
     if (cases[i].name == case_name) return static_cast<int>(i);
+  // A sweep point not shown takes the colour of the shown point of its base case.
+  if (const Case* c = find_any_case(case_name)) {
+    const auto base = c->json["sweep"]["base_case"].string();
+    for (std::size_t i = 0; base && i < cases.size(); ++i)
+      if (cases[i].json["sweep"]["base_case"].string() == base) return static_cast<int>(i);
+  }
   return 0;
 }
 
@@ -130,6 +143,59 @@ std::string case_label(const Results& r, const std::string& name) {
   return c ? c->label : name;
 }
 
+namespace {
+
+std::optional<std::size_t> sweep_point_of(const Case& c) {
+  JsonView sw = c.json["sweep"];
+  if (!sw.is_object()) return std::nullopt;
+  auto point = sw["point"].number();
+  if (!point || *point < 0) return std::nullopt;
+  return static_cast<std::size_t>(*point);
+}
+
+// A sweep of 7 cases over 11 speeds would otherwise draw 77 history plots, envelopes and
+// mode-shape sets: the per-case sections show the reference point (the baseline scene's own
+// speed, recorded by the writer; the middle point for summaries without it), the sweep
+// section every point.
+void focus_on_the_reference_point(Results& r) {
+  JsonView sweep = r.root["sweep"];
+  if (!sweep.is_object()) return;
+  const auto points = sweep["points"].number().value_or(1.0);
+  const auto ref = static_cast<std::size_t>(
+      sweep["reference_point"].number().value_or(std::floor(points / 2.0)));
+  std::vector<Case> shown;
+  std::string baseline = r.baseline;
+  const Case* old_baseline = r.find_case(r.baseline);
+  const std::string baseline_base =
+      old_baseline ? old_baseline->json["sweep"]["base_case"].string().value_or("") : "";
+  for (const auto& c : r.cases) {
+    const auto p = sweep_point_of(c);
+    if (p && *p != ref) continue;
+    shown.push_back(c);
+    if (p && !baseline_base.empty() &&
+        c.json["sweep"]["base_case"].string().value_or("") == baseline_base)
+      baseline = c.name;
+  }
+  if (shown.empty()) return;
+  JsonView values = shown.front().json["sweep"]["values"];
+  JsonView dims = sweep["dimensions"];
+  for (std::size_t i = 0; i < dims.size(); ++i) {
+    const std::string key = dims.at(i)["key"].text();
+    const std::string v = values[key].text();
+    r.sweep_point +=
+        (r.sweep_point.empty() ? "" : ", ") + (key == "speed_km_h" ? v + " km/h" : key + " " + v);
+  }
+  r.sweep_cases = std::move(r.cases);
+  r.sweep_schemes = r.schemes;
+  r.cases = std::move(shown);
+  r.baseline = baseline;
+  for (auto& s : r.schemes)
+    std::erase_if(s.cases, [&](const std::string& n) { return !r.find_case(n); });
+  std::erase_if(r.schemes, [](const Scheme& s) { return s.cases.empty(); });
+}
+
+}  // namespace
+
 Results load_results(const fs::path& dir) {
   Results r;
   const fs::path summary = dir / "summary.json";
@@ -180,6 +246,7 @@ Results load_results(const fs::path& dir) {
     }
     r.schemes.push_back(std::move(scheme));
   }
+  focus_on_the_reference_point(r);
   // A study without declared schemes is compared as one group of all its cases.
   if (r.is_study() && r.schemes.empty() && r.cases.size() > 1) {
     Scheme all{"all-cases", "All cases against the baseline", {}};

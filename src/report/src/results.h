@@ -55,8 +55,16 @@ struct Results {
   std::vector<std::string> notes;
   std::map<std::string, std::shared_ptr<CsvTable>> histories;
   std::map<std::string, std::string> thumbnails;  ///< data: URIs by still path, made once
+  /// With a [sweep]: every case and scheme of summary.json, while `cases`, `schemes` and
+  /// `baseline` keep only the sweep's reference point, so that every section but the
+  /// sweep's shows one speed rather than each case at every speed. Empty without a sweep.
+  std::vector<Case> sweep_cases;
+  std::vector<Scheme> sweep_schemes;
+  std::string sweep_point;  ///< the reference point's values as shown ("60 km/h")
 
   const Case* find_case(const std::string& name) const;
+  /// find_case, then every sweep point.
+  const Case* find_any_case(const std::string& name) const;
   bool is_study() const { return !baseline.empty() && find_case(baseline) != nullptr; }
   /// The baseline of a study, else the first case.
   const Case& reference_case() const;

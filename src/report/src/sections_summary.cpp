@@ -51,6 +51,11 @@ std::string deck_verdict(const JsonView& deck) {
 std::string section_summary(Results& r) {
   std::string h;
   const Case& base = r.reference_case();
+  if (!r.sweep_point.empty())
+    h += fmt::format(
+        "<p>This summary, like every section but <a href=\"#sweep\">Responses against "
+        "speed</a>, shows the sweep at one point, {}; that section shows every speed.</p>\n",
+        esc(r.sweep_point));
   if (!r.is_study() || r.schemes.empty()) {
     // A single case: its peaks and its comfort, in one paragraph.
     std::string p =
@@ -65,7 +70,7 @@ std::string section_summary(Results& r) {
     if (JsonView d = worst_driver(base); d.exists())
       p += fmt::format(" Driver (ISO 2631-1): a<sub>w</sub> = {} m/s\u00b2, {}.",
                        num_opt(d["weighted_rms_m_s2"].number()), esc(d["reaction"].text()));
-    return p + "</p>\n";
+    return h + p + "</p>\n";
   }
   const auto vbi = rank_schemes(r);
   const auto paper = rank_schemes_by_paper(r);

@@ -45,7 +45,7 @@ std::vector<double> values(const json& curve, const char* measure, const char* f
 std::string base_label(const Results& r, const json& curve) {
   const auto& names = curve["cases"];
   if (names.empty() || names[0].empty()) return curve["base_case"].get<std::string>();
-  const Case* c = r.find_case(names[0][0].get<std::string>());
+  const Case* c = r.find_any_case(names[0][0].get<std::string>());
   std::string label = c ? c->label : curve["base_case"].get<std::string>();
   if (auto at = label.find(" @ "); at != std::string::npos) label.resize(at);
   const std::string group = curve["group"].get<std::string>();
@@ -142,9 +142,14 @@ std::string section_sweep(Results& r) {
   for (std::size_t i = 0; i < dims.size(); ++i) joined += (i ? " &times; " : "") + dims[i];
   html += fmt::format(
       "<p>The sweep runs {} base case{} over {}: {} cases. Each point of a curve pools every "
-      "road realisation at that speed.</p>\n",
+      "road realisation at that speed.{}</p>\n",
       sweep["base_cases"].size(), sweep["base_cases"].size() == 1 ? "" : "s", joined,
-      r.cases.size());
+      r.sweep_cases.empty() ? r.cases.size() : r.sweep_cases.size(),
+      r.sweep_point.empty()
+          ? ""
+          : fmt::format(" The other sections show every case at one point of the sweep, {}; "
+                        "summary.json holds all of them.",
+                        esc(r.sweep_point)));
 
   // The groups of curves drawn together: the baseline with each scheme's cases, or all of
   // them when the study has no schemes.
@@ -160,10 +165,11 @@ std::string section_sweep(Results& r) {
     std::set<std::string> cases;  // generated case names; empty: every curve
   };
   std::vector<Group> groups;
-  if (r.schemes.empty()) {
+  const auto& schemes = r.sweep_schemes.empty() ? r.schemes : r.sweep_schemes;
+  if (schemes.empty()) {
     groups.push_back({"all", "", {}});
   } else {
-    for (const auto& s : r.schemes)
+    for (const auto& s : schemes)
       groups.push_back({s.name, " (" + s.label + ")", {s.cases.begin(), s.cases.end()}});
   }
   std::vector<std::string> probes;

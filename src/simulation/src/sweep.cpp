@@ -263,6 +263,30 @@ std::vector<CaseSpec> expand_sweep(const CaseSpec& base, const SweepSpec& sweep)
   return out;
 }
 
+namespace {
+
+// The first point of `base_name`'s sweep whose first vehicle runs at the base scene's own
+// speed (other swept keys at their first value), else the middle of the sweep: a paper's
+// single-speed case stays the one shown where the sweep is shown at one speed.
+std::size_t reference_point(const StudySpec& study, const std::string& base_name,
+                            const std::vector<CaseSpec>& generated) {
+  const CaseSpec* base = nullptr;
+  for (const auto& c : study.cases)
+    if (c.name == base_name) base = &c;
+  std::size_t points = 0;
+  for (const auto& c : generated)
+    if (c.sweep && c.sweep->base_case == base_name) {
+      ++points;
+      if (base && !base->vehicles.empty() && !c.vehicles.empty() &&
+          std::abs(c.vehicles.front().speed_m_s - base->vehicles.front().speed_m_s) <=
+              1e-9 * base->vehicles.front().speed_m_s)
+        return c.sweep->point;
+    }
+  return points / 2;
+}
+
+}  // namespace
+
 void apply_sweep(StudySpec& study, const SweepSpec& sweep) {
   if (sweep.dimensions.empty()) return;
   std::vector<CaseSpec> cases;
@@ -276,6 +300,7 @@ void apply_sweep(StudySpec& study, const SweepSpec& sweep) {
   }
   for (const auto& d : sweep.dimensions) study.sweep_dimensions.emplace_back(d.key, d.values);
   const std::string base_name = study.is_study ? study.baseline : study.cases.front().name;
+  study.sweep_reference_point = reference_point(study, base_name, cases);
   study.cases = std::move(cases);
   // A sweep is compared point by point (vbi::simulation::run_study pairs each case with
   // the baseline at the same point); the baseline named here is its first point.
@@ -287,7 +312,8 @@ void apply_sweep(StudySpec& study, const SweepSpec& sweep) {
       for (const auto& g : generated.at(n)) names.push_back(g);
     s.cases = names;
   }
-  if (!study.side_by_side.empty()) study.side_by_side = generated.at(study.side_by_side).front();
+  if (!study.side_by_side.empty())
+    study.side_by_side = generated.at(study.side_by_side).at(study.sweep_reference_point);
   // The paper's values belong to its single-speed cases, not to sweep points.
   study.paper_values.clear();
   study.paper_source.clear();
@@ -325,6 +351,7 @@ json sweep_summary(const StudySpec& study, const json& cases) {
   s["dimensions"] = dims;
   s["points"] = points;
   s["base_cases"] = study.sweep_base_cases;
+  s["reference_point"] = study.sweep_reference_point;
   // A curve per base case, per combination of the dimensions other than speed, seed and
   // realisation count, per probe: the seed points at one speed pool their realisations.
   struct Key {

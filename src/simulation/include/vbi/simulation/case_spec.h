@@ -159,6 +159,10 @@ struct StudySpec {
   /// them; empty without a sweep.
   std::vector<std::pair<std::string, std::vector<std::string>>> sweep_dimensions;
   std::vector<std::string> sweep_base_cases;  ///< the cases the sweep was applied to, in order
+  /// The sweep point that stands for the whole sweep where one speed is shown (the side-by-
+  /// side animation, the report's per-case sections): the baseline scene's own speed when
+  /// the sweep contains it, else the middle point.
+  std::size_t sweep_reference_point = 0;
 };
 
 }  // namespace vbi::simulation

@@ -36,6 +36,7 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
                      const BridgeRepresentation& bridge, std::vector<VehicleInstance> vehicles,
                      std::shared_ptr<const road::Profile> road)
     : bridge_(bridge),
+      modal_(dynamic_cast<const ModalBridge*>(&bridge)),
       vehicles_(std::move(vehicles)),
       road_(road),
       bridge_size_(bridge.size()),
@@ -286,7 +287,7 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
   prepare_step(beta_dt2, gamma_dt);
   const int nb = bridge_size_, nv = vehicle_dofs_, nc = channels_.count();
   const Vector* dinv = factors_.bridge->inverse_diagonal();
-  const auto* modal = dynamic_cast<const ModalBridge*>(&bridge_);
+  const ModalBridge* modal = modal_;
 
   // The load-free bridge acceleration a_b0 = A_b^-1 (-(C v + K d)) and the channels'
   // influence G = U^T A_b^-1 U.

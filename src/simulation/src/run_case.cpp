@@ -241,6 +241,7 @@ class MaximaObserver : public integration::StepObserver {
     w_.noalias() = rows_.transpose() * s.d.head(nb);
     v_.noalias() = rows_.transpose() * s.v.head(nb);
     a_.noalias() = rows_.transpose() * s.a.head(nb);
+    last_step_ = s.step;
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const auto i = static_cast<Eigen::Index>(p);
       auto& m = probes_[p];
@@ -261,6 +262,12 @@ class MaximaObserver : public integration::StepObserver {
     }
     if (progress_) progress_(s.step);
   }
+  /// Probe deflection, velocity and acceleration (per probe) of `step`, if that is the last
+  /// step seen; else null.
+  const Eigen::VectorXd* probe_values(long step, int quantity) const {
+    if (step != last_step_) return nullptr;
+    return quantity == 0 ? &w_ : (quantity == 1 ? &v_ : &a_);
+  }
 
  private:
   const coupling::VbiSystem& sys_;
@@ -269,23 +276,29 @@ class MaximaObserver : public integration::StepObserver {
   std::vector<VehicleOutcome>& vehicles_;
   const std::function<void(long)>& progress_;
   Eigen::VectorXd w_, v_, a_;
+  long last_step_ = -1;
 };
 
 class HistoryObserver : public integration::StepObserver {
  public:
+  /// `maxima`: the observer that already formed this step's probe values (notified first on
+  /// every step), or null.
   HistoryObserver(const coupling::VbiSystem& sys, const Eigen::MatrixXd& probe_rows,
-                  History& history)
-      : sys_(sys), rows_(probe_rows), history_(history) {}
+                  const MaximaObserver* maxima, History& history)
+      : sys_(sys), rows_(probe_rows), maxima_(maxima), history_(history) {}
   void on_step(const integration::StepState& s) override {
     const int nb = sys_.bridge_size();
     std::vector<double> row;
     row.reserve(history_.columns.size());
     row.push_back(s.t);
-    for (Eigen::Index p = 0; p < rows_.cols(); ++p) {
-      row.push_back(rows_.col(p).dot(s.d.head(nb)));
-      row.push_back(rows_.col(p).dot(s.v.head(nb)));
-      row.push_back(rows_.col(p).dot(s.a.head(nb)));
-    }
+    // The probe columns are the maxima's products of this step, by index: not formed twice.
+    const Eigen::VectorXd* formed[3] = {nullptr, nullptr, nullptr};
+    if (maxima_)
+      for (int q = 0; q < 3; ++q) formed[q] = maxima_->probe_values(s.step, q);
+    const Eigen::VectorXd* state[3] = {&s.d, &s.v, &s.a};
+    for (Eigen::Index p = 0; p < rows_.cols(); ++p)
+      for (int q = 0; q < 3; ++q)
+        row.push_back(formed[q] ? (*formed[q])[p] : rows_.col(p).dot(state[q]->head(nb)));
     const auto& vehicles = sys_.vehicles();
     for (std::size_t k = 0; k < vehicles.size(); ++k) {
       const int dof = vehicles[k].assembled.main_body_vertical_dof;
@@ -300,6 +313,7 @@ class HistoryObserver : public integration::StepObserver {
  private:
   const coupling::VbiSystem& sys_;
   const Eigen::MatrixXd& rows_;
+  const MaximaObserver* maxima_;
   History& history_;
 };
 
@@ -363,7 +377,7 @@ RealisationResult run_realisation(const PreparedCase& prep, unsigned seed,
   }
 
   MaximaObserver maxima_obs(sys, probe_rows, maxima, out.vehicles, options.on_step);
-  HistoryObserver history_obs(sys, probe_rows, out.history);
+  HistoryObserver history_obs(sys, probe_rows, &maxima_obs, out.history);
   FrameObserver frame_obs(sys, out.frames);
   const long history_every = std::max<long>(1, spec.analysis.output_every);
   const bool envelope = options.record_history && options.record_envelope;

@@ -26,6 +26,8 @@
 
 namespace vbi::coupling {
 
+class ModalBridge;
+
 class VbiSystem : public integration::SecondOrderSystem {
  public:
   /// `road` may be null for a smooth road. The model, deck and bridge must outlive the
@@ -87,6 +89,7 @@ class VbiSystem : public integration::SecondOrderSystem {
   void solve_forces(int na);
 
   const BridgeRepresentation& bridge_;
+  const ModalBridge* modal_;  ///< the bridge if it is modal (its diagonals are read), else null
   std::vector<VehicleInstance> vehicles_;
   std::shared_ptr<const road::Profile> road_;
   int bridge_size_ = 0;

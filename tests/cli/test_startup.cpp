@@ -42,13 +42,35 @@ TEST(CliStartup, ValidateLoadsNeitherMesaNorCholmod) {
   EXPECT_FALSE(loads(r.err, "libcholmod.so.3"));
 }
 
-TEST(CliStartup, NumbersOnlyRunLoadsCholmodButNotMesa) {
+// The paper's two-axle beam (239 DOFs) is below linsolve::CholmodFactor's 2,000-row limit:
+// its factors are Eigen's, so a numbers-only run opens neither Mesa nor CHOLMOD.
+TEST(CliStartup, SmallNumbersOnlyRunLoadsNeitherMesaNorCholmod) {
   TempDir dir;
-  const auto r = run_vbi({"run", (kSource / "scenes/verification/paper-two-axle.toml").string(),
-                          "--out", (dir.path() / "out").string(), "--no-render", "--no-report"},
-                         {"LD_DEBUG=files"});
+  const auto r =
+      run_vbi({"run", (kSource / "scenes/verification/paper-two-axle.toml").string(), "--out",
+               (dir.path() / "out").string(), "--no-render", "--no-report", "--no-cache"},
+              {"LD_DEBUG=files"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(loads(r.err, "libcholmod.so.3"));  // opened on demand, and it works
+  EXPECT_FALSE(loads(r.err, "libcholmod.so.3"));
+  EXPECT_FALSE(loads(r.err, "libopenblas"));
+  EXPECT_FALSE(loads(r.err, "libOSMesa.so.8"));
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.json"));
+}
+
+// The same beam with 400 elements (2,399 DOFs) is above it: CHOLMOD is opened on demand,
+// and it works.
+TEST(CliStartup, LargerNumbersOnlyRunLoadsCholmodButNotMesa) {
+  TempDir dir;
+  std::ifstream in(kSource / "scenes/verification/paper-two-axle.toml");
+  std::string text, line;
+  while (std::getline(in, line)) text += (line == "elements = 40" ? "elements = 400" : line) + "\n";
+  ASSERT_NE(text.find("elements = 400"), std::string::npos);
+  const auto r =
+      run_vbi({"run", dir.write("fine.toml", text).string(), "--out", (dir.path() / "out").string(),
+               "--no-render", "--no-report", "--no-cache"},
+              {"LD_DEBUG=files"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(loads(r.err, "libcholmod.so.3"));
   EXPECT_FALSE(loads(r.err, "libOSMesa.so.8"));
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.json"));
 }

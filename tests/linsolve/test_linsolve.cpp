@@ -89,6 +89,47 @@ TEST(Cholmod, NotPositiveDefiniteNamesTheColumn) {
   EXPECT_FALSE(f.factored());
 }
 
+// Up to 2,000 rows CholmodFactor uses Eigen's simplicial Cholesky (so small models never
+// open CHOLMOD); above, CHOLMOD. Both paths against Eigen's LDL^T, and both report a
+// matrix that is not positive definite with its failing column.
+TEST(Cholmod, AboveTheSmallLimitMatchesSimplicialLdlt) {
+  const int n = 2500;
+  const SparseMatrix A = random_spd(n, 5, 1.0);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, -3.0);
+  CholmodFactor f;
+  f.factor(A);
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(A);
+  ASSERT_EQ(ldlt.info(), Eigen::Success);
+  const Eigen::VectorXd x = f.solve(b), xr = ldlt.solve(b);
+  EXPECT_LT((x - xr).norm() / xr.norm(), 1e-10);
+  Eigen::VectorXd y(n);
+  f.solve(b.data(), y.data());
+  EXPECT_LT((y - x).norm(), 1e-14 * x.norm());
+}
+
+SparseMatrix diagonal_with_negative(int n, int negative) {
+  SparseMatrix A(n, n);
+  for (int i = 0; i < n; ++i) A.insert(i, i) = i == negative ? -1.0 : 1.0 + i % 3;
+  A.makeCompressed();
+  return A;
+}
+
+TEST(Cholmod, NotPositiveDefiniteNamesTheColumnOnBothPaths) {
+  for (const int n : {40, 2500}) {
+    const int bad = n - 7;
+    CholmodFactor f;
+    EXPECT_THROW(f.factor(diagonal_with_negative(n, bad)), SolverError) << n;
+    EXPECT_EQ(f.failed_column(), bad) << n;
+    EXPECT_FALSE(f.factored()) << n;
+    // A refactor to an indefinite matrix of the same pattern reports it the same way.
+    CholmodFactor g;
+    g.factor(diagonal_with_negative(n, -1));
+    EXPECT_THROW(g.refactor(diagonal_with_negative(n, bad)), SolverError) << n;
+    EXPECT_EQ(g.failed_column(), bad) << n;
+    EXPECT_FALSE(g.factored()) << n;
+  }
+}
+
 TEST(Eigen, ShiftInvertLanczosMatchesDenseSolver) {
   // n = 400 is above the dense cut-over, so this runs Spectra with CHOLMOD.
   const int n = 400;

@@ -1,6 +1,8 @@
 #pragma once
 // Sparse Cholesky through SuiteSparse CHOLMOD (supernodal); the factor is kept
-// and reused for any number of right-hand sides.
+// and reused for any number of right-hand sides. Matrices of up to 2,000 rows are factored
+// by Eigen's simplicial Cholesky instead, so that small models never open CHOLMOD
+// (src/linsolve/src/cholmod_factor.cpp says why).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>

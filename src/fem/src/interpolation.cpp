@@ -26,15 +26,23 @@ PointInterpolation beam_point_interpolation(const Model& model, int beam, double
   const detail::BeamFrame frame = detail::beam_frame(model, b);
   const Section& s = model.sections[static_cast<size_t>(b.section)];
   const Eigen::Vector2d phi = detail::shear_parameters(b, s, frame.length);
-  const detail::Matrix12 kl = detail::local_stiffness(s, frame.length, phi);
   // Same chain as the element matrices: node DOFs -> local end DOFs -> releases
-  // condensed -> shape functions -> back to global axes.
-  const detail::Matrix12 chain =
-      detail::release_map(kl, b.release_i, b.release_j) * detail::node_to_local(frame, b);
+  // condensed -> shape functions -> back to global axes. Without moment releases the
+  // release map is the identity, so it (and the stiffness it condenses with) is skipped:
+  // the vehicle's deck points are interpolated thousands of times per run.
+  detail::Matrix12 chain = detail::node_to_local(frame, b);
+  constexpr DofMask kMoments = (1u << kRx) | (1u << kRy) | (1u << kRz);
+  if (((b.release_i | b.release_j) & kMoments) != 0) {
+    const detail::Matrix12 kl = detail::local_stiffness(s, frame.length, phi);
+    chain = (detail::release_map(kl, b.release_i, b.release_j) * chain).eval();
+  }
   Eigen::Matrix<double, 6, 6> to_global = Eigen::Matrix<double, 6, 6>::Zero();
   to_global.topLeftCorner<3, 3>() = frame.R.transpose();
   to_global.bottomRightCorner<3, 3>() = frame.R.transpose();
-  const detail::Matrix6x12 w = to_global * detail::local_shape(frame.length, phi, xi) * chain;
+  // Coefficient-wise products: at 6 x 12 x 12 the blocked matrix-product kernel's packing
+  // costs more than the arithmetic.
+  const detail::Matrix6x12 shape = detail::local_shape(frame.length, phi, xi);
+  const detail::Matrix6x12 w = to_global.lazyProduct(shape).lazyProduct(chain);
 
   PointInterpolation p;
   const double scale = w.cwiseAbs().maxCoeff();

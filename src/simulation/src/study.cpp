@@ -1,5 +1,6 @@
 #include "vbi/simulation/study.h"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -51,7 +52,8 @@ std::string write_history_csv(const History& h) {
   for (const auto& row : h.rows) {
     for (std::size_t i = 0; i < row.size(); ++i) {
       if (i > 0) out.push_back(',');
-      fmt::format_to(std::back_inserter(out), "{:.9g}", row[i]);
+      // Compiled format: the same text, without parsing "{:.9g}" for every value.
+      fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:.9g}"), row[i]);
     }
     out.push_back('\n');
   }
@@ -134,20 +136,22 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
   const long count = std::min<long>(12, modes.shapes_full.cols());
   if (count == 0 || !(deck.x_end > deck.x_start)) return;
   const double y = spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y;
-  std::string csv = "x_m";
-  for (long k = 0; k < count; ++k) csv += fmt::format(",mode_{}", k + 1);
-  csv += '\n';
+  fmt::memory_buffer csv;
+  fmt::format_to(std::back_inserter(csv), "x_m");
+  for (long k = 0; k < count; ++k) fmt::format_to(std::back_inserter(csv), ",mode_{}", k + 1);
+  csv.push_back('\n');
   const int stations = 201;
   for (int i = 0; i < stations; ++i) {
     const double x = deck.x_start + (deck.x_end - deck.x_start) * i / (stations - 1);
     const auto w = fem::deck_point_weights(spec.bridge->model, deck, x, y);
     if (!w.on_deck) continue;
-    csv += fmt::format("{:.4f}", x);
+    fmt::format_to(std::back_inserter(csv), FMT_COMPILE("{:.4f}"), x);
     for (long k = 0; k < count; ++k)
-      csv += fmt::format(",{:.6e}", fem::apply(w.vertical, modes.shapes_full.col(k)));
-    csv += '\n';
+      fmt::format_to(std::back_inserter(csv), FMT_COMPILE(",{:.6e}"),
+                     fem::apply(w.vertical, modes.shapes_full.col(k)));
+    csv.push_back('\n');
   }
-  write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"), csv);
+  write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"), fmt::to_string(csv));
   j["modal"]["deck_shapes_csv"] = "deck-modes/" + spec.name + ".csv";
   j["modal"]["deck_shapes_y_m"] = y;
 }

@@ -19,10 +19,25 @@ option(VBI_WITH_MPI "Build MPI support into vbi run when MPI is found" ON)
 if(VBI_WITH_MPI)
   find_package(MPI COMPONENTS C)
   if(MPI_C_FOUND)
-    target_sources(vbi PRIVATE src/mpi_run.cpp)
-    target_compile_definitions(vbi PRIVATE VBI_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+    # libmpi is opened with dlopen under mpirun only (src/mpi_on_demand.cpp), by its soname:
+    # read from the library CMake found (objdump -p), else the libtool-style file name
+    # (libmpi.so.40.30.4 -> libmpi.so.40).
+    list(GET MPI_C_LIBRARIES 0 _vbi_mpi_lib)
+    file(REAL_PATH "${_vbi_mpi_lib}" _vbi_mpi_real)
+    get_filename_component(_vbi_mpi_soname "${_vbi_mpi_real}" NAME)
+    string(REGEX REPLACE "^(.*\\.so\\.[0-9]+).*$" "\\1" _vbi_mpi_soname "${_vbi_mpi_soname}")
+    if(CMAKE_OBJDUMP)
+      execute_process(COMMAND "${CMAKE_OBJDUMP}" -p "${_vbi_mpi_real}" OUTPUT_VARIABLE _vbi_dump
+                      ERROR_QUIET)
+      if(_vbi_dump MATCHES "SONAME +([^ \n]+)")
+        set(_vbi_mpi_soname "${CMAKE_MATCH_1}")
+      endif()
+    endif()
+    target_sources(vbi PRIVATE src/mpi_run.cpp src/mpi_on_demand.cpp)
+    target_compile_definitions(vbi PRIVATE VBI_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX
+                                           VBI_MPI_LIBRARY="${_vbi_mpi_soname}")
     target_link_libraries(vbi PRIVATE MPI::MPI_C)
-    message(STATUS "vbi: MPI support on (MPI ${MPI_C_VERSION})")
+    message(STATUS "vbi: MPI support on (MPI ${MPI_C_VERSION}, ${_vbi_mpi_soname} opened under mpirun)")
   else()
     message(STATUS "vbi: MPI not found, vbi run is serial under mpirun")
   endif()

@@ -31,6 +31,9 @@ TEST(CliStartup, VersionLoadsNeitherMesaNorCholmod) {
   EXPECT_FALSE(loads(r.err, "libLLVM"));
   EXPECT_FALSE(loads(r.err, "libcholmod.so.3"));
   EXPECT_FALSE(loads(r.err, "libopenblas"));
+  // Open MPI is opened under mpirun only (src/cli/src/mpi_on_demand.cpp).
+  EXPECT_FALSE(loads(r.err, "libmpi"));
+  EXPECT_FALSE(loads(r.err, "libopen-pal"));
 }
 
 TEST(CliStartup, ValidateLoadsNeitherMesaNorCholmod) {
@@ -54,6 +57,7 @@ TEST(CliStartup, SmallNumbersOnlyRunLoadsNeitherMesaNorCholmod) {
   EXPECT_FALSE(loads(r.err, "libcholmod.so.3"));
   EXPECT_FALSE(loads(r.err, "libopenblas"));
   EXPECT_FALSE(loads(r.err, "libOSMesa.so.8"));
+  EXPECT_FALSE(loads(r.err, "libmpi"));  // not started by mpirun
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.json"));
 }
 

@@ -17,6 +17,7 @@
 #include <optional>
 #include <thread>
 
+#include "mpi_on_demand.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
 #include "vbi/core/threads.h"
@@ -75,7 +76,7 @@ void check(int rc, const char* what) {
 }
 
 void send_task(int rank, std::int64_t t) {
-  check(MPI_Send(&t, 1, MPI_INT64_T, rank, kTask, MPI_COMM_WORLD), "MPI_Send");
+  check(MPI_Send(&t, 1, type_int64(), rank, kTask, comm_world()), "MPI_Send");
 }
 
 // Test hook (docs/sweeps-and-clusters.md): VBI_MPI_FAULT=fail:T makes task T throw,
@@ -94,7 +95,7 @@ void inject_fault(std::int64_t t) {
 }  // namespace
 
 bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
+  for (const char* v : {"Ocomm_world()_SIZE", "PMIX_RANK", "PMI_SIZE"})
     if (std::getenv(v) != nullptr) return true;
   return false;
 }
@@ -103,8 +104,8 @@ Session::Session() {
   int provided = 0;
   // Rank 0 solves tasks in a second thread while its main thread alone talks MPI.
   check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  MPI_Comm_rank(comm_world(), &rank_);
+  MPI_Comm_size(comm_world(), &size_);
 }
 
 Session::~Session() { MPI_Finalize(); }
@@ -123,7 +124,7 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
     const std::string dir = cache_dir.string();
     for (int w = 1; w < size_; ++w)
       check(
-          MPI_Send(dir.data(), static_cast<int>(dir.size()), MPI_CHAR, w, kConfig, MPI_COMM_WORLD),
+          MPI_Send(dir.data(), static_cast<int>(dir.size()), type_char(), w, kConfig, comm_world()),
           "MPI_Send");
     std::signal(SIGTERM, on_stop_signal);
     std::signal(SIGINT, on_stop_signal);
@@ -228,16 +229,16 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
       if (local_task.load() != shown_local) show();
       int flag = 0;
       MPI_Status st;
-      check(MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+      check(MPI_Iprobe(MPI_ANY_SOURCE, kResult, comm_world(), &flag, &st), "MPI_Iprobe");
       if (!flag) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
       int n = 0;
-      MPI_Get_count(&st, MPI_BYTE, &n);
+      MPI_Get_count(&st, type_byte(), &n);
       std::string buf(static_cast<std::size_t>(n), '\0');
       const int w = st.MPI_SOURCE;
-      check(MPI_Recv(buf.data(), n, MPI_BYTE, w, kResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+      check(MPI_Recv(buf.data(), n, type_byte(), w, kResult, comm_world(), MPI_STATUS_IGNORE),
             "MPI_Recv");
       auto& q = out[static_cast<std::size_t>(w)];
       std::uint64_t t = 0;
@@ -272,16 +273,16 @@ simulation::TaskExecutor Session::master(const StudySpec& study, fs::path cache_
 void Session::serve(const StudySpec& study, const simulation::StudyOptions& options) {
   use_single_threaded_blas();
   MPI_Status st;
-  check(MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st), "MPI_Probe");
+  check(MPI_Probe(0, MPI_ANY_TAG, comm_world(), &st), "MPI_Probe");
   if (st.MPI_TAG == kTask) {  // released before any task: rank 0 failed early
     std::int64_t v = 0;
-    MPI_Recv(&v, 1, MPI_INT64_T, 0, kTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    MPI_Recv(&v, 1, type_int64(), 0, kTask, comm_world(), MPI_STATUS_IGNORE);
     return;
   }
   int n = 0;
-  MPI_Get_count(&st, MPI_CHAR, &n);
+  MPI_Get_count(&st, type_char(), &n);
   std::string dir(static_cast<std::size_t>(n), '\0');
-  MPI_Recv(dir.data(), n, MPI_CHAR, 0, kConfig, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(dir.data(), n, type_char(), 0, kConfig, comm_world(), MPI_STATUS_IGNORE);
   simulation::StudyOptions o = options;
   o.mode_cache = dir;
   const auto tasks = simulation::study_tasks(study, o);
@@ -293,7 +294,7 @@ void Session::serve(const StudySpec& study, const simulation::StudyOptions& opti
   std::deque<std::size_t> recent;  // least recently used first
   for (;;) {
     std::int64_t t = -1;
-    check(MPI_Recv(&t, 1, MPI_INT64_T, 0, kTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    check(MPI_Recv(&t, 1, type_int64(), 0, kTask, comm_world(), MPI_STATUS_IGNORE), "MPI_Recv");
     if (t < 0) break;
     std::string reply(9, '\0');
     std::memcpy(reply.data() + 1, &t, 8);
@@ -323,8 +324,8 @@ void Session::serve(const StudySpec& study, const simulation::StudyOptions& opti
       reply[0] = 'E';
       reply += e.what();
     }
-    check(MPI_Send(reply.data(), static_cast<int>(reply.size()), MPI_BYTE, 0, kResult,
-                   MPI_COMM_WORLD),
+    check(MPI_Send(reply.data(), static_cast<int>(reply.size()), type_byte(), 0, kResult,
+                   comm_world()),
           "MPI_Send");
   }
 }

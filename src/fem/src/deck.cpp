@@ -34,6 +34,7 @@ LinePoint locate_on_line(const Model& model, const DeckLine& line, double x) {
 
 void add_scaled(DofWeights& out, const DofWeights& in, double scale) {
   if (scale == 0.0) return;
+  out.reserve(out.size() + in.size());
   for (const auto& [dof, w] : in) out.emplace_back(dof, w * scale);
 }
 

@@ -45,6 +45,7 @@ PointInterpolation beam_point_interpolation(const Model& model, int beam, double
   const detail::Matrix6x12 w = to_global.lazyProduct(shape).lazyProduct(chain);
 
   PointInterpolation p;
+  for (auto& component : p.component) component.reserve(12);  // one allocation each
   const double scale = w.cwiseAbs().maxCoeff();
   for (int c = 0; c < 6; ++c)
     for (int k = 0; k < 12; ++k) {

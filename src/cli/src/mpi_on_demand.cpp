@@ -17,6 +17,8 @@
 
 #include "vbi/core/error.h"
 
+#ifdef VBI_MPI_LIBRARY
+
 namespace {
 
 void* library() {
@@ -48,7 +50,7 @@ Function* real(const char* name) {
 
 namespace vbi::cli::mpi {
 
-#ifdef OPEN_MPI
+#if defined(OPEN_MPI)
 // The objects Open MPI's mpi.h names in its OMPI_PREDEFINED_GLOBAL macros.
 MPI_Comm comm_world() {
   static const auto h = static_cast<MPI_Comm>(symbol("ompi_mpi_comm_world"));
@@ -124,3 +126,16 @@ int MPI_Get_count(const MPI_Status* status, MPI_Datatype type, int* count) {
 }
 
 }  // extern "C"
+
+#else  // no MPI library file known to CMake: linked as usual, handles are the macros
+
+namespace vbi::cli::mpi {
+
+MPI_Comm comm_world() { return MPI_COMM_WORLD; }
+MPI_Datatype type_char() { return MPI_CHAR; }
+MPI_Datatype type_byte() { return MPI_BYTE; }
+MPI_Datatype type_int64() { return MPI_INT64_T; }
+
+}  // namespace vbi::cli::mpi
+
+#endif  // VBI_MPI_LIBRARY

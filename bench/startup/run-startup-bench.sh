@@ -66,8 +66,16 @@ def case_argv(vbi, i, extra):
     out = os.path.join(work, f"out{i}")
     return [vbi, "run", case_toml, "--out", out, "--quiet", "--no-render", "--no-report"] + extra, out
 
+def has_cache(vbi):  # a vbi from before the mode cache computes its modes anyway
+    out = subprocess.run([vbi, "run", "--help"], capture_output=True, text=True)
+    return "--no-cache" in out.stdout + out.stderr
+
+cached = {v: has_cache(v) for v in vbis}
 rows = [("version", lambda v, i: ([v, "--version"], None))]
-rows.append(("small", lambda v, i: case_argv(v, i, ["--no-cache"])))
+rows.append(("small", lambda v, i: case_argv(v, i, ["--no-cache"] if cached[v] else [])))
+if warm and not all(cached.values()):
+    print("note: --warm needs a vbi with a mode cache (--cache); skipped", file=sys.stderr)
+    warm = False
 if warm:
     for i, v in enumerate(vbis):  # fill each binary's cache once
         argv, out = case_argv(v, i, ["--cache", os.path.join(work, f"cache{i}")])

@@ -111,16 +111,26 @@ void BM_ArchModesBelow(benchmark::State& state) {
   const double f_max = static_cast<double>(state.range(0));
   const double lambda_max = std::pow(2.0 * std::numbers::pi * f_max, 2);
   Eigen::Index modes = 0;
+  vbi::linsolve::SliceStats stats;
+  vbi::linsolve::SliceOptions options;
+  options.stats = &stats;
   for (auto _ : state) {
     vbi::linsolve::EigenPairs ep =
-        state.range(1) == 0
-            ? single_shift_below(sys, lambda_max)
-            : vbi::linsolve::sliced_eigenpairs(sys.K, sys.M, -1.0, lambda_max, sys.reduced_size());
+        state.range(1) == 0 ? single_shift_below(sys, lambda_max)
+                            : vbi::linsolve::sliced_eigenpairs(sys.K, sys.M, -1.0, lambda_max,
+                                                               sys.reduced_size(), options);
     modes = (ep.values.array() < lambda_max).count();
     benchmark::DoNotOptimize(ep);
   }
   state.counters["modes"] = static_cast<double>(modes);
   state.counters["dofs"] = sys.reduced_size();
+  if (state.range(1) == 1) {
+    // Work per converged mode: what the slicing strategy costs beyond the modes themselves.
+    state.counters["factors"] = stats.factorizations;
+    state.counters["lanczos"] = stats.lanczos_runs;
+    state.counters["solves"] = static_cast<double>(stats.operator_solves);
+    state.counters["careful"] = stats.careful_windows;
+  }
 }
 
 // Spectrum slicing of the arch below f_max with window_modes = arg 1: small windows need

@@ -142,8 +142,16 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
   const double upper = 0.5 * (lam[149] + lam[150]);
   SliceOptions o;
   o.window_modes = 16;  // many windows
+  SliceStats stats;
+  o.stats = &stats;
   const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
   ASSERT_EQ(ep.values.size(), 150);
+  // Simple, well separated eigenvalues: every window is verified by the next shift's
+  // factorization, so there is one factorization per Lanczos run, plus the two at the
+  // interval's ends (the old scheme needed a second one per window, at its cut).
+  EXPECT_EQ(stats.careful_windows, 0);
+  EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2);
+  EXPECT_GT(stats.lanczos_runs, 5);
   const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
   EXPECT_LT((G - Eigen::MatrixXd::Identity(150, 150)).cwiseAbs().maxCoeff(), 1e-8);
   for (int k = 0; k < 150; ++k) EXPECT_NEAR(ep.values[k], lam[k], 1e-8 * lam[k]) << k;
@@ -186,8 +194,13 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
   const double upper = 0.5 * (lambda(levels, k_cluster) + lambda(levels + 1, 1.0));
   SliceOptions o;
   o.window_modes = 16;  // smaller than one level's six copies times three: many windows
+  SliceStats stats;
+  o.stats = &stats;
   const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
   ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
+  // The next shift's count exposes the copies a window missed; those stretches are redone
+  // with a count at the cut and deflation.
+  EXPECT_GT(stats.careful_windows, 0);
   for (int j = 1; j <= levels; ++j)
     for (int c = 0; c < copies; ++c) {
       const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one

@@ -38,7 +38,7 @@ linsolve::EigenPairs solve_pairs(const Model& model, const AssembledModel& sys, 
   // Every parameter the solver sees is in the key; the solver's version too, so a
   // change to it invalidates old entries.
   const std::string request =
-      fmt::format("sliced-lanczos-1 count={} lambda_max={:a} shift={:a}", nev, lambda_max, kShift);
+      fmt::format("sliced-lanczos-2 count={} lambda_max={:a} shift={:a}", nev, lambda_max, kShift);
   std::string key;
   if (cache) {
     key = ModeCache::key(sys.K, sys.M, request);

@@ -174,19 +174,21 @@ class MassProduct {
 struct Window {
   double sigma = 0.0;
   double radius = 0.0;
+  int below = 0;            ///< Sturm count at sigma: eigenvalues below it
   Eigen::VectorXd values;   // ascending
   Eigen::MatrixXd vectors;  // M-orthonormal
 };
 
 class Slicer {
  public:
-  Slicer(const SpMat& K, const SpMat& M) : K_(K), M_(M) {
+  Slicer(const SpMat& K, const SpMat& M, SliceStats& stats) : K_(K), M_(M), stats_(stats) {
     A_ = K - M;  // the pattern of K - sigma M for every sigma (Eigen keeps cancellations)
     A_.makeCompressed();
   }
 
   /// Factors K - sigma M; returns the number of eigenvalues below sigma.
   int factor_at(double sigma) {
+    ++stats_.factorizations;
     assemble(sigma);
     f_.factor(A_);
     return f_.negative_pivots();
@@ -208,9 +210,10 @@ class Slicer {
   Window solve(double sigma, int nev, const Eigen::MatrixXd* deflate) {
     const Eigen::Index n = K_.rows();
     const double step = 1e-7 * std::max(std::abs(sigma), 1.0);
+    int below = 0;
     for (int k = 0;; ++k) {
       try {
-        factor_at(sigma);
+        below = factor_at(sigma);
         break;
       } catch (const SolverError&) {
         if (k == 3) throw;
@@ -225,12 +228,15 @@ class Slicer {
           solver(op, bop, nev, ncv, sigma);
       solver.init();
       solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10, Spectra::SortRule::SmallestAlge);
+      ++stats_.lanczos_runs;
+      stats_.operator_solves += solver.num_operations();
       if (solver.info() == Spectra::CompInfo::Successful) {
         EigenPairs r{solver.eigenvalues(), solver.eigenvectors()};
         normalise(r, M_);
         sort_ascending(r);
         Window w;
         w.sigma = sigma;
+        w.below = below;
         w.values = std::move(r.values);
         w.vectors = std::move(r.vectors);
         w.radius = (w.values.array() - sigma).abs().maxCoeff();
@@ -252,6 +258,7 @@ class Slicer {
 
   const SpMat& K_;
   const SpMat& M_;
+  SliceStats& stats_;
   SpMat A_;
   CholmodLdlt f_;
 };
@@ -348,7 +355,10 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     }
   }
 
-  Slicer slicer(K, M);
+  SliceStats local_stats;
+  SliceStats& stats = options.stats ? *options.stats : local_stats;
+  stats = SliceStats{};
+  Slicer slicer(K, M, stats);
   const int below_lower = slicer.factor_at(lower);
   const bool bounded = std::isfinite(upper);
   const int below_upper =
@@ -360,121 +370,200 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
         fmt::format("asked for {} eigenpairs above {:g} of a {} x {} problem with only {}",
                     max_count, lower, n, n, n - below_lower));
   EigenPairs out;
-  out.values.resize(0);
-  out.vectors.resize(n, 0);
+  out.values.resize(std::max(wanted, 0));
+  out.vectors.resize(n, std::max(wanted, 0));
   if (wanted <= 0) return out;
 
-  std::vector<double> values;
-  std::vector<Eigen::VectorXd> vectors;
-  double b = lower;  // everything in (lower, b) is accepted, nothing at b itself
-  int below_b = below_lower;
+  // Accepted pairs go straight into `out`, in ascending order (the windows move up).
+  int accepted = 0;
+  auto accept = [&](const Window& w, Eigen::Index j) {
+    if (accepted >= wanted) return;  // a count request: the lowest `wanted` are kept
+    out.values[accepted] = w.values[j];
+    out.vectors.col(accepted) = w.vectors.col(j);
+    ++accepted;
+  };
+
+  // Two ways to verify a window. The careful one (Slicer's original scheme) cuts the
+  // window in a spectral gap and factors K - cut M for the Sturm count there. The fast one
+  // saves that factorization: the next window's shift is factored anyway, and its count
+  // verifies the previous window's pairs below the cut together with its own between the
+  // cut and its shift. So everything in (lower, P) is verified, where P is the last shift
+  // whose count matched; the previous window's pairs in (P, b) are pending until the next
+  // shift's count confirms them. Any mismatch (a missed copy of a repeated eigenvalue, or
+  // an eigenvalue too close to a shift to be classified) throws the pending pairs away and
+  // redoes the stretch from P the careful way, which deflates and recounts as needed.
+  double P = lower;
+  int below_P = below_lower;
+  double b = lower;  // the next window must reach down to b
+  Window prev;
+  std::vector<Eigen::Index> pending;  // prev's pairs in (P, b)
+  bool careful = false;
   double offset = 0.0;  // sigma - b of the next window
   const int m = static_cast<int>(std::min<Eigen::Index>(options.window_modes, n / 2));
-  while (static_cast<int>(values.size()) < wanted) {
-    const int remaining = wanted - static_cast<int>(values.size());
+  auto values_in = [](const Window& w, double lo, double hi) {
+    std::vector<Eigen::Index> idx;  // ascending, as w.values is
+    for (Eigen::Index j = 0; j < w.values.size(); ++j)
+      if (w.values[j] > lo && w.values[j] < hi) idx.push_back(j);
+    return idx;
+  };
+  auto fall_back = [&]() {
+    pending.clear();
+    b = P;
+    careful = true;
+    offset = 0.0;
+  };
+  // Cut in a wide relative gap of the found values val(0) < ... < val(p-1) below top,
+  // taking at least `first` of them. Cutting in a gap keeps clusters inside one window (so
+  // the windows' vectors stay M-orthogonal) and K - cut M well away from singular. Of the
+  // gaps at least a quarter as wide as the widest, the highest is taken: a cut near the top
+  // keeps more of the window's converged pairs (36 windows instead of 43 for the arch's 539
+  // modes below 20 Hz, bench_fem BM_ArchSliceWindow). Returns the number taken, or -1.
+  auto choose_cut = [](const Window& w, const std::vector<Eigen::Index>& cand, int first,
+                       double top, double& cut) {
+    const int p = static_cast<int>(cand.size());
+    auto val = [&](int i) { return w.values[cand[static_cast<size_t>(i)]]; };
+    auto rel_gap = [&](int i) {
+      const double lo = val(i - 1);
+      const double hi = i < p ? val(i) : top;
+      if (!real_gap(lo, hi)) return -1.0;
+      return (hi - lo) / std::max({std::abs(lo), std::abs(hi), 1e-300});
+    };
+    double best = -1.0;
+    for (int i = std::max(first, 1); i <= p; ++i) best = std::max(best, rel_gap(i));
+    constexpr double kGapFraction = 0.25;
+    if (best > 0.0)
+      for (int i = p; i >= std::max(first, 1); --i)
+        if (rel_gap(i) >= kGapFraction * best) {
+          cut = 0.5 * (val(i - 1) + (i < p ? val(i) : top));
+          return i;
+        }
+    return -1;
+  };
+
+  while (accepted < wanted) {
+    const int open = wanted - accepted - static_cast<int>(pending.size());
     // A small remainder seen from b needs no more than itself (plus a gap to cut in).
-    const int nev = offset == 0.0 ? std::min(m, remaining + 8) : m;
+    const int nev = offset == 0.0 ? std::min(m, std::max(open, 1) + 8) : m;
     Window w = slicer.solve(b + offset, std::min<int>(nev, static_cast<int>(n / 2)), nullptr);
     if (w.sigma - w.radius >= b) {
       // The window does not reach down to b: move it closer (at b it always reaches).
       offset = offset < 1e-3 * (std::abs(b) + 1.0) ? 0.0 : 0.5 * offset;
       continue;
     }
-    bool accepted = false;
-    for (int pass = 0; pass < 3 && !accepted; ++pass) {
-      const double top = w.sigma + w.radius;
-      std::vector<Eigen::Index> cand;  // found eigenvalues in (b, top), ascending
-      for (Eigen::Index j = 0; j < w.values.size(); ++j)
-        if (w.values[j] > b && w.values[j] < top) cand.push_back(j);
-      // Eigenvalues exactly at top (the farthest found) cannot be trusted as complete.
-      const int p = static_cast<int>(cand.size());
-      auto val = [&](int i) { return w.values[cand[static_cast<size_t>(i)]]; };
+    const double top = w.sigma + w.radius;
 
-      int take = -1;
-      double cut = 0.0;
-      int below_cut = 0;
-      if (bounded) {
-        int in = 0;
-        while (in < p && val(in) < upper) ++in;
-        // The Sturm count at upper is known: when the window holds exactly that many,
-        // they are all of (b, upper).
-        if (below_upper - below_b == in) take = in, cut = upper, below_cut = below_upper;
+    if (!careful) {
+      bool ambiguous = false;  // a found value too close to the shift to classify
+      for (Eigen::Index j = 0; j < w.values.size(); ++j)
+        ambiguous =
+            ambiguous || !real_gap(std::min(w.values[j], w.sigma), std::max(w.values[j], w.sigma));
+      const std::vector<Eigen::Index> to_upper = values_in(w, b, upper);
+      if (bounded && below_upper - below_P == static_cast<int>(pending.size() + to_upper.size())) {
+        // The count at upper confirms every pending and found pair up to it: done.
+        for (Eigen::Index j : pending) accept(prev, j);
+        for (Eigen::Index j : to_upper) accept(w, j);
+        break;
       }
-      if (take < 0 && p == 0) {
-        take = 0, cut = 0.5 * (b + top);
-        below_cut = slicer.count_below(cut, top);
-      } else if (take < 0) {
-        // Cut in a wide relative gap of the upper part; the N-th wanted mode must be below
-        // the cut. Cutting in a gap keeps clusters inside one window (so the windows'
-        // vectors stay M-orthogonal) and K - cut M well away from singular. Of the gaps at
-        // least a quarter as wide as the widest, the highest is taken: a cut near the top
-        // keeps more of the window's converged pairs (36 windows instead of 43 for the
-        // arch's 539 modes below 20 Hz, bench_fem BM_ArchSliceWindow).
-        const int first = remaining <= p ? std::max(remaining, (p + 1) / 2) : (p + 1) / 2;
-        auto rel_gap = [&](int i) {
-          const double lo = val(i - 1);
-          const double hi = i < p ? val(i) : top;
-          if (!real_gap(lo, hi)) return -1.0;
-          return (hi - lo) / std::max({std::abs(lo), std::abs(hi), 1e-300});
-        };
-        double best = -1.0;
-        for (int i = std::max(first, 1); i <= p; ++i) best = std::max(best, rel_gap(i));
-        constexpr double kGapFraction = 0.25;
-        if (best > 0.0)
-          for (int i = p; i >= std::max(first, 1); --i)
-            if (rel_gap(i) >= kGapFraction * best) {
-              take = i;
-              cut = 0.5 * (val(i - 1) + (i < p ? val(i) : top));
-              break;
-            }
-        if (take < 0) break;  // no gap: a wider window is needed
-        below_cut = slicer.count_below(cut, take < p ? val(take) : top);
+      const std::vector<Eigen::Index> low = values_in(w, b, w.sigma);
+      if (ambiguous || (bounded && w.sigma >= upper) ||
+          w.below - below_P != static_cast<int>(pending.size() + low.size())) {
+        fall_back();
+        continue;
       }
-      if (below_cut - below_b == take) {
-        for (int i = 0; i < take; ++i) {
-          values.push_back(val(i));
-          vectors.push_back(w.vectors.col(cand[static_cast<size_t>(i)]));
+      for (Eigen::Index j : pending) accept(prev, j);
+      for (Eigen::Index j : low) accept(w, j);
+      pending.clear();
+      P = w.sigma;
+      below_P = w.below;
+      b = P;
+      if (accepted < wanted) {
+        const std::vector<Eigen::Index> high = values_in(w, w.sigma, top);
+        const int q = static_cast<int>(high.size());
+        const int rest = wanted - accepted;
+        const int first = rest <= q ? std::max(rest, (q + 1) / 2) : (q + 1) / 2;
+        double cut = 0.0;
+        const int take = q == 0 ? -1 : choose_cut(w, high, first, top, cut);
+        if (take > 0 && accepted + take >= wanted) {
+          // The last window of a count request: verify it now rather than by another.
+          const int below_cut = slicer.count_below(cut, take < q ? w.values[high[take]] : top);
+          if (below_cut - below_P == take) {
+            for (int i = 0; i < take; ++i) accept(w, high[static_cast<size_t>(i)]);
+            break;
+          }
+          fall_back();
+          continue;
         }
-        b = cut;
-        below_b = below_cut;
-        accepted = true;
-      } else if (below_cut - below_b > take) {
-        // Lanczos missed some (e.g. copies of a repeated eigenvalue): search again in
-        // the M-complement of what this window found.
-        Window extra = slicer.solve(w.sigma, std::max(8, m / 2), &w.vectors);
-        merge(w, std::move(extra));
-      } else {
-        throw SolverError(fmt::format(
-            "spectrum slicing found {} eigenvalues in ({:g}, {:g}) but the Sturm count is {}", take,
-            b, cut, below_cut - below_b));
+        if (take > 0) {
+          pending.assign(high.begin(), high.begin() + take);
+          b = cut;
+        }
       }
-    }
-    if (!accepted) {
-      if (m >= n / 2)
-        throw SolverError(
-            fmt::format("spectrum slicing could not resolve the eigenvalues above {:g}", b));
-      throw SolverError(fmt::format(
-          "spectrum slicing found no verifiable cut above {:g}; raise window_modes", b));
+      if (accepted >= wanted) break;
+    } else {
+      ++stats.careful_windows;
+      bool verified = false;
+      for (int pass = 0; pass < 3 && !verified; ++pass) {
+        const double w_top = w.sigma + w.radius;
+        const std::vector<Eigen::Index> cand = values_in(w, b, w_top);  // (b, top), ascending
+        // Eigenvalues exactly at top (the farthest found) cannot be trusted as complete.
+        const int p = static_cast<int>(cand.size());
+        const int remaining = wanted - accepted;
+        int take = -1;
+        double cut = 0.0;
+        int below_cut = 0;
+        if (bounded) {
+          int in = 0;
+          while (in < p && w.values[cand[static_cast<size_t>(in)]] < upper) ++in;
+          // The Sturm count at upper is known: when the window holds exactly that many,
+          // they are all of (b, upper).
+          if (below_upper - below_P == in) take = in, cut = upper, below_cut = below_upper;
+        }
+        if (take < 0 && p == 0) {
+          take = 0, cut = 0.5 * (b + w_top);
+          below_cut = slicer.count_below(cut, w_top);
+        } else if (take < 0) {
+          const int first = remaining <= p ? std::max(remaining, (p + 1) / 2) : (p + 1) / 2;
+          take = choose_cut(w, cand, first, w_top, cut);
+          if (take < 0) break;  // no gap: a wider window is needed
+          below_cut =
+              slicer.count_below(cut, take < p ? w.values[cand[static_cast<size_t>(take)]] : w_top);
+        }
+        if (below_cut - below_P == take) {
+          for (int i = 0; i < take; ++i) accept(w, cand[static_cast<size_t>(i)]);
+          b = P = cut;
+          below_P = below_cut;
+          verified = true;
+        } else if (below_cut - below_P > take) {
+          // Lanczos missed some (e.g. copies of a repeated eigenvalue): search again in
+          // the M-complement of what this window found.
+          Window extra = slicer.solve(w.sigma, std::max(8, m / 2), &w.vectors);
+          merge(w, std::move(extra));
+        } else {
+          throw SolverError(fmt::format(
+              "spectrum slicing found {} eigenvalues in ({:g}, {:g}) but the Sturm count is {}",
+              take, b, cut, below_cut - below_P));
+        }
+      }
+      if (!verified) {
+        if (m >= n / 2)
+          throw SolverError(
+              fmt::format("spectrum slicing could not resolve the eigenvalues above {:g}", b));
+        throw SolverError(fmt::format(
+            "spectrum slicing found no verifiable cut above {:g}; raise window_modes", b));
+      }
+      careful = false;
     }
     // Next shift: 0.7 of the window half-width at the density just seen, so its lower
     // reach falls a little below the new b. (At 0.8 about one window in six fell short of
     // b where the spectrum thins and had to be solved again closer.)
     int above = 0;
     for (Eigen::Index j = 0; j < w.values.size(); ++j) above += w.values[j] >= w.sigma ? 1 : 0;
-    const double top = w.sigma + w.radius;
-    const double density =
-        static_cast<double>(std::max(above, 1)) / std::max(top - w.sigma, 1e-300);
+    const double density = static_cast<double>(std::max(above, 1)) / std::max(w.radius, 1e-300);
     offset = 0.7 * 0.5 * static_cast<double>(m) / density;
+    if (!pending.empty()) prev = std::move(w);
   }
-
-  const auto count =
-      static_cast<Eigen::Index>(std::min<size_t>(values.size(), static_cast<size_t>(wanted)));
-  out.values.resize(count);
-  out.vectors.resize(n, count);
-  for (Eigen::Index j = 0; j < count; ++j) {
-    out.values[j] = values[static_cast<size_t>(j)];
-    out.vectors.col(j) = vectors[static_cast<size_t>(j)];
-  }
+  if (accepted < wanted)
+    throw SolverError(fmt::format("spectrum slicing found {} of {} eigenpairs", accepted, wanted));
   return out;
 }
 

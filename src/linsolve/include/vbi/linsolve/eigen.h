@@ -17,9 +17,18 @@ struct EigenPairs {
 EigenPairs lowest_eigenpairs(const Eigen::SparseMatrix<double>& K,
                              const Eigen::SparseMatrix<double>& M, int count, double shift);
 
+/// Work counts of one sliced solve (for benchmarks: how much is done per converged mode).
+struct SliceStats {
+  int factorizations = 0;    ///< L D L^T factorizations of K - sigma M
+  int lanczos_runs = 0;      ///< shift-invert Lanczos runs (windows and their retries)
+  long operator_solves = 0;  ///< applications of (K - sigma M)^-1 M inside Lanczos
+  int careful_windows = 0;   ///< windows verified by a count at their own cut
+};
+
 struct SliceOptions {
   int window_modes = 24;            ///< eigenpairs per shift-invert window, >= 8
   int slice_threshold_modes = 100;  ///< lowest_eigenpairs slices above this count, >= 1
+  SliceStats* stats = nullptr;      ///< when set, filled with the solve's work counts
 };
 
 /// Spectrum slicing: the lowest `max_count` (>= 1) eigenpairs with lower < lambda < upper

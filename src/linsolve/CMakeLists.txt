@@ -2,4 +2,4 @@
 vbi_add_module(linsolve
   SOURCES src/cholmod_factor.cpp src/cholmod_session.cpp src/eigen.cpp src/ldlt_factor.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS SuiteSparse::CHOLMOD Spectra::Spectra vbi::core)
+  PRIVATE_DEPS SuiteSparse::CHOLMOD Spectra::Spectra vbi::core TBB::tbb)

@@ -144,17 +144,22 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
   o.window_modes = 16;  // many windows
   SliceStats stats;
   o.stats = &stats;
-  const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
-  ASSERT_EQ(ep.values.size(), 150);
-  // Simple, well separated eigenvalues: every window is verified by the next shift's
-  // factorization, so there is one factorization per Lanczos run, plus the two at the
-  // interval's ends (the old scheme needed a second one per window, at its cut).
-  EXPECT_EQ(stats.careful_windows, 0);
-  EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2);
-  EXPECT_GT(stats.lanczos_runs, 5);
-  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
-  EXPECT_LT((G - Eigen::MatrixXd::Identity(150, 150)).cwiseAbs().maxCoeff(), 1e-8);
-  for (int k = 0; k < 150; ++k) EXPECT_NEAR(ep.values[k], lam[k], 1e-8 * lam[k]) << k;
+  for (const int split : {0, 100}) {  // one interval; two halves solved concurrently
+    o.parallel_min_modes = split;
+    const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
+    ASSERT_EQ(ep.values.size(), 150) << split;
+    if (split == 0) {
+      // Simple, well separated eigenvalues: every window is verified by the next shift's
+      // factorization, so there is one factorization per Lanczos run, plus the two at the
+      // interval's ends (the old scheme needed a second one per window, at its cut).
+      EXPECT_EQ(stats.careful_windows, 0);
+      EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2);
+      EXPECT_GT(stats.lanczos_runs, 5);
+    }
+    const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+    EXPECT_LT((G - Eigen::MatrixXd::Identity(150, 150)).cwiseAbs().maxCoeff(), 1e-8) << split;
+    for (int k = 0; k < 150; ++k) EXPECT_NEAR(ep.values[k], lam[k], 1e-8 * lam[k]) << k;
+  }
   // A count request (no upper bound) gives the same lowest pairs.
   const EigenPairs lo =
       sliced_eigenpairs(K, M, -0.1, std::numeric_limits<double>::infinity(), 90, o);
@@ -196,22 +201,26 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
   o.window_modes = 16;  // smaller than one level's six copies times three: many windows
   SliceStats stats;
   o.stats = &stats;
-  const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
-  ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
-  // The next shift's count exposes the copies a window missed; those stretches are redone
-  // with a count at the cut and deflation.
-  EXPECT_GT(stats.careful_windows, 0);
-  for (int j = 1; j <= levels; ++j)
-    for (int c = 0; c < copies; ++c) {
-      const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one
-      const double ref = lambda(j, c == copies - 1 ? k_cluster : 1.0);
-      EXPECT_NEAR(ep.values[idx], ref, 1e-10 * ref) << "level " << j << " copy " << c;
+  for (const int split : {0, 100}) {  // one interval; two halves solved concurrently
+    o.parallel_min_modes = split;
+    SCOPED_TRACE(split);
+    const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
+    ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
+    // The next shift's count exposes the copies a window missed; those stretches are redone
+    // with a count at the cut and deflation.
+    EXPECT_GT(stats.careful_windows, 0);
+    for (int j = 1; j <= levels; ++j)
+      for (int c = 0; c < copies; ++c) {
+        const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one
+        const double ref = lambda(j, c == copies - 1 ? k_cluster : 1.0);
+        EXPECT_NEAR(ep.values[idx], ref, 1e-10 * ref) << "level " << j << " copy " << c;
+      }
+    const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+    EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-8);
+    for (Eigen::Index m = 0; m < ep.values.size(); ++m) {
+      const Eigen::VectorXd v = ep.vectors.col(m);
+      EXPECT_LT((K * v - ep.values[m] * (M * v)).norm(), 1e-8 * (K * v).norm()) << m;
     }
-  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
-  EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-8);
-  for (Eigen::Index m = 0; m < ep.values.size(); ++m) {
-    const Eigen::VectorXd v = ep.vectors.col(m);
-    EXPECT_LT((K * v - ep.values[m] * (M * v)).norm(), 1e-8 * (K * v).norm()) << m;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <fmt/format.h>
+#include <tbb/parallel_invoke.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -195,7 +196,9 @@ class Slicer {
   }
 
   /// Inertia at x, nudged inside [x, x_hi) when K - x M happens to be singular.
-  int count_below(double x, double x_hi) {
+  int count_below(double x, double x_hi) { return count_at(x, x_hi); }
+  /// As count_below, and x becomes the point actually factored.
+  int count_at(double& x, double x_hi) {
     for (int k = 0; k < 4; ++k) {
       try {
         return factor_at(x);
@@ -281,6 +284,10 @@ bool real_gap(double a, double b) {
   return b - a > 1e-8 * std::max({std::abs(a), std::abs(b), 1e-300});
 }
 
+/// One interval's slicing (the body of sliced_eigenpairs, which may split the interval).
+EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double upper, int max_count,
+                          const SliceOptions& options, SliceStats& stats);
+
 }  // namespace
 
 EigenPairs single_shift_eigenpairs(const SpMat& K, const SpMat& M, int count, double shift) {
@@ -358,6 +365,68 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
   SliceStats local_stats;
   SliceStats& stats = options.stats ? *options.stats : local_stats;
   stats = SliceStats{};
+  if (!std::isfinite(upper) || options.parallel_min_modes <= 0)
+    return slice_interval(K, M, lower, upper, max_count, options, stats);
+
+  // Two halves solved concurrently (through the caller's TBB arena, so `--jobs 1` stays on
+  // one thread): each is sliced and Sturm-checked on its own, between lower, a split point
+  // and upper. The split depends only on K, M and the interval, never on the thread count,
+  // so the pairs are the same however many threads run them.
+  Slicer probe(K, M, stats);
+  const int below_lower = probe.factor_at(lower);
+  double top = upper;
+  const int below_upper = probe.count_at(top, upper + 1e-9 * std::max(std::abs(upper), 1.0));
+  const int total = below_upper - below_lower;
+  if (total > max_count || total < options.parallel_min_modes)
+    return slice_interval(K, M, lower, upper, max_count, options, stats);
+  // Half the count below the split. Slender structures have N(lambda) close to linear in
+  // sqrt(lambda) (modes evenly spaced in frequency, as for a beam: f_j ~ j^2 bending, j
+  // axial, with the mix of both here), so the point is sought by regula falsi on
+  // s = sqrt(lambda - lower) between the two known counts; a count within 10 % of the
+  // half is enough, as the halves need not be equal for the result, only for the balance.
+  double s_lo = 0.0, s_hi = std::sqrt(upper - lower);
+  int c_lo = 0, c_hi = total;
+  double mid = 0.0;
+  int below_mid = 0;
+  for (int it = 0; it < 4; ++it) {
+    const double t = (0.5 * total - c_lo) / std::max(c_hi - c_lo, 1);
+    const double s_mid = s_lo + std::clamp(t, 0.1, 0.9) * (s_hi - s_lo);
+    mid = lower + s_mid * s_mid;
+    below_mid = probe.count_at(mid, upper) - below_lower;
+    if (std::abs(below_mid - 0.5 * total) <= 0.1 * total) break;
+    if (below_mid < 0.5 * total)
+      s_lo = std::sqrt(mid - lower), c_lo = below_mid;
+    else
+      s_hi = std::sqrt(mid - lower), c_hi = below_mid;
+  }
+  if (below_mid <= 0 || below_mid >= total)
+    return slice_interval(K, M, lower, upper, max_count, options, stats);
+  EigenPairs parts[2];
+  SliceStats part_stats[2];
+  tbb::parallel_invoke(
+      [&] { parts[0] = slice_interval(K, M, lower, mid, max_count, options, part_stats[0]); },
+      [&] { parts[1] = slice_interval(K, M, mid, upper, max_count, options, part_stats[1]); });
+  for (const SliceStats& p : part_stats) {
+    stats.factorizations += p.factorizations;
+    stats.lanczos_runs += p.lanczos_runs;
+    stats.operator_solves += p.operator_solves;
+    stats.careful_windows += p.careful_windows;
+  }
+  EigenPairs out;
+  const Eigen::Index n0 = parts[0].values.size(), n1 = parts[1].values.size();
+  out.values.resize(n0 + n1);
+  out.values << parts[0].values, parts[1].values;
+  out.vectors.resize(n, n0 + n1);
+  out.vectors.leftCols(n0) = parts[0].vectors;
+  out.vectors.rightCols(n1) = parts[1].vectors;
+  return out;
+}
+
+namespace {
+
+EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double upper, int max_count,
+                          const SliceOptions& options, SliceStats& stats) {
+  const Eigen::Index n = K.rows();
   Slicer slicer(K, M, stats);
   const int below_lower = slicer.factor_at(lower);
   const bool bounded = std::isfinite(upper);
@@ -502,7 +571,7 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     } else {
       ++stats.careful_windows;
       bool verified = false;
-      for (int pass = 0; pass < 3 && !verified; ++pass) {
+      for (int pass = 0; pass < 6 && !verified; ++pass) {
         const double w_top = w.sigma + w.radius;
         const std::vector<Eigen::Index> cand = values_in(w, b, w_top);  // (b, top), ascending
         // Eigenvalues exactly at top (the farthest found) cannot be trusted as complete.
@@ -535,8 +604,11 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
           verified = true;
         } else if (below_cut - below_P > take) {
           // Lanczos missed some (e.g. copies of a repeated eigenvalue): search again in
-          // the M-complement of what this window found.
-          Window extra = slicer.solve(w.sigma, std::max(8, m / 2), &w.vectors);
+          // the M-complement of what this window found, for at least as many as missing.
+          const int missing = below_cut - below_P - take;
+          Window extra = slicer.solve(
+              w.sigma, std::min<int>(std::max({8, m / 2, missing + 4}), static_cast<int>(n / 2)),
+              &w.vectors);
           merge(w, std::move(extra));
         } else {
           throw SolverError(fmt::format(
@@ -566,5 +638,7 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     throw SolverError(fmt::format("spectrum slicing found {} of {} eigenpairs", accepted, wanted));
   return out;
 }
+
+}  // namespace
 
 }  // namespace vbi::linsolve

@@ -28,7 +28,10 @@ struct SliceStats {
 struct SliceOptions {
   int window_modes = 24;            ///< eigenpairs per shift-invert window, >= 8
   int slice_threshold_modes = 100;  ///< lowest_eigenpairs slices above this count, >= 1
-  SliceStats* stats = nullptr;      ///< when set, filled with the solve's work counts
+  /// An interval holding at least this many eigenvalues (all wanted) is split in two
+  /// halves sliced concurrently, in the caller's TBB arena; 0 or less: never split.
+  int parallel_min_modes = 150;
+  SliceStats* stats = nullptr;  ///< when set, filled with the solve's work counts
 };
 
 /// Spectrum slicing: the lowest `max_count` (>= 1) eigenpairs with lower < lambda < upper

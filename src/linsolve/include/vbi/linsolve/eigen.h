@@ -36,9 +36,10 @@ struct SliceOptions {
 
 /// Spectrum slicing: the lowest `max_count` (>= 1) eigenpairs with lower < lambda < upper
 /// (upper may be +infinity). Each window factors K - sigma M = L D L^T at its own shift
-/// and runs shift-invert Lanczos there; the windows are cut in spectral gaps and every cut
-/// is checked against the Sturm count (negative pivots of D), so no mode is lost or
-/// repeated. K - lower M and K - upper M must be nonsingular.
+/// and runs shift-invert Lanczos there; the windows are cut in spectral gaps, and the
+/// pairs found between two factored points (shifts, or a cut where a window needs its own
+/// count) are checked against the Sturm counts there (negative pivots of D), so no mode is
+/// lost or repeated. K - lower M and K - upper M must be nonsingular.
 EigenPairs sliced_eigenpairs(const Eigen::SparseMatrix<double>& K,
                              const Eigen::SparseMatrix<double>& M, double lower, double upper,
                              int max_count, const SliceOptions& options = {});

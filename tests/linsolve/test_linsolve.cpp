@@ -89,6 +89,47 @@ TEST(Cholmod, NotPositiveDefiniteNamesTheColumn) {
   EXPECT_FALSE(f.factored());
 }
 
+// Up to 2,000 rows CholmodFactor uses Eigen's simplicial Cholesky (so small models never
+// open CHOLMOD); above, CHOLMOD. Both paths against Eigen's LDL^T, and both report a
+// matrix that is not positive definite with its failing column.
+TEST(Cholmod, AboveTheSmallLimitMatchesSimplicialLdlt) {
+  const int n = 2500;
+  const SparseMatrix A = random_spd(n, 5, 1.0);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, -3.0);
+  CholmodFactor f;
+  f.factor(A);
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(A);
+  ASSERT_EQ(ldlt.info(), Eigen::Success);
+  const Eigen::VectorXd x = f.solve(b), xr = ldlt.solve(b);
+  EXPECT_LT((x - xr).norm() / xr.norm(), 1e-10);
+  Eigen::VectorXd y(n);
+  f.solve(b.data(), y.data());
+  EXPECT_LT((y - x).norm(), 1e-14 * x.norm());
+}
+
+SparseMatrix diagonal_with_negative(int n, int negative) {
+  SparseMatrix A(n, n);
+  for (int i = 0; i < n; ++i) A.insert(i, i) = i == negative ? -1.0 : 1.0 + i % 3;
+  A.makeCompressed();
+  return A;
+}
+
+TEST(Cholmod, NotPositiveDefiniteNamesTheColumnOnBothPaths) {
+  for (const int n : {40, 2500}) {
+    const int bad = n - 7;
+    CholmodFactor f;
+    EXPECT_THROW(f.factor(diagonal_with_negative(n, bad)), SolverError) << n;
+    EXPECT_EQ(f.failed_column(), bad) << n;
+    EXPECT_FALSE(f.factored()) << n;
+    // A refactor to an indefinite matrix of the same pattern reports it the same way.
+    CholmodFactor g;
+    g.factor(diagonal_with_negative(n, -1));
+    EXPECT_THROW(g.refactor(diagonal_with_negative(n, bad)), SolverError) << n;
+    EXPECT_EQ(g.failed_column(), bad) << n;
+    EXPECT_FALSE(g.factored()) << n;
+  }
+}
+
 TEST(Eigen, ShiftInvertLanczosMatchesDenseSolver) {
   // n = 400 is above the dense cut-over, so this runs Spectra with CHOLMOD.
   const int n = 400;
@@ -142,11 +183,24 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
   const double upper = 0.5 * (lam[149] + lam[150]);
   SliceOptions o;
   o.window_modes = 16;  // many windows
-  const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
-  ASSERT_EQ(ep.values.size(), 150);
-  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
-  EXPECT_LT((G - Eigen::MatrixXd::Identity(150, 150)).cwiseAbs().maxCoeff(), 1e-8);
-  for (int k = 0; k < 150; ++k) EXPECT_NEAR(ep.values[k], lam[k], 1e-8 * lam[k]) << k;
+  SliceStats stats;
+  o.stats = &stats;
+  for (const int split : {0, 100}) {  // one interval; two halves solved concurrently
+    o.parallel_min_modes = split;
+    const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
+    ASSERT_EQ(ep.values.size(), 150) << split;
+    if (split == 0) {
+      // Simple, well separated eigenvalues: every window is verified by the next shift's
+      // factorization, so there is one factorization per Lanczos run, plus the two at the
+      // interval's ends (the old scheme needed a second one per window, at its cut).
+      EXPECT_EQ(stats.careful_windows, 0);
+      EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2);
+      EXPECT_GT(stats.lanczos_runs, 5);
+    }
+    const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+    EXPECT_LT((G - Eigen::MatrixXd::Identity(150, 150)).cwiseAbs().maxCoeff(), 1e-8) << split;
+    for (int k = 0; k < 150; ++k) EXPECT_NEAR(ep.values[k], lam[k], 1e-8 * lam[k]) << k;
+  }
   // A count request (no upper bound) gives the same lowest pairs.
   const EigenPairs lo =
       sliced_eigenpairs(K, M, -0.1, std::numeric_limits<double>::infinity(), 90, o);
@@ -186,19 +240,28 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
   const double upper = 0.5 * (lambda(levels, k_cluster) + lambda(levels + 1, 1.0));
   SliceOptions o;
   o.window_modes = 16;  // smaller than one level's six copies times three: many windows
-  const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
-  ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
-  for (int j = 1; j <= levels; ++j)
-    for (int c = 0; c < copies; ++c) {
-      const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one
-      const double ref = lambda(j, c == copies - 1 ? k_cluster : 1.0);
-      EXPECT_NEAR(ep.values[idx], ref, 1e-10 * ref) << "level " << j << " copy " << c;
+  SliceStats stats;
+  o.stats = &stats;
+  for (const int split : {0, 100}) {  // one interval; two halves solved concurrently
+    o.parallel_min_modes = split;
+    SCOPED_TRACE(split);
+    const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
+    ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
+    // The next shift's count exposes the copies a window missed; those stretches are redone
+    // with a count at the cut and deflation.
+    EXPECT_GT(stats.careful_windows, 0);
+    for (int j = 1; j <= levels; ++j)
+      for (int c = 0; c < copies; ++c) {
+        const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one
+        const double ref = lambda(j, c == copies - 1 ? k_cluster : 1.0);
+        EXPECT_NEAR(ep.values[idx], ref, 1e-10 * ref) << "level " << j << " copy " << c;
+      }
+    const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+    EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-8);
+    for (Eigen::Index m = 0; m < ep.values.size(); ++m) {
+      const Eigen::VectorXd v = ep.vectors.col(m);
+      EXPECT_LT((K * v - ep.values[m] * (M * v)).norm(), 1e-8 * (K * v).norm()) << m;
     }
-  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
-  EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-8);
-  for (Eigen::Index m = 0; m < ep.values.size(); ++m) {
-    const Eigen::VectorXd v = ep.vectors.col(m);
-    EXPECT_LT((K * v - ep.values[m] * (M * v)).norm(), 1e-8 * (K * v).norm()) << m;
   }
 }
 

@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "modal_kernels.h"
+#include "vbi/core/simd.h"
 
 namespace {
 
@@ -23,6 +26,21 @@ std::vector<double> random_vector(std::mt19937& g, int n) {
   std::vector<double> v(static_cast<std::size_t>(n));
   for (double& x : v) x = u(g);
   return v;
+}
+
+// VBI_SIMD caps the variants (ctest runs this file at avx2 and at baseline too): the level
+// in use must not exceed the cap, or those runs would test the widest variants again.
+TEST(ModalKernels, TheLevelInUseRespectsVbiSimd) {
+  using vbi::core::SimdLevel;
+  const char* cap = std::getenv("VBI_SIMD");
+  const SimdLevel level = vbi::core::simd_level();
+  if (cap == nullptr) GTEST_SKIP() << "running at " << vbi::core::simd_level_name(level);
+  const std::string c(cap);
+  if (c == "baseline") {
+    EXPECT_EQ(level, SimdLevel::baseline);
+  } else if (c == "avx2") {
+    EXPECT_LE(static_cast<int>(level), static_cast<int>(SimdLevel::avx2));
+  }
 }
 
 TEST(ModalKernels, HornerDotsMatchTheCubicAndItsSlope) {

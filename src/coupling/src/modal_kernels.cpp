@@ -1,5 +1,7 @@
 #include "modal_kernels.h"
 
+#include "vbi/core/simd.h"
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define VBI_X86_DISPATCH 1
@@ -366,33 +368,12 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   gram_tile_body(n, a, b, dinv, t, vec_end);
 }
 
-bool detect_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-}
-bool detect_avx512() {
-  __builtin_cpu_init();
-  return detect_avx2() && __builtin_cpu_supports("avx512f");
-}
-#else
-bool detect_avx2() { return false; }
-bool detect_avx512() { return false; }
 #endif
 
-// Decided once (a function-local static: thread-safe initialisation, no mutable state).
-bool avx2() {
-  static const bool yes = detect_avx2();
-  return yes;
-}
-bool avx512() {
-  static const bool yes = detect_avx512();
-  return yes;
-}
+bool avx2() { return core::simd_level() >= core::SimdLevel::avx2; }
+bool avx512() { return core::simd_level() >= core::SimdLevel::avx512; }
 
 }  // namespace
-
-bool using_avx2() { return avx2(); }
-bool using_avx512() { return avx512(); }
 
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
                  double s, const double* d, const double* v, const double* a, double* u,

@@ -35,9 +35,4 @@ void weighted_block(int n, const double* const* a, const double* const* b, const
 void add_cubic_rows(int n, int nterms, const double* const* rows, const double* c, double* out,
                     long ld);
 
-/// Whether the AVX2+FMA (or wider) variants are in use on this machine.
-bool using_avx2();
-/// Whether the AVX-512F variants are in use on this machine.
-bool using_avx512();
-
 }  // namespace vbi::coupling::kernels

@@ -1,5 +1,7 @@
 #include "envelope_kernels.h"
 
+#include "vbi/core/simd.h"
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define VBI_X86_DISPATCH 1
@@ -77,20 +79,9 @@ void tile_default(int n, const float* const* a, const float* const* b, float* t)
   tile_body(n, a, b, t, vec_end);
 }
 
-int detect_level() {
-  __builtin_cpu_init();
-  if (!(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) return 0;
-  return __builtin_cpu_supports("avx512f") ? 2 : 1;
-}
-#else
-int detect_level() { return 0; }
 #endif
 
-// Decided once (a function-local static: thread-safe initialisation, no mutable state).
-int level() {
-  static const int l = detect_level();
-  return l;
-}
+int level() { return static_cast<int>(core::simd_level()); }
 
 }  // namespace
 

@@ -7,11 +7,15 @@
 //                --benchmark_report_aggregates_only=true
 // Counters: triangles drawn per frame, PNG bytes.
 #include <benchmark/benchmark.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "scenes.h"
 #include "vbi/render/png.h"
@@ -88,6 +92,8 @@ ArchFrame& arch() {
 
 Renderer& arch_renderer() {
   static Renderer r(arch().bridge.model, arch().bridge.deck, arch().settings(), 2000);
+  static const bool warm = (r.draw(arch().frame), true);  // shader variants compiled
+  (void)warm;
   return r;
 }
 
@@ -101,13 +107,16 @@ void BM_ArchBuildGeometry(benchmark::State& state) {
   }
   state.counters["triangles"] = static_cast<double>(triangles);
 }
-// range(0): MSAA samples, range(1): 1 with the truck inset (a second draw), 0 without.
+// range(0): MSAA samples, range(1): 1 with the truck inset (a second draw), 0 without;
+// range(2): 0 at 960x540, 1 at 1920x1080, 2 at 480x270.
 void BM_ArchDraw(benchmark::State& state) {
   auto s = arch().settings();
   s.msaa = static_cast<int>(state.range(0));
   s.inset = state.range(1) == 1;
-  if (state.range(2) > 0) s.width = 1920, s.height = 1080;
+  if (state.range(2) == 1) s.width = 1920, s.height = 1080;
+  if (state.range(2) == 2) s.width = 480, s.height = 270;
   Renderer r(arch().bridge.model, arch().bridge.deck, s, 2000);
+  r.draw(arch().frame);  // llvmpipe compiles its shader variants on the first draw
   for (auto _ : state) r.draw(arch().frame);
 }
 void BM_ArchReadBack(benchmark::State& state) {
@@ -130,6 +139,40 @@ void BM_ArchFullFrame(benchmark::State& state) {
   for (auto _ : state) write_png(path, r.render(arch().frame));
   std::filesystem::remove(path);
 }
+// 16 arch frames (render with the inset, PNG) over range(0) TBB workers, one renderer per
+// worker made once, as media::render_outputs does; frames_per_s is the wall-clock rate.
+void BM_ArchFramesOverCores(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  constexpr int kFrames = 16;
+  tbb::enumerable_thread_specific<std::optional<Renderer>> renderers;
+  const auto dir = std::filesystem::temp_directory_path() / "vbi_bench_arch_frames";
+  // Renderers are made (and their shaders compiled) before timing starts.
+  tbb::parallel_for(0, 2 * threads, [&](int) {
+    auto& r = renderers.local();
+    if (!r) r.emplace(arch().bridge.model, arch().bridge.deck, arch().settings(), 2000.0);
+    r->draw(arch().frame);
+  });
+  for (auto _ : state) {
+    tbb::parallel_for(0, kFrames, [&](int k) {
+      auto& r = renderers.local();
+      if (!r) r.emplace(arch().bridge.model, arch().bridge.deck, arch().settings(), 2000.0);
+      write_png(dir / ("frame_" + std::to_string(k) + ".png"), r->render(arch().frame));
+    });
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+}
+// A renderer's start-up and its first frame: copying the model, preparing members, an
+// OSMesa context with its shaders compiled, and llvmpipe's JIT of the shader variants that
+// the first draw needs (paid per worker and per still).
+void BM_ArchFirstFrame(benchmark::State& state) {
+  for (auto _ : state) {
+    Renderer r(arch().bridge.model, arch().bridge.deck, arch().settings(), 2000);
+    benchmark::DoNotOptimize(r.render(arch().frame));
+  }
+}
 // A renderer's start-up: copying the model, preparing members, an OSMesa context with
 // its shaders compiled (paid per worker and per still).
 void BM_ArchRendererSetup(benchmark::State& state) {
@@ -139,17 +182,40 @@ void BM_ArchRendererSetup(benchmark::State& state) {
   }
 }
 
+// Process CPU time (every llvmpipe thread included) is the column that matters on a
+// shared machine: the frames run two at a time on two cores, so wall ~ CPU / 2.
 BENCHMARK(BM_ArchBuildGeometry)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ArchDraw)
     ->Args({4, 1, 0})
     ->Args({4, 0, 0})
+    ->Args({1, 1, 0})
+    ->Args({2, 0, 0})
     ->Args({1, 0, 0})
     ->Args({1, 0, 1})
+    ->Args({4, 0, 2})
+    ->Args({1, 0, 2})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_ArchReadBack)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ArchPng)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ArchFullFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ArchRendererSetup)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_ArchFullFrame)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_ArchFramesOverCores)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(2);
+BENCHMARK(BM_ArchFirstFrame)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK(BM_ArchRendererSetup)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace

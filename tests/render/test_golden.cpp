@@ -242,5 +242,30 @@ TEST(Golden, FramesAreDeterministic) {
   EXPECT_EQ(first.rgba, b.render(f).rgba);
 }
 
+// An engine handed on through a pool draws exactly what a fresh one draws, whatever the
+// renderer before it drew (another camera, the strip's scissor, another glyph atlas).
+TEST(Golden, EngineFromAPoolDrawsTheSameBytesAsAFreshOne) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  const auto f = annotated_frame(scene, car, 22);
+  auto tracking = settings(160, 90, "tracking");
+  tracking.strip = true;
+  tracking.title_lines = 1;
+  const auto wide = settings(160, 90, "three-quarter");
+  Image fresh;
+  {
+    Renderer r(scene.model, scene.deck, wide, 50);
+    fresh = r.render(f);
+  }
+  EnginePool pool;
+  {
+    Renderer first(scene.model, scene.deck, tracking, 80, &pool);
+    first.render(f);
+  }
+  Renderer second(scene.model, scene.deck, wide, 50, &pool);
+  EXPECT_EQ(pool.made(), 1);  // the second renderer took the first one's engine
+  EXPECT_EQ(second.render(f).rgba, fresh.rgba);
+}
+
 }  // namespace
 }  // namespace vbi::render

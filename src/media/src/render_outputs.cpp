@@ -357,6 +357,10 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     side_times = frame_times(baseline->c->spec->render, *baseline);
     total += side_times.size();
   }
+  // Every renderer below takes its OSMesa engines from here and gives them back: a new
+  // context costs more than a frame (see render::EnginePool), and there are dozens of
+  // renderers (a still each, a poster each, a set per worker and animation).
+  render::EnginePool pool;
   Progress progress("rendering", static_cast<double>(std::max<std::size_t>(total, 1)));
   std::atomic<std::size_t> done{0};
   bool notice_shown = false;
@@ -379,7 +383,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
       const CaseDraw& d = cases[jobs[j].first];
       const auto& spec = *d.c->spec;
       auto settings = settings_for(spec.render, jobs[j].second, colour_range);
-      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
+      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification, &pool);
       auto s = state_at(d, d.peak_time);
       s.note = peak_note(d);
       render::write_png(path_inside(out, fs::path("stills") /
@@ -414,14 +418,15 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     draw_frames(
         t.size(), dir,
         [&] {
-          return CasePainter{std::make_unique<render::Renderer>(
-                                 spec.bridge->model, spec.bridge->deck, settings, amplification),
-                             &d, &t};
+          return CasePainter{
+              std::make_unique<render::Renderer>(spec.bridge->model, spec.bridge->deck, settings,
+                                                 amplification, &pool),
+              &d, &t};
         },
         progress, done);
     fs::path poster = fs::path("animation") / (spec.name + "-poster.png");
     {
-      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification);
+      render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification, &pool);
       render::write_png(path_inside(out, poster), r.render(peak_state()));
     }
     const bool want_preview = &d == baseline || cases.size() == 1;
@@ -459,10 +464,10 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     auto make = [&] {
       return SidePainter{std::make_unique<render::Renderer>(baseline->c->spec->bridge->model,
                                                             baseline->c->spec->bridge->deck,
-                                                            top_settings, amplification),
+                                                            top_settings, amplification, &pool),
                          std::make_unique<render::Renderer>(partner->c->spec->bridge->model,
                                                             partner->c->spec->bridge->deck,
-                                                            bottom_settings, amplification),
+                                                            bottom_settings, amplification, &pool),
                          baseline,
                          partner,
                          &side_times,

@@ -60,6 +60,33 @@ std::unique_ptr<Engine> make_engine(std::string_view backend, const EngineOption
   unknown_backend(backend);
 }
 
+std::unique_ptr<Engine> EnginePool::take(std::string_view backend, const EngineOptions& options) {
+  {
+    std::lock_guard lock(mutex_);
+    for (auto it = idle_.begin(); it != idle_.end(); ++it)
+      if (it->backend == backend && it->options.width == options.width &&
+          it->options.height == options.height && it->options.msaa == options.msaa) {
+        auto engine = std::move(it->engine);
+        idle_.erase(it);
+        return engine;
+      }
+    ++made_;
+  }
+  return make_engine(backend, options);  // outside the lock: a context takes a while
+}
+
+void EnginePool::give(std::string_view backend, const EngineOptions& options,
+                      std::unique_ptr<Engine> engine) {
+  if (!engine) return;
+  std::lock_guard lock(mutex_);
+  idle_.push_back({std::string(backend), options, std::move(engine)});
+}
+
+int EnginePool::made() const {
+  std::lock_guard lock(mutex_);
+  return made_;
+}
+
 void require_backend(std::string_view backend) {
   if (backend == "osmesa") return require_osmesa();
   if (backend == "null") return;

@@ -67,6 +67,7 @@ namespace vbi::render {
   X(glReadPixels)                     \
   X(glRenderbufferStorage)            \
   X(glRenderbufferStorageMultisample) \
+  X(glScissor)                        \
   X(glShaderSource)                   \
   X(glTexImage2D)                     \
   X(glTexParameteri)                  \

@@ -93,6 +93,13 @@ class OsmesaEngine final : public Engine {
     const Eigen::Matrix4f view_projection = list.projection * list.view;
     const auto& light = list.lighting;
 
+    // The 3D scene only where the overlays leave it visible (the strip is opaque).
+    const bool scissor = list.scene_rows > 0 && list.scene_rows < height_;
+    if (scissor) {
+      gl_.glEnable(GL_SCISSOR_TEST);
+      gl_.glScissor(0, height_ - list.scene_rows, width_, list.scene_rows);
+    }
+
     // Sky: a full-screen triangle behind everything.
     gl_.glDisable(GL_DEPTH_TEST);
     gl_.glDepthMask(GL_FALSE);
@@ -135,6 +142,8 @@ class OsmesaEngine final : public Engine {
       gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(list.mesh.indices.size()),
                          GL_UNSIGNED_INT, nullptr);
     }
+
+    if (scissor) gl_.glDisable(GL_SCISSOR_TEST);
 
     // Overlays: text and colour bar, blended over the frame.
     if (!list.overlay.empty()) {

@@ -31,10 +31,12 @@ bool encode(std::FILE* file, const Image& image, png_bytep* rows, char* message)
     return false;
   }
   png_init_io(png, file);
-  // Frames are many and large: favour speed (level 3 with the Sub/Up filters keeps
-  // files about as small as the default for rendered images at a fraction of the time).
-  png_set_compression_level(png, 3);
-  png_set_filter(png, 0, PNG_FILTER_SUB | PNG_FILTER_UP);
+  // Frames are many and large, and ffmpeg reads them once: favour speed. Measured on the
+  // arch study's 960x540 frame (bench_render BM_ArchPng, CPU per frame): level 3 with the
+  // Sub and Up filters tried per row 11.0 ms, 138 kB; level 1 with Sub alone 7.5 ms,
+  // 153 kB; level 1 with Up 8.1 ms, 159 kB; Z_RLE 9.9 ms, 241 kB.
+  png_set_compression_level(png, 1);
+  png_set_filter(png, 0, PNG_FILTER_SUB);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

@@ -219,6 +219,10 @@ struct Renderer::Impl {
   std::vector<DeckLineGeometry> lines;
   // Deck slab grid: stations along X, lateral positions, row-major (station, lateral).
   std::vector<double> stations, laterals;
+  /// Per station: 0 at an element end (or a deck end), 1 at an element's middle, 2 at its
+  /// quarter points; and the distance along X to the nearest coarser station before it.
+  std::vector<int> station_level;
+  std::vector<double> station_spacing;
   std::vector<Eigen::Vector3d> deck_top;  // undeformed road surface points
   std::vector<fem::DeckPointWeights> deck_weights;
 
@@ -242,7 +246,7 @@ struct Renderer::Impl {
   };
   void add_members(Mesh& mesh, const Eigen::VectorXd& u, const std::vector<ViewScale>& views,
                    std::vector<MemberSpan>& spans) const;
-  double add_deck(Mesh& mesh, const Eigen::VectorXd& u);
+  double add_deck(Mesh& mesh, const Eigen::VectorXd& u, const std::vector<ViewScale>& views);
   void add_surroundings(Mesh& mesh) const;
   void add_vehicle(Mesh& mesh, const VehicleFrame& v, const Eigen::VectorXd& u) const;
   void add_probe(Mesh& mesh, const FrameState& frame, const Camera& camera);
@@ -261,14 +265,16 @@ struct Renderer::Impl {
                    const Eigen::Matrix4f& view_projection) const;
   void check(const FrameState& frame) const;
   std::unique_ptr<Engine> inset_engine;  // the picture-in-picture, when asked for
-  double probe_head_z = 0;               // m, top of this frame's probe marker
+  EnginePool* pool = nullptr;            // where the engines go back to, if anywhere
+  EngineOptions engine_options, inset_options;
+  double probe_head_z = 0;  // m, top of this frame's probe marker
   std::pair<std::size_t, std::size_t> mesh_without_probe{0, 0};  // vertex, index counts
   std::vector<MemberSpan> member_spans;    // this frame's members, in index order
   std::vector<std::uint32_t> all_indices;  // this frame's mesh before culling (for the inset)
 };
 
 Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSettings settings,
-                   double amplification)
+                   double amplification, EnginePool* pool)
     : impl_(std::make_unique<Impl>()) {
   validate(settings);
   if (!std::isfinite(amplification) || amplification <= 0)
@@ -320,11 +326,16 @@ Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSetting
   m.prepare_members();
 
   EngineOptions options{m.settings.width, m.settings.height, m.settings.msaa};
-  m.engine = make_engine(m.settings.backend, options);
+  m.pool = pool;
+  m.engine_options = options;
+  m.engine =
+      pool ? pool->take(m.settings.backend, options) : make_engine(m.settings.backend, options);
   if (m.settings.inset) {
     const int iw = std::max(16, static_cast<int>(std::lround(0.3 * m.settings.width / 2)) * 2);
     const int ih = std::max(16, static_cast<int>(std::lround(iw * 9.0 / 16.0 / 2)) * 2);
-    m.inset_engine = make_engine(m.settings.backend, {iw, ih, m.settings.msaa});
+    m.inset_options = {iw, ih, m.settings.msaa};
+    m.inset_engine = pool ? pool->take(m.settings.backend, m.inset_options)
+                          : make_engine(m.settings.backend, m.inset_options);
   }
   // Text scales with the frame height so overlays stay legible from thumbnails to HD.
   // (by the width too: a short, wide side-by-side panel keeps the text of a 16:9 frame).
@@ -334,7 +345,12 @@ Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSetting
   m.engine->set_glyph_texture(m.font->texture());
 }
 
-Renderer::~Renderer() = default;
+Renderer::~Renderer() {
+  auto& m = *impl_;
+  if (m.pool == nullptr) return;
+  m.pool->give(m.settings.backend, m.engine_options, std::move(m.engine));
+  m.pool->give(m.settings.backend, m.inset_options, std::move(m.inset_engine));
+}
 
 void Renderer::Impl::prepare_deck() {
   const int node_count = static_cast<int>(model.nodes.size());
@@ -358,16 +374,33 @@ void Renderer::Impl::prepare_deck() {
   slab_thickness = std::clamp(0.02 * deck.width, 0.12, 0.35);
 
   // Stations: every deck-line element end, each element split in four (the
-  // deflected shape is cubic within an element), plus the deck ends.
-  std::set<double> xs{deck.x_start, deck.x_end};
+  // deflected shape is cubic within an element), plus the deck ends. Each keeps its level
+  // (end, middle, quarter point) so that a frame can leave out what is below a pixel.
+  std::vector<std::pair<double, int>> xs{{deck.x_start, 0}, {deck.x_end, 0}};
   for (const auto& piece : lines.front().pieces)
-    for (int k = 0; k <= 4; ++k) xs.insert(piece.x0 + (piece.x1 - piece.x0) * k / 4.0);
-  for (double x : xs)
-    if (x >= deck.x_start - 1e-9 && x <= deck.x_end + 1e-9)
-      stations.push_back(std::clamp(x, deck.x_start, deck.x_end));
-  stations.erase(std::unique(stations.begin(), stations.end(),
-                             [](double a, double b) { return std::abs(a - b) < 1e-6; }),
-                 stations.end());
+    for (int k = 0; k <= 4; ++k)
+      xs.emplace_back(piece.x0 + (piece.x1 - piece.x0) * k / 4.0,
+                      k % 4 == 0 ? 0 : (k == 2 ? 1 : 2));
+  std::sort(xs.begin(), xs.end());
+  for (const auto& [x, level] : xs) {
+    if (x < deck.x_start - 1e-9 || x > deck.x_end + 1e-9) continue;
+    const double xc = std::clamp(x, deck.x_start, deck.x_end);
+    if (!stations.empty() && std::abs(xc - stations.back()) < 1e-6) {
+      station_level.back() = std::min(station_level.back(), level);
+      continue;
+    }
+    stations.push_back(xc);
+    station_level.push_back(level);
+  }
+  for (std::size_t r = 0; r < stations.size(); ++r) {
+    double spacing = 0;
+    for (std::size_t q = r; q-- > 0;)
+      if (station_level[q] < station_level[r]) {
+        spacing = stations[r] - stations[q];
+        break;
+      }
+    station_spacing.push_back(spacing);
+  }
   // Lateral positions: the slab edges, each line, and midpoints between lines.
   double y_mid = 0;
   for (const auto& l : lines) y_mid += l.y;
@@ -672,7 +705,8 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
   }
 }
 
-double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u) {
+double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u,
+                                const std::vector<ViewScale>& views) {
   const int rows = static_cast<int>(stations.size()), cols = static_cast<int>(laterals.size());
   std::vector<double> w(deck_top.size(), 0.0), v(deck_top.size(), 0.0);
   double largest = 0;
@@ -694,7 +728,40 @@ double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u) {
     const Rgb c = diverging_colour(w[k], range);
     colours[k] = rgba(c[0], c[1], c[2], 0.15);
   }
-  add_grid(mesh, rows, cols, top, colours);
+  // The rows drawn: every element end, and the middles and quarter points where they are
+  // at least kDeckRowPixels from the coarser station before them in the closest view. The
+  // wide shot sees the 400 m arch deck at about 2 px/m, so its 0.25 m quarter points are
+  // half a pixel apart and would only add triangles (llvmpipe pays per triangle, and more
+  // so with MSAA); a close-up near the truck keeps all of them. Left out, a row's shape
+  // and colour are the linear blend of its neighbours: the cubic's departure from its
+  // chord over an element (about 1 m) at x1000 is a fraction of a millimetre.
+  constexpr double kDeckRowPixels = 2.5;
+  std::vector<int> drawn;
+  drawn.reserve(stations.size());
+  for (int r = 0; r < rows; ++r) {
+    bool keep = station_level[static_cast<std::size_t>(r)] == 0 || views.empty();
+    if (!keep) {
+      const Eigen::Vector3d& p = top[static_cast<std::size_t>(r * cols + cols / 2)];
+      double px_per_m = 0;
+      for (const auto& view : views)
+        px_per_m =
+            std::max(px_per_m, view.pixels_per_radian / std::max((view.eye - p).norm(), 1e-6));
+      keep = px_per_m * station_spacing[static_cast<std::size_t>(r)] >= kDeckRowPixels;
+    }
+    if (keep) drawn.push_back(r);
+  }
+  {
+    std::vector<Eigen::Vector3d> grid;
+    std::vector<Colour> grid_colours;
+    grid.reserve(drawn.size() * static_cast<std::size_t>(cols));
+    grid_colours.reserve(grid.capacity());
+    for (int r : drawn)
+      for (int c = 0; c < cols; ++c) {
+        grid.push_back(top[static_cast<std::size_t>(r * cols + c)]);
+        grid_colours.push_back(colours[static_cast<std::size_t>(r * cols + c)]);
+      }
+    add_grid(mesh, static_cast<int>(drawn.size()), cols, grid, grid_colours);
+  }
   // The underside is grey and mostly hidden: every fourth station (the deck elements'
   // ends, see prepare_deck) is enough for it, and saves a quarter of the frame's triangles.
   {
@@ -709,10 +776,10 @@ double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u) {
     add_grid(mesh, under_rows, cols, under, std::vector<Colour>(under.size(), kSlabSideColour));
   }
   // Slab edges (sides and ends) close the surface into a thin plate.
-  for (int r = 0; r + 1 < rows; ++r)
+  for (std::size_t k = 0; k + 1 < drawn.size(); ++k)
     for (int c : {0, cols - 1}) {
-      const auto i0 = static_cast<std::size_t>(r * cols + c),
-                 i1 = static_cast<std::size_t>((r + 1) * cols + c);
+      const auto i0 = static_cast<std::size_t>(drawn[k] * cols + c),
+                 i1 = static_cast<std::size_t>(drawn[k + 1] * cols + c);
       add_quad(mesh, {top[i0], top[i1], bottom[i1], bottom[i0]}, kSlabSideColour);
     }
   for (int r : {0, rows - 1})
@@ -936,7 +1003,9 @@ void Renderer::Impl::add_strip(std::vector<OverlayVertex>& out, const FrameState
   const double range = colour_range > 0 ? colour_range : 1e-3;
   const auto& traces = *frame.traces;
   const float top = H - l.strip_h;
-  const float panel[4] = {0.04f, 0.05f, 0.07f, 0.92f};
+  // Opaque, so the 3D view is not drawn under it (DrawList::scene_rows): the colour is
+  // what the earlier 92 % panel over the water made, (12, 19, 26) of 255.
+  const float panel[4] = {12 / 255.0f, 19 / 255.0f, 26 / 255.0f, 1};
   add_rectangle(out, 0, top, W, H, panel);
   // Caption line, then the plot; the colour bar is the plot's vertical axis, so a colour
   // on the deck and a height on the curve read off the same scale.
@@ -1290,6 +1359,7 @@ void aim_at_inset(DrawList& list, const Camera& c, double aspect,
   list.camera_position = c.eye.cast<float>();
   list.lighting.fog_start = static_cast<float>(4 * (c.eye - c.target).norm());
   list.overlay.clear();
+  list.scene_rows = 0;
 }
 }  // namespace
 
@@ -1319,7 +1389,7 @@ DrawList Renderer::build(const FrameState& frame) {
   }
 
   m.add_surroundings(list.mesh);
-  m.add_deck(list.mesh, frame.bridge_displacement);
+  m.add_deck(list.mesh, frame.bridge_displacement, views);
   m.add_members(list.mesh, frame.bridge_displacement, views, m.member_spans);
   for (const auto& v : frame.vehicles) m.add_vehicle(list.mesh, v, frame.bridge_displacement);
   m.mesh_without_probe = {list.mesh.vertices.size(), list.mesh.indices.size()};
@@ -1344,6 +1414,8 @@ DrawList Renderer::build(const FrameState& frame) {
   list.lighting.fog_start = static_cast<float>(to_centre + 0.5 * m.size);
   list.lighting.fog_distance = static_cast<float>(1.2 * m.size);
   m.add_overlay(list, frame, layout, list.projection * list.view);
+  if (layout.strip_h > 0 && m.settings.colour_bar != "none")
+    list.scene_rows = static_cast<int>(std::lround(H - layout.strip_h));
   return list;
 }
 

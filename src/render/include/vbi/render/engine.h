@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,6 +61,9 @@ struct DrawList {
   Lighting lighting;
   Mesh mesh;                           ///< lit, depth-tested geometry
   std::vector<OverlayVertex> overlay;  ///< triangles, drawn last, in order, blended
+  /// Rows from the top that the sky and the mesh may cover (0 = all): the frame's strip
+  /// below them is covered by an opaque overlay, and llvmpipe drops what it cannot see.
+  int scene_rows = 0;
 };
 
 /// A framebuffer of fixed size and the means to draw a DrawList into it.
@@ -88,6 +92,32 @@ const std::vector<std::string>& known_backends();
 /// Throws vbi::InputError listing known_backends() for an unknown name, vbi::Error if
 /// the backend cannot start (no OSMesa context).
 std::unique_ptr<Engine> make_engine(std::string_view backend, const EngineOptions& options);
+
+/// Engines kept for reuse by the Renderers of one job. Making an OSMesa engine (a context,
+/// its framebuffers and programs) and its first frames, on which llvmpipe JIT-compiles the
+/// shader variants, cost about 0.3 s of CPU on the arch study: more than a frame. A job that
+/// makes a renderer per still, per poster and per worker pays that each time unless the
+/// engines are handed on. Thread-safe; an engine taken is used by one thread at a time and
+/// draws the same whoever used it before (every draw sets all of its state).
+class EnginePool {
+ public:
+  /// An idle engine of this backend and size, or a new one (make_engine()).
+  std::unique_ptr<Engine> take(std::string_view backend, const EngineOptions& options);
+  /// Keeps `engine` (made by take() with these arguments) for the next take().
+  void give(std::string_view backend, const EngineOptions& options, std::unique_ptr<Engine> engine);
+  /// Engines made by take() so far (for tests).
+  int made() const;
+
+ private:
+  struct Idle {
+    std::string backend;
+    EngineOptions options;
+    std::unique_ptr<Engine> engine;
+  };
+  mutable std::mutex mutex_;
+  std::vector<Idle> idle_;
+  int made_ = 0;
+};
 
 /// Throws what make_engine() would when `backend` cannot start on this machine (for
 /// "osmesa": libOSMesa.so.8 cannot be loaded; the message names the Debian package), without

@@ -38,9 +38,10 @@ class Renderer {
  public:
   /// Copies what it needs from model and deck. `amplification` is the resolved
   /// factor (> 0), used for the bridge and the vehicle motion alike. Throws
-  /// vbi::InputError for bad settings or an unknown backend.
+  /// vbi::InputError for bad settings or an unknown backend. With a `pool` (which must
+  /// outlive the renderer) the engines come from it and go back to it on destruction.
   Renderer(const fem::Model& model, const fem::Deck& deck, RenderSettings settings,
-           double amplification);
+           double amplification, EnginePool* pool = nullptr);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

@@ -25,6 +25,16 @@ class DiagonalOperator : public EffectiveOperator {
 
 }  // namespace
 
+Matrix BridgeRepresentation::full_displacements(const Matrix& qs) const {
+  Matrix out;
+  for (Eigen::Index k = 0; k < qs.cols(); ++k) {
+    Vector u = full_displacement(qs.col(k));
+    if (k == 0) out.resize(u.size(), qs.cols());
+    out.col(k) = u;
+  }
+  return out;
+}
+
 Vector BridgeRepresentation::project(const fem::DofWeights& weights) const {
   Vector out = Vector::Zero(size());
   add_projection(weights, 1.0, out);
@@ -90,6 +100,10 @@ void ModalBridge::add_projection(const fem::DofWeights& weights, double scale,
 
 Vector ModalBridge::full_displacement(const Vector& q) const {
   return shapes_by_dof_.transpose() * q;
+}
+
+Matrix ModalBridge::full_displacements(const Matrix& qs) const {
+  return shapes_by_dof_.transpose() * qs;
 }
 
 std::string ModalBridge::dof_name(int i) const {

@@ -138,25 +138,69 @@ CaseDraw case_draw(const CaseOutcome& c) {
   return d;
 }
 
-/// The state at simulated time t, interpolated linearly between the stored ones.
-render::FrameState state_at(const CaseDraw& d, double t) {
+/// The stored states around simulated time t and the weight of the later one.
+struct Bracket {
+  std::size_t i = 0, j = 0;
+  double w = 0;
+};
+Bracket bracket(const CaseDraw& d, double t) {
+  const auto& frames = d.c->realisations.front().frames;
+  Bracket b;
+  auto it = std::upper_bound(frames.begin(), frames.end(), t,
+                             [](double v, const auto& f) { return v < f.t; });
+  b.i = it == frames.begin() ? 0 : static_cast<std::size_t>(it - frames.begin()) - 1;
+  b.j = std::min(b.i + 1, frames.size() - 1);
+  const double span = frames[b.j].t - frames[b.i].t;
+  b.w = span > 0 ? std::clamp((t - frames[b.i].t) / span, 0.0, 1.0) : 0.0;
+  return b;
+}
+
+/// The bridge coordinates at t, interpolated linearly between the stored ones.
+Eigen::VectorXd coordinates_at(const CaseDraw& d, double t) {
+  const auto& frames = d.c->realisations.front().frames;
+  const Bracket b = bracket(d, t);
+  return (1 - b.w) * frames[b.i].bridge + b.w * frames[b.j].bridge;
+}
+
+/// Full bridge displacements at `times`, one column each. Mapping coordinates to every
+/// DOF reads all the mode shapes (1,400 modes x 20,292 DOFs, 0.2 GB on the arch study):
+/// about 19 ms of CPU per frame as a matrix-vector product, 5 ms per column as a product
+/// with a block of 32 (measured, -O3, this machine). Batches of a fixed width, spread
+/// over the cores: the bytes do not depend on the thread count.
+Eigen::MatrixXd displacements_at(const CaseDraw& d, const std::vector<double>& times) {
+  constexpr std::size_t kBatch = 32;
+  const auto& rep = d.c->prepared->bridge();
+  const std::size_t n = times.size();
+  Eigen::MatrixXd out;
+  if (n == 0) return out;
+  const std::size_t batches = (n + kBatch - 1) / kBatch;
+  std::vector<Eigen::MatrixXd> parts(batches);
+  tbb::parallel_for(std::size_t{0}, batches, [&](std::size_t b) {
+    const std::size_t first = b * kBatch, count = std::min(kBatch, n - first);
+    Eigen::MatrixXd q(rep.size(), static_cast<Eigen::Index>(count));
+    for (std::size_t k = 0; k < count; ++k)
+      q.col(static_cast<Eigen::Index>(k)) = coordinates_at(d, times[first + k]);
+    parts[b] = rep.full_displacements(q);
+  });
+  out.resize(parts.front().rows(), static_cast<Eigen::Index>(n));
+  for (std::size_t b = 0; b < batches; ++b)
+    out.middleCols(static_cast<Eigen::Index>(b * kBatch), parts[b].cols()) = parts[b];
+  return out;
+}
+
+/// The state at simulated time t, interpolated linearly between the stored ones; the
+/// bridge's displacement is `u` when given (a column of displacements_at()).
+render::FrameState state_at(const CaseDraw& d, double t, const Eigen::VectorXd* u = nullptr) {
   const auto& c = *d.c;
   const auto& frames = c.realisations.front().frames;
-  std::size_t i = 0;
-  {
-    auto it = std::upper_bound(frames.begin(), frames.end(), t,
-                               [](double v, const auto& f) { return v < f.t; });
-    i = it == frames.begin() ? 0 : static_cast<std::size_t>(it - frames.begin()) - 1;
-  }
-  const std::size_t j = std::min(i + 1, frames.size() - 1);
-  const double span = frames[j].t - frames[i].t;
-  const double w = span > 0 ? std::clamp((t - frames[i].t) / span, 0.0, 1.0) : 0.0;
+  const Bracket b = bracket(d, t);
+  const std::size_t i = b.i, j = b.j;
+  const double w = b.w;
   render::FrameState s;
   s.time_s = t;
   s.title = c.spec->label.empty() ? c.spec->name : c.spec->label;
   s.speed_m_s = c.prepared->vehicles().empty() ? 0.0 : c.prepared->vehicles().front().speed_at(t);
-  const Eigen::VectorXd q = (1 - w) * frames[i].bridge + w * frames[j].bridge;
-  s.bridge_displacement = c.prepared->bridge().full_displacement(q);
+  s.bridge_displacement = u ? *u : c.prepared->bridge().full_displacement(coordinates_at(d, t));
   const auto& vehicles = c.prepared->vehicles();
   for (std::size_t k = 0; k < vehicles.size(); ++k) {
     const auto& v = vehicles[k];
@@ -280,7 +324,11 @@ struct CasePainter {
   std::unique_ptr<render::Renderer> r;
   const CaseDraw* d;
   const std::vector<double>* times;
-  render::Image operator()(std::size_t i) { return r->render(state_at(*d, (*times)[i])); }
+  const Eigen::MatrixXd* u;  // displacements_at(*d, *times)
+  render::Image operator()(std::size_t i) {
+    const Eigen::VectorXd ui = u->col(static_cast<Eigen::Index>(i));
+    return r->render(state_at(*d, (*times)[i], &ui));
+  }
 };
 
 struct SidePainter {
@@ -288,10 +336,14 @@ struct SidePainter {
   const CaseDraw *a, *b;
   const std::vector<double>* times;
   std::shared_ptr<std::vector<render::ProbeTrace>> both;  // partner first, then baseline
+  const Eigen::MatrixXd *ua = nullptr, *ub = nullptr;     // displacements_at(a or b, *times)
   render::Image operator()(std::size_t i) const {
     const double t = (*times)[i];
-    auto sa = state_at(*a, t);
-    auto sb = state_at(*b, t);
+    std::optional<Eigen::VectorXd> ca, cb;
+    if (ua) ca = ua->col(static_cast<Eigen::Index>(i));
+    if (ub) cb = ub->col(static_cast<Eigen::Index>(i));
+    auto sa = state_at(*a, t, ca ? &*ca : nullptr);
+    auto sb = state_at(*b, t, cb ? &*cb : nullptr);
     sb.traces = both;
     return render::stack_vertically(top->render(sa), bottom->render(sb));
   }
@@ -371,6 +423,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     notice_shown = true;
   };
 
+  Eigen::MatrixXd baseline_u;  // the baseline's displacements at side_times, if made
   auto& cases_json = summary["cases"];
   // Stills for the report, at the moment of each case's peak: every case and camera is
   // its own task (a renderer each), so the two cores share them.
@@ -415,15 +468,18 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     remove_outputs_in(out, fs::path("frames") / spec.name, is_frame_file);
     fs::create_directories(dir);
     const auto& t = times[k];
+    Eigen::MatrixXd u = displacements_at(d, t);
     draw_frames(
         t.size(), dir,
         [&] {
           return CasePainter{
               std::make_unique<render::Renderer>(spec.bridge->model, spec.bridge->deck, settings,
                                                  amplification, &pool),
-              &d, &t};
+              &d, &t, &u};
         },
         progress, done);
+    // The side-by-side animation's upper panel is the baseline at the same instants.
+    if (&d == baseline && side && t == side_times) baseline_u = std::move(u);
     fs::path poster = fs::path("animation") / (spec.name + "-poster.png");
     {
       render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification, &pool);
@@ -476,7 +532,16 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     const fs::path dir = path_inside(out, fs::path("frames") / "side-by-side");
     remove_outputs_in(out, fs::path("frames") / "side-by-side", is_frame_file);
     fs::create_directories(dir);
-    draw_frames(side_times.size(), dir, make, progress, done);
+    if (baseline_u.cols() != static_cast<Eigen::Index>(side_times.size()))
+      baseline_u = displacements_at(*baseline, side_times);
+    const Eigen::MatrixXd partner_u = displacements_at(*partner, side_times);
+    auto make_frame_painter = [&] {
+      auto p = make();
+      p.ua = &baseline_u;
+      p.ub = &partner_u;
+      return p;
+    };
+    draw_frames(side_times.size(), dir, make_frame_painter, progress, done);
     {
       std::vector<double> at_peak{baseline->peak_time};
       auto painter = make();

@@ -48,6 +48,12 @@ class BridgeRepresentation {
                               Eigen::Ref<Vector> out) const = 0;
   /// Full nodal displacements (6 per node) from coordinates.
   virtual Vector full_displacement(const Vector& q) const = 0;
+  /// The same for several coordinate vectors at once (the columns of qs): for the modal
+  /// form one matrix product, several times cheaper per column than full_displacement()
+  /// column by column, which reads all the mode shapes each time (the frames of an
+  /// animation). A column may differ in its last bits with the number of columns asked
+  /// for together: a caller wanting reproducible bytes fixes its batches.
+  virtual Matrix full_displacements(const Matrix& qs) const;
   virtual std::string dof_name(int i) const = 0;
   /// Per coordinate, the |q_i| at which some physical translation reaches `physical` (m):
   /// `physical` itself for FE DOFs, `physical` / max |phi| for a mode shape phi.

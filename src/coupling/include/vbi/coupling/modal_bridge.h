@@ -26,6 +26,7 @@ class ModalBridge : public BridgeRepresentation {
   void add_projection(const fem::DofWeights& weights, double scale,
                       Eigen::Ref<Vector> out) const override;
   Vector full_displacement(const Vector& q) const override;
+  Matrix full_displacements(const Matrix& qs) const override;
   std::string dof_name(int i) const override;
   Vector coordinate_limits(double physical) const override;
   double highest_frequency_hz() const override;

@@ -100,19 +100,6 @@ class OsmesaEngine final : public Engine {
       gl_.glScissor(0, height_ - list.scene_rows, width_, list.scene_rows);
     }
 
-    // Sky: a full-screen triangle behind everything.
-    gl_.glDisable(GL_DEPTH_TEST);
-    gl_.glDepthMask(GL_FALSE);
-    gl_.glUseProgram(sky_program_);
-    const Eigen::Matrix4f inverse = view_projection.inverse();
-    gl_.glUniformMatrix4fv(uniform(gl_, sky_program_, "u_inverse_view_projection"), 1, GL_FALSE,
-                           inverse.data());
-    set3(gl_, sky_program_, "u_zenith_colour", light.zenith_colour);
-    set3(gl_, sky_program_, "u_horizon_colour", light.horizon_colour);
-    set3(gl_, sky_program_, "u_sun_direction", light.sun_direction);
-    gl_.glBindVertexArray(sky_vao_);
-    gl_.glDrawArrays(GL_TRIANGLES, 0, 3);
-
     // Lit geometry.
     gl_.glEnable(GL_DEPTH_TEST);
     gl_.glDepthFunc(GL_LESS);
@@ -142,6 +129,23 @@ class OsmesaEngine final : public Engine {
       gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(list.mesh.indices.size()),
                          GL_UNSIGNED_INT, nullptr);
     }
+
+    // Sky: a full-screen triangle at the far plane (depth 1), drawn after the geometry
+    // where the depth buffer is still clear, so llvmpipe's early depth test skips its
+    // shader under the water and the bridge (most of a wide shot). The samples it covers
+    // get the colour they got when it was drawn first, behind everything.
+    gl_.glEnable(GL_DEPTH_TEST);
+    gl_.glDepthFunc(GL_LEQUAL);
+    gl_.glDepthMask(GL_FALSE);
+    gl_.glUseProgram(sky_program_);
+    const Eigen::Matrix4f inverse = view_projection.inverse();
+    gl_.glUniformMatrix4fv(uniform(gl_, sky_program_, "u_inverse_view_projection"), 1, GL_FALSE,
+                           inverse.data());
+    set3(gl_, sky_program_, "u_zenith_colour", light.zenith_colour);
+    set3(gl_, sky_program_, "u_horizon_colour", light.horizon_colour);
+    set3(gl_, sky_program_, "u_sun_direction", light.sun_direction);
+    gl_.glBindVertexArray(sky_vao_);
+    gl_.glDrawArrays(GL_TRIANGLES, 0, 3);
 
     if (scissor) gl_.glDisable(GL_SCISSOR_TEST);
 

@@ -764,16 +764,55 @@ double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u,
   }
   // The underside is grey and mostly hidden: every fourth station (the deck elements'
   // ends, see prepare_deck) is enough for it, and saves a quarter of the frame's triangles.
+  // A face of it is seen only from below its own plane (the slab is closed: a ray from
+  // above meets the top or an edge first). In a wide shot from above no face is, and the
+  // strips between stations that no view can see are left out (a sixth of the triangles).
   {
+    std::vector<int> under_rows;
+    for (int r = 0; r < rows; ++r)
+      if (r % 4 == 0 || r == rows - 1) under_rows.push_back(r);
+    auto at = [&](int r, int c) -> const Eigen::Vector3d& {
+      return bottom[static_cast<std::size_t>(r * cols + c)];
+    };
+    // Whether some view is below the plane of a triangle of the strip from row r0 to r1,
+    // as add_grid cuts it; the underside's outward normals point down.
+    auto seen = [&](int r0, int r1) {
+      if (views.empty()) return true;
+      auto below = [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                       const Eigen::Vector3d& p2) {
+        Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+        if (n.z() > 0) n = -n;
+        for (const auto& view : views)
+          if ((view.eye - p0).dot(n) > -1e-9 * n.norm()) return true;
+        return false;
+      };
+      for (int c = 0; c + 1 < cols; ++c)
+        if (below(at(r0, c), at(r0, c + 1), at(r1, c + 1)) ||
+            below(at(r0, c), at(r1, c + 1), at(r1, c)))
+          return true;
+      return false;
+    };
     std::vector<Eigen::Vector3d> under;
-    int under_rows = 0;
-    for (int r = 0; r < rows; ++r) {
-      if (r % 4 != 0 && r != rows - 1) continue;
-      ++under_rows;
-      for (int c = 0; c < cols; ++c)
-        under.push_back(bottom[static_cast<std::size_t>(r * cols + c)]);
+    int under_count = 0;
+    auto flush = [&] {
+      if (under_count >= 2)
+        add_grid(mesh, under_count, cols, under,
+                 std::vector<Colour>(under.size(), kSlabSideColour));
+      under.clear();
+      under_count = 0;
+    };
+    for (std::size_t k = 0; k + 1 < under_rows.size(); ++k) {
+      if (!seen(under_rows[k], under_rows[k + 1])) {
+        flush();
+        continue;
+      }
+      for (int r : {under_rows[k], under_rows[k + 1]}) {
+        if (r == under_rows[k] && under_count > 0) continue;  // shared with the strip before
+        for (int c = 0; c < cols; ++c) under.push_back(at(r, c));
+        ++under_count;
+      }
     }
-    add_grid(mesh, under_rows, cols, under, std::vector<Colour>(under.size(), kSlabSideColour));
+    flush();
   }
   // Slab edges (sides and ends) close the surface into a thin plate.
   for (std::size_t k = 0; k + 1 < drawn.size(); ++k)

@@ -74,9 +74,13 @@ struct RunResult {
   std::string last_error_line;
 };
 
-/// Runs argv[0] (an absolute path, never searched for) without a shell; stdin from /dev/null,
-/// stdout and stderr to `log`.
-RunResult run(const std::vector<std::string>& args, const fs::path& log) {
+/// Starts argv[0] (an absolute path, never searched for) without a shell; stdin from
+/// /dev/null, stdout and stderr to `log`. pid = 0 and the reason in `error` if it cannot.
+struct Started {
+  pid_t pid = 0;
+  std::string error;
+};
+Started start(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -85,17 +89,25 @@ RunResult run(const std::vector<std::string>& args, const fs::path& log) {
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  Started s;
+  const int rc = posix_spawn(&s.pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  RunResult result;
   if (rc != 0) {
-    result.last_error_line =
-        fmt::format("cannot start {}: {}", args[0], std::generic_category().message(rc));
+    s.pid = 0;
+    s.error = fmt::format("cannot start {}: {}", args[0], std::generic_category().message(rc));
+  }
+  return s;
+}
+
+/// Waits for a started process; its last log line when it failed.
+RunResult finish(const Started& s, const std::string& program, const fs::path& log) {
+  RunResult result;
+  if (s.pid == 0) {
+    result.last_error_line = s.error;
     return result;
   }
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
+  while (::waitpid(s.pid, &status, 0) < 0) {
     if (errno != EINTR) break;
   }
   result.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
@@ -105,7 +117,7 @@ RunResult run(const std::vector<std::string>& args, const fs::path& log) {
     while (std::getline(in, line))
       if (!line.empty()) result.last_error_line = line;
     if (result.last_error_line.empty())
-      result.last_error_line = fmt::format("{} exited with status {}", args[0], status);
+      result.last_error_line = fmt::format("{} exited with status {}", program, status);
   }
   return result;
 }
@@ -150,11 +162,21 @@ AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const
   std::vector<std::string> common{
       ffmpeg.string(), "-nostdin",    "-hide_banner",  "-loglevel",           "error", "-y",
       "-framerate",    fps_text(fps), "-start_number", std::to_string(first), "-i",    input};
+  // The MP4 and the preview are encoded at the same time: libwebp's animation encoder
+  // works on one core, x264 on the other (about 2.6 s of the 960x540 arch animation's
+  // 270 frames that would otherwise leave a core idle).
+  struct Job {
+    fs::path out, temp, log;
+    Started process;
+  };
+  std::vector<Job> jobs;
   for (const auto& out : {mp4, preview}) {
     if (out.empty()) continue;
     if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
-    const fs::path temp = temp_name_for(out);
-    const fs::path log = temp_name_for(out.parent_path() / (out.filename().string() + ".log"));
+    Job job{out,
+            temp_name_for(out),
+            temp_name_for(out.parent_path() / (out.filename().string() + ".log")),
+            {}};
     std::vector<std::string> args = common;
     if (out == mp4) {
       // H.264 in yuv420p needs even dimensions; faststart lets browsers play it at once.
@@ -176,16 +198,24 @@ AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const
           fps_text(std::min(fps, 10.0)));
       args.insert(args.end(), {"-vf", vf, "-loop", "0"});
     }
-    args.push_back(ffmpeg_path_argument(temp, false));
-    const RunResult r = run(args, log);
-    fs::remove(log, ec);
-    if (!r.ok) {
-      fs::remove(temp, ec);
-      return {false, fmt::format("ffmpeg could not make {}: {}; the frames stay in {}",
-                                 out.string(), r.last_error_line, frames_dir.string())};
-    }
-    commit_temp_file(temp, out);
+    args.push_back(ffmpeg_path_argument(job.temp, false));
+    job.process = start(args, job.log);
+    jobs.push_back(std::move(job));
   }
+  // Every started process is waited for before anything is reported.
+  std::vector<RunResult> results;
+  for (const auto& job : jobs) {
+    results.push_back(finish(job.process, ffmpeg.string(), job.log));
+    fs::remove(job.log, ec);
+  }
+  for (std::size_t k = 0; k < jobs.size(); ++k)
+    if (!results[k].ok) {
+      for (const auto& job : jobs) fs::remove(job.temp, ec);
+      return {false,
+              fmt::format("ffmpeg could not make {}: {}; the frames stay in {}",
+                          jobs[k].out.string(), results[k].last_error_line, frames_dir.string())};
+    }
+  for (const auto& job : jobs) commit_temp_file(job.temp, job.out);
   return {true, ""};
 }
 

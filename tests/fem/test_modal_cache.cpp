@@ -4,6 +4,8 @@
 // temporary folder, never the user's cache.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <thread>
 
 #include "fem_test_models.h"
+#include "vbi/core/error.h"
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/modal.h"
 #include "vbi/fem/mode_cache.h"
@@ -63,6 +66,27 @@ ModalRequest lowest(int count) {
   return r;
 }
 
+/// The entry of `key` opens and every one of its blocks passes its check.
+bool readable(const ModeCache& cache, const std::string& key) {
+  auto e = cache.open(key);
+  if (!e) return false;
+  std::vector<int> all(static_cast<std::size_t>(e->full_dofs()));
+  for (int i = 0; i < e->full_dofs(); ++i) all[static_cast<std::size_t>(i)] = i;
+  Eigen::MatrixXd rows;
+  return e->read_rows(all, e->modes(), rows);
+}
+
+/// Flips one bit of the byte at `offset`.
+void flip_bit(const fs::path& file, std::uintmax_t offset) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(offset));
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ 0x10);
+  f.seekp(static_cast<std::streamoff>(offset));
+  f.write(&c, 1);
+}
+
 void expect_identical(const ModalResult& a, const ModalResult& b) {
   ASSERT_EQ(a.omega.size(), b.omega.size());
   for (Eigen::Index k = 0; k < a.omega.size(); ++k) EXPECT_EQ(a.omega[k], b.omega[k]) << k;
@@ -96,13 +120,20 @@ TEST(ModeCache, AnEntryIsReallyRead) {
   const auto files = entries(tmp.path());
   ASSERT_EQ(files.size(), 1u);
   const std::string key = files[0].stem().string();
-  auto pairs = cache.load(key);
-  ASSERT_TRUE(pairs.has_value());
-  pairs->values *= 4.0;  // omega doubles
-  cache.store(key, *pairs);
+  auto entry = cache.open(key);
+  ASSERT_TRUE(entry.has_value());
+  ModeTable table = entry->table();
+  table.values *= 4.0;  // omega doubles
+  std::vector<int> all(static_cast<std::size_t>(sys.full_size()));
+  for (int i = 0; i < sys.full_size(); ++i) all[static_cast<std::size_t>(i)] = i;
+  Eigen::MatrixXd by_dof;
+  ASSERT_TRUE(entry->read_rows(all, entry->modes(), by_dof));
+  entry.reset();
+  cache.store(key, table, by_dof.transpose(), sys.reduced_size());
   const ModalResult second = modal_analysis(m, sys, lowest(6), &cache);
   for (Eigen::Index k = 0; k < first.omega.size(); ++k)
     EXPECT_DOUBLE_EQ(second.omega[k], 2.0 * first.omega[k]);
+  EXPECT_TRUE(second.shapes_full == first.shapes_full);
 }
 
 TEST(ModeCache, CorruptOrTruncatedEntriesAreRecomputed) {
@@ -112,27 +143,132 @@ TEST(ModeCache, CorruptOrTruncatedEntriesAreRecomputed) {
   const AssembledModel sys = assemble(m);
   const ModalResult fresh = modal_analysis(m, sys, lowest(6), &cache);
   const fs::path file = entries(tmp.path()).at(0);
+  const std::string key = file.stem().string();
   const auto size = fs::file_size(file);
-  {
-    // One flipped bit inside the mode shapes.
-    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
-    f.seekg(static_cast<std::streamoff>(size / 2));
-    char c = 0;
-    f.read(&c, 1);
-    c = static_cast<char>(c ^ 0x10);
-    f.seekp(static_cast<std::streamoff>(size / 2));
-    f.write(&c, 1);
-  }
-  EXPECT_FALSE(cache.load(file.stem().string()).has_value());
+  // One flipped bit inside the mode shapes (the second half of the file).
+  flip_bit(file, size / 2);
+  EXPECT_FALSE(readable(cache, key));
   expect_identical(fresh, modal_analysis(m, sys, lowest(6), &cache));
   // The recomputed entry replaced the damaged one.
-  EXPECT_TRUE(cache.load(file.stem().string()).has_value());
+  EXPECT_TRUE(readable(cache, key));
+  // One flipped bit in the mode table (eigenvalues: just past the 96-byte header).
+  flip_bit(file, 100);
+  EXPECT_FALSE(cache.open(key).has_value());
+  expect_identical(fresh, modal_analysis(m, sys, lowest(6), &cache));
+  EXPECT_TRUE(readable(cache, key));
   fs::resize_file(file, size - 100);
-  EXPECT_FALSE(cache.load(file.stem().string()).has_value());
+  EXPECT_FALSE(cache.open(key).has_value());
   expect_identical(fresh, modal_analysis(m, sys, lowest(6), &cache));
   fs::resize_file(file, 10);
-  EXPECT_FALSE(cache.load(file.stem().string()).has_value());
+  EXPECT_FALSE(cache.open(key).has_value());
   expect_identical(fresh, modal_analysis(m, sys, lowest(6), &cache));
+  EXPECT_TRUE(readable(cache, key));
+}
+
+/// Shapes of the DOFs in `dofs` only, as a run asks for them.
+ModalRequest rows_of(int count, std::vector<int> dofs) {
+  ModalRequest r = lowest(count);
+  r.shapes.matrices = false;
+  r.shapes.dofs = std::move(dofs);
+  return r;
+}
+
+TEST(ModeCache, RowsAreTheFullShapesRowsBitForBit) {
+  // A run's rows, from a fresh solve and from the cache, are exactly the rows of the
+  // full-DOF shapes; the per-mode data are those of the full result; and the translation
+  // bound is the largest |phi| over the translational DOFs, computed here independently.
+  TempDir tmp;
+  const ModeCache cache(tmp.path());
+  const Model m = cantilever(30);
+  const AssembledModel sys = assemble(m);
+  const ModalResult full = modal_analysis(m, sys, lowest(8));
+  const std::vector<int> dofs = {177, 2, 3, 60, 61, 62, 150, 8};  // any order
+  const ModalResult fresh = modal_analysis(m, sys, rows_of(8, dofs), &cache);
+  const ModalResult read = modal_analysis(m, sys, rows_of(8, dofs), &cache);
+  ASSERT_EQ(entries(tmp.path()).size(), 1u);
+  for (const ModalResult* r : {&fresh, &read}) {
+    EXPECT_EQ(r->shapes.size(), 0);
+    EXPECT_EQ(r->shapes_full.size(), 0);
+    ASSERT_EQ(r->rows.by_dof.rows(), 8);
+    ASSERT_EQ(r->rows.by_dof.cols(), static_cast<Eigen::Index>(dofs.size()));
+    EXPECT_FALSE(r->rows.has(4));
+    EXPECT_FALSE(r->rows.complete());
+    for (int dof : dofs) {
+      ASSERT_TRUE(r->rows.has(dof));
+      for (int k = 0; k < 8; ++k)
+        EXPECT_EQ(r->rows.by_dof(k, r->rows.column[static_cast<std::size_t>(dof)]),
+                  full.shapes_full(dof, k))
+            << dof << " " << k;
+    }
+    EXPECT_TRUE(r->omega == full.omega);
+    EXPECT_TRUE(r->effective_mass == full.effective_mass);
+    EXPECT_EQ(r->dominant_direction, full.dominant_direction);
+    for (int k = 0; k < 8; ++k) {
+      double largest = 0;
+      for (Eigen::Index dof = 0; dof < full.shapes_full.rows(); ++dof)
+        if (dof % kDofsPerNode < 3) largest = std::max(largest, std::abs(full.shapes_full(dof, k)));
+      EXPECT_EQ(r->max_translation[k], largest) << k;
+    }
+    // A point's value through the rows is the value through the full shapes.
+    const DofWeights w = {{60, 0.25}, {62, -0.5}, {150, 0.75}};
+    for (int k = 0; k < 8; ++k) EXPECT_EQ(mode_at(*r, w, k), mode_at(full, w, k));
+    EXPECT_THROW(mode_at(*r, {{4, 1.0}}, 0), Error);
+  }
+}
+
+TEST(ModeCache, APartialReadChecksTheBlocksItReads) {
+  // A damaged block is detected by a read that needs it, however few rows it reads, and
+  // the modes are then recomputed; a read that needs only sound blocks still succeeds.
+  TempDir tmp;
+  const ModeCache cache(tmp.path());
+  const Model m = cantilever(30);  // 31 nodes, 186 full DOFs: 8 blocks of 24
+  const AssembledModel sys = assemble(m);
+  const ModalResult full = modal_analysis(m, sys, lowest(8), &cache);
+  const fs::path file = entries(tmp.path()).at(0);
+  const std::string key = file.stem().string();
+  const auto size = fs::file_size(file);
+  const int block = ModeCache::block_dofs();
+  ASSERT_GE(sys.full_size(), 3 * block);
+  // The shapes are the file's last full DOFs x 8 doubles, DOF-major: damage DOF 2 * block + 1.
+  const std::uintmax_t shapes_at = size - sizeof(double) * 8 * sys.full_size();
+  flip_bit(file, shapes_at + sizeof(double) * (8 * (2 * block + 1) + 3));
+  {
+    auto entry = cache.open(key);
+    ASSERT_TRUE(entry.has_value());  // the table is sound
+    Eigen::MatrixXd rows;
+    EXPECT_TRUE(entry->read_rows({0, block + 5}, 8, rows));
+    EXPECT_EQ(rows(3, 1), full.shapes_full(block + 5, 3));
+    EXPECT_FALSE(entry->read_rows({2 * block + 4}, 8, rows));  // same block, another row
+  }
+  const ModalResult again = modal_analysis(m, sys, rows_of(8, {0, 2 * block + 4}), &cache);
+  EXPECT_EQ(again.rows.by_dof(5, 1), full.shapes_full(2 * block + 4, 5));
+  EXPECT_TRUE(readable(cache, key));  // rewritten
+  // A truncated last block: the entry no longer has its size.
+  fs::resize_file(file, size - 16);
+  EXPECT_FALSE(cache.open(key).has_value());
+  const ModalResult third = modal_analysis(m, sys, rows_of(8, {sys.full_size() - 1}), &cache);
+  EXPECT_EQ(third.rows.by_dof(7, 0), full.shapes_full(sys.full_size() - 1, 7));
+  EXPECT_TRUE(readable(cache, key));
+}
+
+TEST(ModeCache, AnEntryOfTheFirstFormatIsAMiss) {
+  // Format 1 held the raw eigenpairs: under the new key's name (as if the key had not
+  // changed) it is refused by its version, and the modes are computed again.
+  TempDir tmp;
+  const ModeCache cache(tmp.path());
+  const Model m = cantilever(10);
+  const AssembledModel sys = assemble(m);
+  const ModalResult fresh = modal_analysis(m, sys, lowest(4), &cache);
+  const fs::path file = entries(tmp.path()).at(0);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    const std::uint32_t version = 1;
+    f.seekp(8);
+    f.write(reinterpret_cast<const char*>(&version), sizeof version);
+  }
+  EXPECT_FALSE(cache.open(file.stem().string()).has_value());
+  expect_identical(fresh, modal_analysis(m, sys, lowest(4), &cache));
+  EXPECT_TRUE(readable(cache, file.stem().string()));
 }
 
 TEST(ModeCache, AnyChangeToModelOrRequestIsAMiss) {

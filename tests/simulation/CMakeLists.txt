@@ -7,3 +7,4 @@ vbi_add_test(test_comfort SOURCES test_comfort.cpp DEPS vbi::simulation LABELS u
 vbi_add_test(test_accelerating SOURCES test_accelerating.cpp DEPS vbi::simulation fmt::fmt LABELS verification TIMEOUT 600)
 vbi_add_test(test_weight_scaling SOURCES test_weight_scaling.cpp DEPS vbi::simulation LABELS unit)
 vbi_add_test(test_envelope SOURCES test_envelope.cpp DEPS vbi::simulation vbi::scene LABELS unit)
+vbi_add_test(test_mode_rows SOURCES test_mode_rows.cpp DEPS vbi::simulation vbi::scene LABELS unit)

@@ -37,6 +37,31 @@ ModalBridge::ModalBridge(const fem::ModalResult& modes, Vector damping_ratio)
 ModalBridge::ModalBridge(const Eigen::Ref<const Matrix>& shapes_full, const Vector& omega,
                          Vector damping_ratio)
     : shapes_by_dof_(shapes_full.transpose()), omega_(omega), zeta_(std::move(damping_ratio)) {
+  set_up();
+  max_translation_ = Vector::Zero(omega_.size());
+  for (Eigen::Index dof = 0; dof < shapes_by_dof_.cols(); ++dof)
+    if (dof % fem::kDofsPerNode < 3)
+      max_translation_ = max_translation_.cwiseMax(shapes_by_dof_.col(dof).cwiseAbs());
+}
+
+ModalBridge::ModalBridge(fem::ModeRows rows, const Vector& omega, Vector damping_ratio,
+                         Vector max_translation)
+    : shapes_by_dof_(std::move(rows.by_dof)),
+      omega_(omega),
+      zeta_(std::move(damping_ratio)),
+      max_translation_(std::move(max_translation)) {
+  // Every DOF in order: plain indexing, as from a full matrix.
+  bool identity = static_cast<Eigen::Index>(rows.column.size()) == shapes_by_dof_.cols();
+  for (std::size_t i = 0; identity && i < rows.column.size(); ++i)
+    identity = rows.column[i] == static_cast<int>(i);
+  if (!identity) column_ = std::move(rows.column);
+  set_up();
+  if (max_translation_.size() != omega_.size())
+    throw Error(
+        fmt::format("{} translation bounds for {} modes", max_translation_.size(), omega_.size()));
+}
+
+void ModalBridge::set_up() {
   if (shapes_by_dof_.rows() != omega_.size())
     throw Error(
         fmt::format("{} mode shapes for {} frequencies", shapes_by_dof_.rows(), omega_.size()));
@@ -48,10 +73,6 @@ ModalBridge::ModalBridge(const Eigen::Ref<const Matrix>& shapes_full, const Vect
           fmt::format("modal damping ratio {} of mode {} outside [0, 1)", zeta_[i], i + 1));
   c_ = (2.0 * zeta_.array() * omega_.array()).matrix();
   k_ = omega_.array().square().matrix();
-  max_translation_ = Vector::Zero(omega_.size());
-  for (Eigen::Index dof = 0; dof < shapes_by_dof_.cols(); ++dof)
-    if (dof % fem::kDofsPerNode < 3)
-      max_translation_ = max_translation_.cwiseMax(shapes_by_dof_.col(dof).cwiseAbs());
 }
 
 Vector ModalBridge::coordinate_limits(double physical) const {
@@ -85,10 +106,26 @@ std::shared_ptr<const EffectiveOperator> ModalBridge::effective(double beta_dt2,
 
 void ModalBridge::add_projection(const fem::DofWeights& weights, double scale,
                                  Eigen::Ref<Vector> out) const {
-  for (const auto& [dof, w] : weights) out += (scale * w) * shapes_by_dof_.col(dof);
+  for (const auto& [dof, w] : weights) out += (scale * w) * shapes_by_dof_.col(column(dof));
+}
+
+Eigen::Index ModalBridge::column(int dof) const {
+  if (column_.empty()) return dof;
+  const int c = dof >= 0 && dof < static_cast<int>(column_.size())
+                    ? column_[static_cast<std::size_t>(dof)]
+                    : -1;
+  if (c < 0)
+    throw Error(fmt::format(
+        "the modal bridge keeps no mode shape row for {}",
+        fmt::format("DOF {} of node {}", dof % fem::kDofsPerNode, dof / fem::kDofsPerNode)));
+  return c;
 }
 
 Vector ModalBridge::full_displacement(const Vector& q) const {
+  if (!column_.empty())
+    throw Error(
+        "the modal bridge keeps only the mode shape rows of the deck; full displacements (frames, "
+        "VTK) need the analysis to keep every DOF");
   return shapes_by_dof_.transpose() * q;
 }
 

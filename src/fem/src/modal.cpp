@@ -5,7 +5,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <optional>
 
 #include "dof_map.h"
 #include "vbi/core/error.h"
@@ -33,26 +35,6 @@ linsolve::EigenPairs solve_pairs_uncached(const Model& model, const AssembledMod
   }
 }
 
-linsolve::EigenPairs solve_pairs(const Model& model, const AssembledModel& sys, int nev,
-                                 double lambda_max, const ModeCache* cache) {
-  // Every parameter the solver sees is in the key; the solver's version too, so a
-  // change to it invalidates old entries.
-  const std::string request =
-      fmt::format("sliced-lanczos-1 count={} lambda_max={:a} shift={:a}", nev, lambda_max, kShift);
-  std::string key;
-  if (cache) {
-    key = ModeCache::key(sys.K, sys.M, request);
-    if (auto hit = cache->load(key);
-        hit && hit->vectors.rows() == sys.reduced_size() && hit->values.size() <= nev) {
-      log::verbose("modes read from the cache ({})", cache->path_of(key).string());
-      return {std::move(hit->values), std::move(hit->vectors)};
-    }
-  }
-  linsolve::EigenPairs ep = solve_pairs_uncached(model, sys, nev, lambda_max);
-  if (cache) cache->store(key, {ep.values, ep.vectors});
-  return ep;
-}
-
 /// Rigid-body influence vectors on the reduced DOFs for X, Y, Z and rotations about
 /// axes through the node centroid (rotations move the translations too).
 Eigen::MatrixXd influence(const Model& model, const detail::DofMap& map) {
@@ -75,28 +57,13 @@ Eigen::MatrixXd influence(const Model& model, const detail::DofMap& map) {
   return r;
 }
 
-}  // namespace
+constexpr const char* kDirectionNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
 
-ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const ModalRequest& req,
-                           const ModeCache* cache) {
-  if (req.count < 1)
-    throw InputError(SourceLocation{}, "modal.count",
-                     fmt::format("must be >= 1, got {}", req.count));
-  if (!(req.max_frequency_hz >= 0.0))
-    throw InputError(SourceLocation{}, "modal.max_frequency_hz", "must be >= 0");
+/// Everything after the eigensolver: sign convention, full-DOF shapes, effective masses,
+/// dominant directions, translation bounds. `dominant` receives the direction codes.
+ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve::EigenPairs& ep,
+                         std::vector<std::int32_t>& dominant) {
   const int n = sys.reduced_size();
-  const int cap = std::min(req.count, n);
-
-  linsolve::EigenPairs ep;
-  if (req.max_frequency_hz > 0.0) {
-    // All modes below f_max in one sliced solve: the Sturm count at lambda_max says how
-    // many there are, so no growing of the request is needed.
-    const double lambda_max = std::pow(2.0 * std::numbers::pi * req.max_frequency_hz, 2);
-    ep = solve_pairs(model, sys, cap, lambda_max, cache);
-  } else {
-    ep = solve_pairs(model, sys, cap, 0.0, cache);
-  }
-
   const Eigen::Index nm = ep.values.size();
   ModalResult r;
   r.omega = ep.values.cwiseMax(0.0).cwiseSqrt();
@@ -109,6 +76,11 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
     if (r.shapes(i, m) < 0.0) r.shapes.col(m) *= -1.0;
   }
   r.shapes_full = sys.T * r.shapes;
+  r.max_translation = Eigen::VectorXd::Zero(nm);
+  for (Eigen::Index m = 0; m < nm; ++m)
+    for (Eigen::Index dof = 0; dof < r.shapes_full.rows(); ++dof)
+      if (dof % kDofsPerNode < 3)
+        r.max_translation[m] = std::max(r.max_translation[m], std::abs(r.shapes_full(dof, m)));
 
   // Effective modal mass M*_n = Gamma_n^2 with Gamma_n = phi_n^T M r for unit
   // rigid-body motion r and mass-normalised phi (Chopra, Dynamics of Structures,
@@ -126,6 +98,7 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   // M phi in blocks of modes: a DOFs x modes product would be one more copy of the shapes.
   constexpr Eigen::Index kBlock = 64;
   Eigen::MatrixXd Mphi;
+  dominant.clear();
   for (Eigen::Index m0 = 0; m0 < nm; m0 += kBlock) {
     const Eigen::Index width = std::min(kBlock, nm - m0);
     Mphi.noalias() = sys.M * r.shapes.middleCols(m0, width);
@@ -137,16 +110,139 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
         static constexpr int kType[6] = {0, 1, 2, 3, 2, 1};
         e[kType[k]] += r.shapes(j, m) * Mphi(j, b);
       }
-      static const char* const kNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
-      r.dominant_direction.emplace_back(kNames[std::max_element(e, e + 4) - e]);
+      const auto code = static_cast<std::int32_t>(std::max_element(e, e + 4) - e);
+      dominant.push_back(code);
+      r.dominant_direction.emplace_back(kDirectionNames[code]);
     }
   }
   return r;
 }
 
+/// `dofs` sorted and unique, as ModeRows keeps them.
+std::vector<int> row_dofs(const ShapeSelection& s) {
+  std::vector<int> d = s.dofs;
+  std::sort(d.begin(), d.end());
+  d.erase(std::unique(d.begin(), d.end()), d.end());
+  return d;
+}
+
+ModeRows empty_rows(int full_dofs, const std::vector<int>& dofs) {
+  ModeRows rows;
+  rows.column.assign(static_cast<std::size_t>(full_dofs), -1);
+  for (std::size_t k = 0; k < dofs.size(); ++k) {
+    if (dofs[k] < 0 || dofs[k] >= full_dofs)
+      throw Error(
+          fmt::format("mode shape row of DOF {} asked for a model of {} DOFs", dofs[k], full_dofs));
+    rows.column[static_cast<std::size_t>(dofs[k])] = static_cast<int>(k);
+  }
+  return rows;
+}
+
+/// The result an entry holds, with the shapes `want` asks for; nothing when a block fails.
+std::optional<ModalResult> from_entry(const Model& model, const AssembledModel& sys,
+                                      ModeCache::Entry& entry, const ShapeSelection& want) {
+  const ModeTable& t = entry.table();
+  const int nm = entry.modes();
+  ModalResult r;
+  r.omega = t.values.cwiseMax(0.0).cwiseSqrt();
+  r.frequency_hz = r.omega / (2.0 * std::numbers::pi);
+  r.effective_mass = t.effective_mass;
+  r.total_mass = t.total_mass;
+  r.max_translation = t.max_translation;
+  for (const std::int32_t d : t.dominant) r.dominant_direction.emplace_back(kDirectionNames[d]);
+  const int full = sys.full_size();
+  if (want.matrices) {
+    std::vector<int> all(static_cast<std::size_t>(full));
+    for (int i = 0; i < full; ++i) all[static_cast<std::size_t>(i)] = i;
+    Eigen::MatrixXd by_dof;
+    if (!entry.read_rows(all, nm, by_dof)) return std::nullopt;
+    r.shapes_full = by_dof.transpose();
+    by_dof = Eigen::MatrixXd();
+    // Each reduced DOF is one full DOF with coefficient 1 in T (a master or a free DOF),
+    // so its rows of T * shapes are the reduced shapes exactly.
+    const detail::DofMap map = detail::build_dof_map(model);
+    r.shapes.resize(sys.reduced_size(), nm);
+    for (int j = 0; j < sys.reduced_size(); ++j)
+      r.shapes.row(j) = r.shapes_full.row(map.full_of_reduced[static_cast<std::size_t>(j)]);
+  } else {
+    const std::vector<int> dofs = row_dofs(want);
+    r.rows = empty_rows(full, dofs);
+    if (!entry.read_rows(dofs, nm, r.rows.by_dof)) return std::nullopt;
+  }
+  return r;
+}
+
+}  // namespace
+
+ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const ModalRequest& req,
+                           const ModeCache* cache) {
+  if (req.count < 1)
+    throw InputError(SourceLocation{}, "modal.count",
+                     fmt::format("must be >= 1, got {}", req.count));
+  if (!(req.max_frequency_hz >= 0.0))
+    throw InputError(SourceLocation{}, "modal.max_frequency_hz", "must be >= 0");
+  const int n = sys.reduced_size();
+  const int nev = std::min(req.count, n);
+  // All modes below f_max in one sliced solve: the Sturm count at lambda_max says how
+  // many there are, so no growing of the request is needed.
+  const double lambda_max =
+      req.max_frequency_hz > 0.0 ? std::pow(2.0 * std::numbers::pi * req.max_frequency_hz, 2) : 0.0;
+
+  // Every parameter the solver sees is in the key; the solver's version too, so a
+  // change to it invalidates old entries.
+  const std::string request =
+      fmt::format("sliced-lanczos-1 count={} lambda_max={:a} shift={:a}", nev, lambda_max, kShift);
+  std::string key;
+  if (cache) {
+    key = ModeCache::key(sys.K, sys.M, request);
+    if (auto entry = cache->open(key); entry && entry->reduced_dofs() == n &&
+                                       entry->full_dofs() == sys.full_size() &&
+                                       entry->modes() <= nev) {
+      if (auto hit = from_entry(model, sys, *entry, req.shapes)) {
+        log::verbose("modes read from the cache ({})", cache->path_of(key).string());
+        return std::move(*hit);
+      }
+    }
+  }
+  linsolve::EigenPairs ep = solve_pairs_uncached(model, sys, nev, lambda_max);
+  const Eigen::VectorXd lambda = ep.values;
+  std::vector<std::int32_t> dominant;
+  ModalResult r = post_process(model, sys, ep, dominant);
+  if (cache)
+    cache->store(key, {lambda, r.effective_mass, r.total_mass, r.max_translation, dominant},
+                 r.shapes_full, n);
+  if (!req.shapes.matrices) {
+    const std::vector<int> dofs = row_dofs(req.shapes);
+    r.rows = empty_rows(sys.full_size(), dofs);
+    r.rows.by_dof.resize(r.omega.size(), static_cast<Eigen::Index>(dofs.size()));
+    for (std::size_t k = 0; k < dofs.size(); ++k)
+      r.rows.by_dof.col(static_cast<Eigen::Index>(k)) = r.shapes_full.row(dofs[k]).transpose();
+    r.shapes = Eigen::MatrixXd();
+    r.shapes_full = Eigen::MatrixXd();
+  }
+  return r;
+}
+
+double mode_at(const ModalResult& modes, const DofWeights& weights, int mode) {
+  double s = 0.0;
+  if (modes.shapes_full.cols() > mode) {
+    for (const auto& [dof, w] : weights) s += w * modes.shapes_full(dof, mode);
+    return s;
+  }
+  if (mode >= modes.rows.by_dof.rows())
+    throw Error(fmt::format("the shape of mode {} was not kept", mode + 1));
+  for (const auto& [dof, w] : weights) {
+    if (!modes.rows.has(dof)) throw Error(fmt::format("mode shapes of DOF {} were not kept", dof));
+    s += w * modes.rows.by_dof(mode, modes.rows.column[static_cast<std::size_t>(dof)]);
+  }
+  return s;
+}
+
 ModalResult selected_modes(const Model& model, const AssembledModel& sys,
-                           const ModalSelection& selection, const ModeCache* cache) {
+                           const ModalSelection& selection, const ModeCache* cache,
+                           const ShapeSelection& shapes) {
   ModalRequest request;
+  request.shapes = shapes;
   if (selection.modes > 0) {
     request.count = std::max(selection.modes, 10);
   } else {
@@ -159,6 +255,7 @@ ModalResult selected_modes(const Model& model, const AssembledModel& sys,
   if (modes.omega.size() < 10 && modes.omega.size() < sys.reduced_size()) {
     ModalRequest ten;
     ten.count = std::min(10, sys.reduced_size());
+    ten.shapes = shapes;
     modes = modal_analysis(model, sys, ten, cache);
   }
   return modes;
@@ -187,6 +284,9 @@ ModalResult leading_modes(const ModalResult& modes, int count) {
   r.total_mass = modes.total_mass;
   r.dominant_direction.assign(modes.dominant_direction.begin(),
                               modes.dominant_direction.begin() + k);
+  r.max_translation = modes.max_translation.head(k);
+  r.rows.column = modes.rows.column;
+  if (modes.rows.by_dof.size() > 0) r.rows.by_dof = modes.rows.by_dof.topRows(k);
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "vbi/core/atomic_file.h"
+#include "vbi/core/error.h"
 #include "vbi/core/log.h"
 #include "vbi/linsolve/compressed.h"
 
@@ -16,7 +18,9 @@ namespace vbi::fem {
 namespace {
 
 // Bump when the entry layout or the meaning of the stored pairs changes.
-constexpr std::uint32_t kFormatVersion = 1;
+// 2: post-processed results (sign fixed, full-DOF shapes DOF-major in checksummed
+// blocks, effective masses, dominant directions, per-mode translation bounds).
+constexpr std::uint32_t kFormatVersion = 2;
 constexpr std::array<char, 8> kMagic = {'V', 'B', 'I', 'M', 'O', 'D', 'E', 'S'};
 
 /// Two independent 64-bit lanes over 8-byte words, each step a multiply and an
@@ -84,15 +88,52 @@ void hash_sparse(Hash128& h, const Eigen::SparseMatrix<double>& A_in) {
   h.bytes(A->valuePtr(), sizeof(double) * static_cast<std::size_t>(A->nonZeros()));
 }
 
+// Entry layout (format 2), all little-endian as written by this machine:
+//   Header (96 bytes)
+//   table: values[m], effective_mass[m x 6], total_mass[3], max_translation[m],
+//          dominant int32[m] (zero-padded to 8 bytes), block checksums uint64[blocks]
+//   table checksum uint64 (over the header and the table)
+//   shapes: full DOFs x m doubles, DOF-major (one DOF's m values contiguous), in blocks of
+//          block_dofs DOFs, each block's checksum in the table.
+// A reader checks the file size and the table on open, and each block it reads: a partial
+// read (only the rows a run needs) is still verified.
 struct Header {
   std::array<char, 8> magic;
   std::uint32_t version;
   std::uint32_t reserved;
   char key[32];
-  std::int64_t rows;
+  std::int64_t full_dofs;
+  std::int64_t reduced_dofs;
   std::int64_t modes;
+  std::int64_t block_dofs;
+  std::int64_t blocks;
+  std::int64_t reserved2;
 };
-static_assert(sizeof(Header) == 64);
+static_assert(sizeof(Header) == 96);
+
+// 24 DOFs = 4 nodes per block: about 270 kB at 1,400 modes. Small enough that a run
+// reading only the deck lines' rows reads little beyond them, large enough that the
+// checksum table stays a few kB.
+constexpr std::int64_t kBlockDofs = 24;
+
+std::size_t table_bytes(std::size_t modes, std::size_t blocks) {
+  const std::size_t dominant = (4 * modes + 7) / 8 * 8;
+  return sizeof(double) * (modes * 8 + 3) + dominant + sizeof(std::uint64_t) * blocks;
+}
+
+std::uint64_t block_sum(std::int64_t block, const void* data, std::size_t bytes) {
+  Hash128 h;
+  h.value(block);
+  h.words(data, bytes);
+  h.end_words();
+  return h.digest()[0];
+}
+
+/// Appends raw bytes of a value or array to a byte buffer.
+void put(std::vector<char>& out, const void* data, std::size_t bytes) {
+  const auto* p = static_cast<const char*>(data);
+  out.insert(out.end(), p, p + bytes);
+}
 
 }  // namespace
 
@@ -126,78 +167,205 @@ std::filesystem::path ModeCache::path_of(const std::string& key) const {
   return dir_ / (key + ".modes");
 }
 
-// The entry is read straight into the result's buffers (no file-sized staging copy), with
-// the checksum taken over the same bytes as they arrive: the warm path's peak memory is the
-// result itself.
-std::optional<CachedPairs> ModeCache::load(const std::string& key) const {
+int ModeCache::block_dofs() { return static_cast<int>(kBlockDofs); }
+
+ModeCache::Entry::Entry(Entry&&) noexcept = default;
+ModeCache::Entry& ModeCache::Entry::operator=(Entry&&) noexcept = default;
+ModeCache::Entry::~Entry() = default;
+
+std::optional<ModeCache::Entry> ModeCache::open(const std::string& key) const {
   const std::filesystem::path path = path_of(key);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::nullopt;
-  auto bad = [&](const char* why) -> std::optional<CachedPairs> {
+  auto bad = [&](const char* why) -> std::optional<Entry> {
     log::warn("mode cache entry {} is unusable ({}); the modes are computed again", path.string(),
               why);
     return std::nullopt;
   };
   const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (ec) return bad("cannot be read");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return bad("cannot be read");
-  if (file_size < sizeof(Header) + sizeof(std::uint64_t)) return bad("truncated");
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) return bad("cannot be read");
   Header h;
-  if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) return bad("truncated");
+  if (file_size < sizeof h || !in->read(reinterpret_cast<char*>(&h), sizeof h))
+    return bad("truncated");
   if (h.magic != kMagic || h.version != kFormatVersion) return bad("unknown format");
   if (std::string(h.key, 32) != key) return bad("holds another key");
-  if (h.rows < 0 || h.modes < 0 || h.rows > (std::int64_t{1} << 31) ||
-      h.modes > (std::int64_t{1} << 31))
+  constexpr std::int64_t kLimit = std::int64_t{1} << 31;
+  if (h.full_dofs < 0 || h.reduced_dofs < 0 || h.modes < 0 || h.full_dofs > kLimit ||
+      h.reduced_dofs > kLimit || h.modes > kLimit || h.block_dofs < 1 || h.block_dofs > kLimit ||
+      h.blocks != (h.full_dofs + h.block_dofs - 1) / h.block_dofs)
     return bad("bad dimensions");
-  const auto rows = static_cast<std::size_t>(h.rows), modes = static_cast<std::size_t>(h.modes);
-  const std::size_t payload = sizeof(Header) + sizeof(double) * modes * (rows + 1);
-  if (file_size != payload + sizeof(std::uint64_t)) return bad("truncated or oversized");
-  CachedPairs p;
-  p.values.resize(h.modes);
-  p.vectors.resize(h.rows, h.modes);
-  const std::size_t value_bytes = sizeof(double) * modes, vector_bytes = value_bytes * rows;
+  const auto modes = static_cast<std::size_t>(h.modes), blocks = static_cast<std::size_t>(h.blocks);
+  const std::size_t tbytes = table_bytes(modes, blocks);
+  const std::size_t shape_bytes = sizeof(double) * modes * static_cast<std::size_t>(h.full_dofs);
+  if (file_size != sizeof h + tbytes + sizeof(std::uint64_t) + shape_bytes)
+    return bad("truncated or oversized");
+  std::vector<char> table(tbytes);
   std::uint64_t stored = 0;
-  if (!in.read(reinterpret_cast<char*>(p.values.data()),
-               static_cast<std::streamsize>(value_bytes)) ||
-      !in.read(reinterpret_cast<char*>(p.vectors.data()),
-               static_cast<std::streamsize>(vector_bytes)) ||
-      !in.read(reinterpret_cast<char*>(&stored), sizeof stored))
+  if (!in->read(table.data(), static_cast<std::streamsize>(tbytes)) ||
+      !in->read(reinterpret_cast<char*>(&stored), sizeof stored))
     return bad("truncated");
   Hash128 sum;
   sum.words(&h, sizeof h);
-  sum.words(p.values.data(), value_bytes);
-  sum.words(p.vectors.data(), vector_bytes);
+  sum.words(table.data(), tbytes);
   sum.end_words();
-  if (stored != sum.digest()[0]) return bad("checksum mismatch");
-  return p;
+  if (stored != sum.digest()[0]) return bad("checksum mismatch in the mode table");
+
+  Entry e;
+  e.path_ = path;
+  e.in_ = std::move(in);
+  e.full_dofs_ = static_cast<int>(h.full_dofs);
+  e.reduced_dofs_ = static_cast<int>(h.reduced_dofs);
+  e.block_dofs_ = static_cast<int>(h.block_dofs);
+  e.shapes_offset_ = sizeof h + tbytes + sizeof(std::uint64_t);
+  ModeTable& t = e.table_;
+  const char* p = table.data();
+  auto take = [&](void* dst, std::size_t bytes) {
+    std::memcpy(dst, p, bytes);
+    p += bytes;
+  };
+  t.values.resize(h.modes);
+  take(t.values.data(), sizeof(double) * modes);
+  t.effective_mass.resize(h.modes, 6);
+  take(t.effective_mass.data(), sizeof(double) * modes * 6);
+  take(t.total_mass.data(), sizeof(double) * 3);
+  t.max_translation.resize(h.modes);
+  take(t.max_translation.data(), sizeof(double) * modes);
+  t.dominant.resize(modes);
+  take(t.dominant.data(), sizeof(std::int32_t) * modes);
+  p += (4 * modes + 7) / 8 * 8 - 4 * modes;
+  e.block_sums_.resize(blocks);
+  take(e.block_sums_.data(), sizeof(std::uint64_t) * blocks);
+  for (const std::int32_t d : t.dominant)
+    if (d < 0 || d > 3) return bad("bad mode table");
+  return e;
 }
 
-void ModeCache::store(const std::string& key, const CachedPairs& pairs) const {
+bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen::MatrixXd& out) {
+  const auto m = static_cast<std::size_t>(this->modes());
+  if (modes < 0 || modes > this->modes()) throw Error("mode cache: more modes asked than stored");
+  out.resize(modes, static_cast<Eigen::Index>(dofs.size()));
+  // The requested DOFs in file order, each with its column of `out`.
+  std::vector<std::pair<int, Eigen::Index>> order;
+  order.reserve(dofs.size());
+  for (std::size_t k = 0; k < dofs.size(); ++k) {
+    if (dofs[k] < 0 || dofs[k] >= full_dofs_) throw Error("mode cache: DOF out of range");
+    order.emplace_back(dofs[k], static_cast<Eigen::Index>(k));
+  }
+  std::sort(order.begin(), order.end());
+  const std::size_t block_doubles = static_cast<std::size_t>(block_dofs_) * m;
+  // Runs of consecutive needed blocks are read at once, up to kRun blocks (a few MB).
+  constexpr int kRun = 16;
+  std::vector<double> buffer;
+  std::size_t next = 0;
+  while (next < order.size()) {
+    const int first = order[next].first / block_dofs_;
+    int last = first;  // inclusive
+    for (std::size_t j = next; j < order.size(); ++j) {
+      const int b = order[j].first / block_dofs_;
+      if (b > last + 1 || b - first >= kRun) break;
+      last = b;
+    }
+    const int first_dof = first * block_dofs_;
+    const int end_dof = std::min(full_dofs_, (last + 1) * block_dofs_);
+    const std::size_t count = static_cast<std::size_t>(end_dof - first_dof) * m;
+    buffer.resize(count);
+    in_->clear();
+    in_->seekg(static_cast<std::streamoff>(
+        shapes_offset_ + sizeof(double) * static_cast<std::size_t>(first_dof) * m));
+    if (!in_->read(reinterpret_cast<char*>(buffer.data()),
+                   static_cast<std::streamsize>(sizeof(double) * count))) {
+      log::warn("mode cache entry {} is unusable (truncated block); the modes are computed again",
+                path_.string());
+      return false;
+    }
+    for (int b = first; b <= last; ++b) {
+      const std::size_t offset = static_cast<std::size_t>(b - first) * block_doubles;
+      const std::size_t size =
+          static_cast<std::size_t>(std::min(full_dofs_, (b + 1) * block_dofs_) - b * block_dofs_) *
+          m;
+      if (block_sum(b, buffer.data() + offset, sizeof(double) * size) !=
+          block_sums_[static_cast<std::size_t>(b)]) {
+        log::warn(
+            "mode cache entry {} is unusable (checksum mismatch in block {}); the modes are "
+            "computed again",
+            path_.string(), b);
+        return false;
+      }
+    }
+    for (; next < order.size() && order[next].first < end_dof; ++next) {
+      const double* row =
+          buffer.data() + static_cast<std::size_t>(order[next].first - first_dof) * m;
+      out.col(order[next].second) = Eigen::Map<const Eigen::VectorXd>(row, modes);
+    }
+  }
+  return true;
+}
+
+void ModeCache::store(const std::string& key, const ModeTable& table,
+                      const Eigen::MatrixXd& shapes_full, int reduced_dofs) const {
   try {
+    const Eigen::Index nm = table.values.size();
+    if (shapes_full.cols() != nm || table.effective_mass.rows() != nm ||
+        table.max_translation.size() != nm ||
+        static_cast<Eigen::Index>(table.dominant.size()) != nm)
+      throw Error("inconsistent modal result");
     std::filesystem::create_directories(dir_);
     Header h{};
     h.magic = kMagic;
     h.version = kFormatVersion;
     std::memcpy(h.key, key.data(), std::min<std::size_t>(key.size(), 32));
-    h.rows = pairs.vectors.rows();
-    h.modes = pairs.values.size();
-    const auto modes = static_cast<std::size_t>(h.modes), rows = static_cast<std::size_t>(h.rows);
-    const std::size_t value_bytes = sizeof(double) * modes, vector_bytes = value_bytes * rows;
-    // The same bytes as load() checks, hashed in place: no staging copy of the entry.
+    h.full_dofs = shapes_full.rows();
+    h.reduced_dofs = reduced_dofs;
+    h.modes = nm;
+    h.block_dofs = kBlockDofs;
+    h.blocks = (h.full_dofs + kBlockDofs - 1) / kBlockDofs;
+    const auto modes = static_cast<std::size_t>(nm);
+    const auto full = static_cast<std::size_t>(h.full_dofs);
+
+    // The shapes DOF-major, one block at a time (no file-sized staging copy): a first pass
+    // for the checksums the table holds, a second to write.
+    std::vector<double> block;
+    auto gather = [&](std::int64_t b) -> std::size_t {
+      const std::size_t d0 = static_cast<std::size_t>(b * kBlockDofs);
+      const std::size_t d1 = std::min(full, static_cast<std::size_t>((b + 1) * kBlockDofs));
+      block.resize((d1 - d0) * modes);
+      for (std::size_t d = d0; d < d1; ++d)
+        for (std::size_t k = 0; k < modes; ++k)
+          block[(d - d0) * modes + k] =
+              shapes_full(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k));
+      return sizeof(double) * block.size();
+    };
+    std::vector<std::uint64_t> sums(static_cast<std::size_t>(h.blocks));
+    for (std::int64_t b = 0; b < h.blocks; ++b) {
+      const std::size_t bytes = gather(b);
+      sums[static_cast<std::size_t>(b)] = block_sum(b, block.data(), bytes);
+    }
+    std::vector<char> t;
+    t.reserve(table_bytes(modes, sums.size()));
+    put(t, table.values.data(), sizeof(double) * modes);
+    put(t, table.effective_mass.data(), sizeof(double) * modes * 6);
+    put(t, table.total_mass.data(), sizeof(double) * 3);
+    put(t, table.max_translation.data(), sizeof(double) * modes);
+    put(t, table.dominant.data(), sizeof(std::int32_t) * modes);
+    t.resize(t.size() + (4 * modes + 7) / 8 * 8 - 4 * modes, 0);
+    put(t, sums.data(), sizeof(std::uint64_t) * sums.size());
     Hash128 sum;
     sum.words(&h, sizeof h);
-    sum.words(pairs.values.data(), value_bytes);
-    sum.words(pairs.vectors.data(), vector_bytes);
+    sum.words(t.data(), t.size());
     sum.end_words();
     const std::uint64_t digest = sum.digest()[0];
+
     AtomicFile file(path_of(key), true);
     file.stream().write(reinterpret_cast<const char*>(&h), sizeof h);
-    file.stream().write(reinterpret_cast<const char*>(pairs.values.data()),
-                        static_cast<std::streamsize>(value_bytes));
-    file.stream().write(reinterpret_cast<const char*>(pairs.vectors.data()),
-                        static_cast<std::streamsize>(vector_bytes));
+    file.stream().write(t.data(), static_cast<std::streamsize>(t.size()));
     file.stream().write(reinterpret_cast<const char*>(&digest), sizeof digest);
+    for (std::int64_t b = 0; b < h.blocks; ++b) {
+      const std::size_t bytes = gather(b);
+      file.stream().write(reinterpret_cast<const char*>(block.data()),
+                          static_cast<std::streamsize>(bytes));
+    }
     file.commit();
   } catch (const std::exception& e) {
     log::warn("could not store modes in the cache {}: {}", dir_.string(), e.what());

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -72,8 +73,24 @@ double pass_time(const coupling::VehicleInstance& v, const fem::Deck& deck, doub
 
 }  // namespace
 
+std::vector<int> deck_dofs(const fem::Model& model, const fem::Deck& deck) {
+  // Every point of the deck (tyres, probes, envelope stations, the deck-modes CSV) is
+  // interpolated from the end nodes of its deck-line beam (fem::deck_point_weights): their
+  // six DOFs are all the runs read.
+  std::vector<int> dofs;
+  for (const auto& line : deck.lines)
+    for (int b : line.beams)
+      for (int node : {model.beams[static_cast<std::size_t>(b)].node_i,
+                       model.beams[static_cast<std::size_t>(b)].node_j})
+        for (int k = 0; k < fem::kDofsPerNode; ++k) dofs.push_back(fem::kDofsPerNode * node + k);
+  std::sort(dofs.begin(), dofs.end());
+  dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
+  return dofs;
+}
+
 std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
-                                                     const std::filesystem::path& mode_cache) {
+                                                     const std::filesystem::path& mode_cache,
+                                                     ShapeScope scope) {
   const auto& bridge = *spec.bridge;
   fem::validate_deck(bridge.model, bridge.deck);
   auto r = std::make_shared<BridgeAnalysis>();
@@ -83,27 +100,49 @@ std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
   const fem::ModalSelection selection{a.modes, a.max_frequency_hz};
   std::optional<fem::ModeCache> cache;
   if (!mode_cache.empty()) cache.emplace(mode_cache);
-  r->modes = fem::selected_modes(bridge.model, r->system, selection, cache ? &*cache : nullptr);
+  // The modal form keeps only the rows its runs read: the deck's, or every DOF's for frames
+  // (issue 11: memory stays bounded). The full form reads no mode shapes at all.
+  fem::ShapeSelection shapes;
+  shapes.matrices = false;
+  if (a.representation == Representation::kModal) {
+    if (scope == ShapeScope::kEveryDof) {
+      shapes.dofs.resize(static_cast<std::size_t>(r->system.full_size()));
+      for (int i = 0; i < r->system.full_size(); ++i) shapes.dofs[static_cast<std::size_t>(i)] = i;
+    } else {
+      shapes.dofs = deck_dofs(bridge.model, bridge.deck);
+    }
+  } else {
+    shapes.dofs = deck_dofs(bridge.model, bridge.deck);  // for the deck-modes CSV
+  }
+  r->modes =
+      fem::selected_modes(bridge.model, r->system, selection, cache ? &*cache : nullptr, shapes);
   r->modes_used = fem::retained_mode_count(r->modes, selection);
   const int used = r->modes_used;
   Damping damping = resolve_damping(a, r->modes, used);
   const double f_high = r->modes.frequency_hz[used - 1];
   if (a.representation == Representation::kModal) {
-    // The retained modes by reference (leading columns): no copy of the whole result. The
-    // analysis lives on the heap and is never moved, so the reference stays valid.
     const Eigen::VectorXd omega = r->modes.omega.head(used);
     Eigen::VectorXd zeta = damping.rayleigh
                                ? coupling::rayleigh_modal_damping(omega, damping.a0, damping.a1)
                                : Eigen::VectorXd::Constant(used, damping.ratio);
-    r->bridge =
-        std::make_unique<coupling::ModalBridge>(r->modes.shapes_full.leftCols(used), omega, zeta);
+    // The retained modes' rows go to the bridge, the analysis keeps those of the first
+    // modes for the deck-modes CSV (kDeckModes): no second copy of the rows.
+    const Eigen::Index keep = std::min<Eigen::Index>(kDeckModes, r->modes.omega.size());
+    Eigen::MatrixXd first = r->modes.rows.by_dof.topRows(keep);
+    fem::ModeRows rows;
+    rows.column = r->modes.rows.column;
+    if (used == r->modes.rows.by_dof.rows())
+      rows.by_dof = std::move(r->modes.rows.by_dof);
+    else
+      rows.by_dof = r->modes.rows.by_dof.topRows(used);
+    r->modes.rows.by_dof = std::move(first);
+    r->bridge = std::make_unique<coupling::ModalBridge>(std::move(rows), omega, zeta,
+                                                        r->modes.max_translation.head(used));
   } else {
     r->bridge = std::make_unique<coupling::FullBridge>(r->system, damping.a0, damping.a1, f_high);
+    const Eigen::Index keep = std::min<Eigen::Index>(kDeckModes, r->modes.omega.size());
+    r->modes.rows.by_dof = r->modes.rows.by_dof.topRows(keep).eval();
   }
-
-  // The reduced-DOF shapes served the modal analysis only (the runs and outputs use the
-  // full-DOF ones): dropped to bound a case's memory (issue 11).
-  r->modes.shapes = Eigen::MatrixXd();
   return r;
 }
 
@@ -115,8 +154,9 @@ bool same_bridge_analysis(const CaseSpec& a, const CaseSpec& b) {
          x.damping.rayleigh_hz == y.damping.rayleigh_hz;
 }
 
-PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache)
-    : PreparedCase(spec, analyse_bridge(spec, mode_cache)) {}
+PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache,
+                           ShapeScope scope)
+    : PreparedCase(spec, analyse_bridge(spec, mode_cache, scope)) {}
 
 PreparedCase::PreparedCase(const CaseSpec& spec, std::shared_ptr<const BridgeAnalysis> analysis)
     : spec_(spec), analysis_(std::move(analysis)) {

@@ -131,7 +131,9 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
   const auto& spec = *c.spec;
   const auto& modes = c.prepared->modes();
   const auto& deck = spec.bridge->deck;
-  const long count = std::min<long>(12, modes.shapes_full.cols());
+  // The analysis keeps the deck rows of the first modes for this (run_case.h, kDeckModes).
+  const long count = std::min<long>(
+      kDeckModes, std::max<long>(modes.shapes_full.cols(), modes.rows.by_dof.rows()));
   if (count == 0 || !(deck.x_end > deck.x_start)) return;
   const double y = spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y;
   std::string csv = "x_m";
@@ -144,7 +146,7 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
     if (!w.on_deck) continue;
     csv += fmt::format("{:.4f}", x);
     for (long k = 0; k < count; ++k)
-      csv += fmt::format(",{:.6e}", fem::apply(w.vertical, modes.shapes_full.col(k)));
+      csv += fmt::format(",{:.6e}", fem::mode_at(modes, w.vertical, static_cast<int>(k)));
     csv += '\n';
   }
   write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"), csv);
@@ -475,7 +477,9 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
       const std::size_t i = leaders[k];
       log::verbose("{}: assembling and analysing the bridge", outcomes[i].spec->name);
       const auto t_case = Clock::now();
-      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache);
+      // Numbers only: the deck's mode-shape rows are all the runs read (issue 11).
+      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache,
+                                   options.render ? ShapeScope::kEveryDof : ShapeScope::kDeck);
       times[i].modal = seconds_since(t_case);
       progress.update(static_cast<double>(++prepared));
     });

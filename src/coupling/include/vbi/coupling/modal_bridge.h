@@ -17,6 +17,12 @@ class ModalBridge : public BridgeRepresentation {
   /// (rad/s), e.g. leading columns of a ModalResult, without copying the whole result.
   ModalBridge(const Eigen::Ref<const Matrix>& shapes_full, const Vector& omega,
               Vector damping_ratio);
+  /// From the rows of the DOFs a run reads (as many modes as `omega`), taken over without a
+  /// copy, and each mode's largest translation over the whole structure (which the kept
+  /// rows alone may not reach). Projections onto other DOFs throw vbi::Error, and
+  /// full_displacement needs every DOF's row.
+  ModalBridge(fem::ModeRows rows, const Vector& omega, Vector damping_ratio,
+              Vector max_translation);
   int size() const override { return static_cast<int>(omega_.size()); }
   void internal_force(const Eigen::Ref<const Vector>& d, const Eigen::Ref<const Vector>& v,
                       Vector& out) const override;
@@ -37,6 +43,11 @@ class ModalBridge : public BridgeRepresentation {
   // Mode shapes stored DOF-major (modes x full DOFs, column-major), so the row of
   // one DOF over all modes is contiguous: the contact projection reads it at unit stride.
   Matrix shapes_by_dof_;
+  std::vector<int> column_;  ///< per full DOF: its column of shapes_by_dof_ (-1: not kept);
+                             ///< empty when every DOF is kept in order
+  /// Checks the sizes and damping ratios, and forms C and K.
+  void set_up();
+  Eigen::Index column(int dof) const;  ///< of shapes_by_dof_; throws when not kept
   Vector omega_, zeta_, c_, k_;
   Vector max_translation_;  ///< per mode, max |phi| over the translational DOFs
   mutable std::mutex mutex_;

@@ -5,12 +5,36 @@
 #include <vector>
 
 #include "vbi/fem/assembly.h"
+#include "vbi/fem/interpolation.h"
 
 namespace vbi::fem {
+
+/// Mode shapes of some full DOFs, DOF-major: the values of one DOF over every mode are
+/// contiguous, which is how the coupled step reads them (one row per tyre-path DOF).
+struct ModeRows {
+  std::vector<int> column;  ///< per full DOF: its column of `by_dof`, or -1 when not kept
+  Eigen::MatrixXd by_dof;   ///< modes x kept DOFs
+  bool has(int dof) const {
+    return dof >= 0 && dof < static_cast<int>(column.size()) &&
+           column[static_cast<std::size_t>(dof)] >= 0;
+  }
+  /// Every full DOF kept (full displacements can be formed).
+  bool complete() const { return by_dof.cols() == static_cast<Eigen::Index>(column.size()); }
+};
+
+/// Which shapes a modal analysis returns.
+struct ShapeSelection {
+  /// true: `shapes` and `shapes_full` (every DOF, mode-major). false: only `rows`, for the
+  /// full DOFs in `dofs`; the reduced and full matrices stay empty (issue 11: a run keeps
+  /// only the rows it reads).
+  bool matrices = true;
+  std::vector<int> dofs;  ///< full DOF indices, for matrices = false
+};
 
 struct ModalRequest {
   int count = 10;                 ///< lowest `count` modes (>= 1) ...
   double max_frequency_hz = 0.0;  ///< ... or, if > 0, all modes below this (count is then a cap)
+  ShapeSelection shapes;          ///< what shapes to return (the eigenproblem is the same)
 };
 
 struct ModalResult {
@@ -18,6 +42,7 @@ struct ModalResult {
   Eigen::VectorXd frequency_hz;  ///< omega / 2 pi
   Eigen::MatrixXd shapes;        ///< reduced DOFs x modes, mass-normalised (phi^T M phi = 1)
   Eigen::MatrixXd shapes_full;   ///< full DOFs x modes (T * shapes)
+  ModeRows rows;                 ///< the selected full DOFs' rows, when asked for instead
   /// Effective modal mass (kg; kg m^2 for RX..RZ) per mode and global direction X, Y, Z,
   /// RX, RY, RZ; rotations are rigid rotations about axes through the node centroid.
   Eigen::MatrixXd effective_mass;  ///< modes x 6
@@ -25,7 +50,14 @@ struct ModalResult {
   /// "vertical", "lateral", "longitudinal" or "torsional": the DOF type (uz+ry, uy+rz,
   /// ux, rx) holding the largest share of the mode's kinetic energy.
   std::vector<std::string> dominant_direction;
+  /// Per mode, max |phi| over every translational full DOF (m per unit modal amplitude):
+  /// bounds how far the mode moves the structure, whichever rows are kept.
+  Eigen::VectorXd max_translation;
 };
+
+/// Component `mode` of the shape at a point of full-DOF weights, from `shapes_full` or
+/// from `rows` (which must then hold the weights' DOFs; throws vbi::Error otherwise).
+double mode_at(const ModalResult& modes, const fem::DofWeights& weights, int mode);
 
 class ModeCache;
 
@@ -44,7 +76,8 @@ struct ModalSelection {
 /// The modes a case reports: the selection's modes, and at least ten (results contract:
 /// ten frequencies are always reported) or every mode of a smaller model.
 ModalResult selected_modes(const Model& model, const AssembledModel& system,
-                           const ModalSelection& selection, const ModeCache* cache = nullptr);
+                           const ModalSelection& selection, const ModeCache* cache = nullptr,
+                           const ShapeSelection& shapes = {});
 
 /// How many of `modes` the selection retains (a prefix). Throws InputError when a
 /// frequency limit lies below the first mode.

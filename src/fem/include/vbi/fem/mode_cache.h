@@ -1,24 +1,58 @@
 #pragma once
-// Eigenpairs kept on disk between runs, content-addressed by the matrices and the
-// request, so a second run of the same bridges skips the eigensolver. See
-// docs/mode-cache.md.
+// Modal results kept on disk between runs, content-addressed by the matrices and the
+// request, so a second run of the same bridges skips the eigensolver and the
+// post-processing, and reads only the mode-shape rows it needs. See docs/mode-cache.md.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace vbi::fem {
 
-/// The stored part of a modal solution: what the eigensolver returned.
-struct CachedPairs {
-  Eigen::VectorXd values;   ///< eigenvalues lambda (rad^2/s^2), ascending
-  Eigen::MatrixXd vectors;  ///< reduced DOFs x modes, M-normalised
+/// The per-mode part of a stored modal result: small next to the shapes.
+struct ModeTable {
+  Eigen::VectorXd values;          ///< eigenvalues lambda (rad^2/s^2), ascending
+  Eigen::MatrixXd effective_mass;  ///< modes x 6 (ModalResult::effective_mass)
+  Eigen::Vector3d total_mass = Eigen::Vector3d::Zero();
+  Eigen::VectorXd max_translation;  ///< per mode (ModalResult::max_translation)
+  std::vector<std::int32_t>
+      dominant;  ///< per mode: 0 longitudinal, 1 lateral, 2 vertical, 3 torsional
 };
 
 class ModeCache {
  public:
+  /// An entry opened for reading: its header and mode table are checked; the shapes are
+  /// read on request, block by block, each block checked against its own checksum.
+  class Entry {
+   public:
+    Entry(Entry&&) noexcept;
+    Entry& operator=(Entry&&) noexcept;
+    ~Entry();
+    const ModeTable& table() const { return table_; }
+    int full_dofs() const { return full_dofs_; }
+    int reduced_dofs() const { return reduced_dofs_; }
+    int modes() const { return static_cast<int>(table_.values.size()); }
+    /// Reads the rows of `dofs` (full DOF indices, any order, no repeats) of the first
+    /// `modes` modes into a modes x dofs.size() matrix, column k for dofs[k]. Only the
+    /// blocks holding them are read. False, with a warning, when a block fails its check.
+    bool read_rows(const std::vector<int>& dofs, int modes, Eigen::MatrixXd& out);
+
+   private:
+    friend class ModeCache;
+    Entry() = default;
+    std::filesystem::path path_;
+    std::unique_ptr<std::ifstream> in_;
+    ModeTable table_;
+    int full_dofs_ = 0, reduced_dofs_ = 0, block_dofs_ = 0;
+    std::vector<std::uint64_t> block_sums_;
+    std::uint64_t shapes_offset_ = 0;
+  };
+
   /// Entries live in `dir` (created on the first store).
   explicit ModeCache(std::filesystem::path dir);
   /// $XDG_CACHE_HOME/vbi, or ~/.cache/vbi; empty when neither is known.
@@ -31,15 +65,20 @@ class ModeCache {
   static std::string key(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
                          const std::string& request);
 
-  /// The entry for `key`, or nothing when absent. An entry that fails its checks
-  /// (size, header, key, checksum) is reported with a warning and treated as absent.
-  std::optional<CachedPairs> load(const std::string& key) const;
-  /// Stores the entry under a temporary name and renames it into place, so readers
-  /// never see a partial file and two runs storing the same key at once are safe.
-  /// A failure to write is a warning, not an error: the cache is an optimisation.
-  void store(const std::string& key, const CachedPairs& pairs) const;
+  /// The entry for `key`, or nothing when absent. An entry that fails its checks (size,
+  /// header, key, table checksum) is reported with a warning and treated as absent.
+  std::optional<Entry> open(const std::string& key) const;
+  /// Stores the table and the full-DOF shapes (full DOFs x modes, as ModalResult's
+  /// `shapes_full`) of a model with `reduced_dofs` free DOFs under a temporary name and
+  /// renames it into place, so readers never see a partial file and two runs storing the
+  /// same key at once are safe. A failure to write is a warning, not an error: the cache
+  /// is an optimisation.
+  void store(const std::string& key, const ModeTable& table, const Eigen::MatrixXd& shapes_full,
+             int reduced_dofs) const;
   /// The file of `key` (for tests and messages).
   std::filesystem::path path_of(const std::string& key) const;
+  /// Full DOFs per checksummed block of a stored entry (for tests).
+  static int block_dofs();
 
  private:
   std::filesystem::path dir_;

@@ -61,15 +61,28 @@ struct RealisationResult {
 /// lanes or vehicles) share one, so a 77-point sweep holds 7 of them, not 77.
 struct BridgeAnalysis {
   fem::AssembledModel system;
-  /// `shapes` (reduced DOFs) is released after set-up, `shapes_full` kept.
+  /// Per-mode data of every mode found; of the shapes only `rows`: the deck DOFs (or every
+  /// DOF, ShapeScope::kEveryDof) of the first kDeckModes modes (the deck-modes CSV). The
+  /// retained modes' rows live in `bridge`. No DOFs x modes matrix is kept (issue 11).
   fem::ModalResult modes;
   int modes_used = 0;  ///< modes retained by the modal representation
   std::unique_ptr<coupling::BridgeRepresentation> bridge;
 };
 
+/// Modes whose shapes BridgeAnalysis::modes keeps (the deck-modes CSV's count).
+inline constexpr int kDeckModes = 12;
+
+/// Which mode-shape rows a modal bridge keeps: the deck's (every run's tyres, probes and
+/// envelopes read only those) or every DOF's (full displacements: frames).
+enum class ShapeScope { kDeck, kEveryDof };
+
 /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
 std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
-                                                     const std::filesystem::path& mode_cache = {});
+                                                     const std::filesystem::path& mode_cache = {},
+                                                     ShapeScope scope = ShapeScope::kEveryDof);
+
+/// The full DOFs of the deck lines' nodes: those fem::deck_point_weights combines.
+std::vector<int> deck_dofs(const fem::Model& model, const fem::Deck& deck);
 
 /// True when analyse_bridge gives the same result for both: the same bridge object and the
 /// same representation, mode selection and damping.
@@ -80,12 +93,13 @@ bool same_bridge_analysis(const CaseSpec& a, const CaseSpec& b);
 class PreparedCase {
  public:
   /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
-  explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {});
+  explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {},
+                        ShapeScope scope = ShapeScope::kEveryDof);
   /// On an analysis of spec's bridge (same_bridge_analysis with the case it was made for).
   PreparedCase(const CaseSpec& spec, std::shared_ptr<const BridgeAnalysis> analysis);
   const CaseSpec& spec() const { return spec_; }
   const fem::AssembledModel& system() const { return analysis_->system; }
-  /// The case's modes; `shapes` (reduced DOFs) is released after set-up, `shapes_full` kept.
+  /// The case's modes (BridgeAnalysis::modes: per-mode data, the first modes' deck rows).
   const fem::ModalResult& modes() const { return analysis_->modes; }
   /// Modes retained by the modal representation.
   int modes_used() const { return analysis_->modes_used; }

@@ -14,6 +14,7 @@ namespace {
 struct LinePoint {
   int beam = -1;
   double xi = 0.0;
+  std::size_t index = 0;  ///< of the beam within the line
 };
 
 // The beam of a line under global X (lines run along +X, end to end).
@@ -29,7 +30,7 @@ LinePoint locate_on_line(const Model& model, const DeckLine& line, double x) {
   int b = *it;
   double x0 = beam_point(model, b, 0.0).x(), x1 = beam_point(model, b, 1.0).x();
   double xi = std::clamp((x - x0) / (x1 - x0), 0.0, 1.0);
-  return {b, xi};
+  return {b, xi, static_cast<std::size_t>(it - beams.begin())};
 }
 
 void add_scaled(DofWeights& out, const DofWeights& in, double scale) {
@@ -37,9 +38,11 @@ void add_scaled(DofWeights& out, const DofWeights& in, double scale) {
   for (const auto& [dof, w] : in) out.emplace_back(dof, w * scale);
 }
 
-}  // namespace
-
-DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double x, double y) {
+/// deck_point_weights with the interpolation of a line's beam given by `interpolate(line
+/// index, point)`: one body for the plain function and DeckSampler.
+template <class Interpolate>
+DeckPointWeights weights_at(const Model& model, const Deck& deck, double x, double y,
+                            const Interpolate& interpolate) {
   DeckPointWeights out;
   if (deck.lines.empty() || x < deck.x_start || x > deck.x_end) return out;
   out.on_deck = true;
@@ -47,26 +50,47 @@ DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double
   // Lateral interpolation between the two lines around y; rigid cross-section beyond.
   std::size_t hi = 0;
   while (hi < lines.size() && lines[hi].y < y) ++hi;
-  auto add_line = [&](const DeckLine& line, double weight, double eccentricity) {
-    LinePoint p = locate_on_line(model, line, x);
-    PointInterpolation pi = beam_point_interpolation(model, p.beam, p.xi);
+  auto add_line = [&](std::size_t l, double weight, double eccentricity) {
+    LinePoint p = locate_on_line(model, lines[l], x);
+    PointInterpolation pi = interpolate(l, p);
     add_scaled(out.vertical, pi.component[kUz], weight);
     // A small twist rx lifts points to the left (+y) of the line: w = w_line + e rx.
     add_scaled(out.vertical, pi.component[kRx], weight * eccentricity);
     add_scaled(out.lateral, pi.component[kUy], weight);
   };
   if (lines.size() == 1 || hi == 0 || hi == lines.size()) {
-    const DeckLine& line =
-        hi == 0 ? lines.front() : (hi == lines.size() ? lines.back() : lines.front());
-    add_line(line, 1.0, y - line.y);
+    const std::size_t l = hi == 0 ? 0 : (hi == lines.size() ? lines.size() - 1 : 0);
+    add_line(l, 1.0, y - lines[l].y);
   } else {
     const DeckLine& a = lines[hi - 1];
     const DeckLine& b = lines[hi];
     double t = (y - a.y) / (b.y - a.y);
-    add_line(a, 1.0 - t, 0.0);
-    add_line(b, t, 0.0);
+    add_line(hi - 1, 1.0 - t, 0.0);
+    add_line(hi, t, 0.0);
   }
   return out;
+}
+
+}  // namespace
+
+DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double x, double y) {
+  return weights_at(model, deck, x, y, [&](std::size_t, const LinePoint& p) {
+    return beam_point_interpolation(model, p.beam, p.xi);
+  });
+}
+
+DeckSampler::DeckSampler(const Model& model, const Deck& deck) : model_(&model), deck_(&deck) {
+  for (const auto& line : deck.lines) {
+    std::vector<BeamInterpolator> beams;
+    beams.reserve(line.beams.size());
+    for (int b : line.beams) beams.emplace_back(model, b);
+    lines_.push_back(std::move(beams));
+  }
+}
+
+DeckPointWeights DeckSampler::weights(double x, double y) const {
+  return weights_at(*model_, *deck_, x, y,
+                    [&](std::size_t l, const LinePoint& p) { return lines_[l][p.index].at(p.xi); });
 }
 
 DeckInterval deck_point_interval(const Model& model, const Deck& deck, double x, double y) {

@@ -22,19 +22,32 @@ void check(const Model& model, int beam, double xi) {
 
 PointInterpolation beam_point_interpolation(const Model& model, int beam, double xi) {
   check(model, beam, xi);
+  return BeamInterpolator(model, beam).at(xi);
+}
+
+BeamInterpolator::BeamInterpolator(const Model& model, int beam) {
+  check(model, beam, 0.0);
   const Beam& b = model.beams[static_cast<size_t>(beam)];
   const detail::BeamFrame frame = detail::beam_frame(model, b);
   const Section& s = model.sections[static_cast<size_t>(b.section)];
-  const Eigen::Vector2d phi = detail::shear_parameters(b, s, frame.length);
-  const detail::Matrix12 kl = detail::local_stiffness(s, frame.length, phi);
+  phi_ = detail::shear_parameters(b, s, frame.length);
+  length_ = frame.length;
+  node_i_ = b.node_i;
+  node_j_ = b.node_j;
+  const detail::Matrix12 kl = detail::local_stiffness(s, frame.length, phi_);
   // Same chain as the element matrices: node DOFs -> local end DOFs -> releases
   // condensed -> shape functions -> back to global axes.
-  const detail::Matrix12 chain =
-      detail::release_map(kl, b.release_i, b.release_j) * detail::node_to_local(frame, b);
-  Eigen::Matrix<double, 6, 6> to_global = Eigen::Matrix<double, 6, 6>::Zero();
-  to_global.topLeftCorner<3, 3>() = frame.R.transpose();
-  to_global.bottomRightCorner<3, 3>() = frame.R.transpose();
-  const detail::Matrix6x12 w = to_global * detail::local_shape(frame.length, phi, xi) * chain;
+  chain_ = detail::release_map(kl, b.release_i, b.release_j) * detail::node_to_local(frame, b);
+  to_global_.setZero();
+  to_global_.topLeftCorner<3, 3>() = frame.R.transpose();
+  to_global_.bottomRightCorner<3, 3>() = frame.R.transpose();
+}
+
+PointInterpolation BeamInterpolator::at(double xi) const {
+  if (!(xi >= 0.0 && xi <= 1.0))
+    throw InputError(SourceLocation{}, "beam",
+                     fmt::format("position xi = {} is outside [0, 1]", xi));
+  const detail::Matrix6x12 w = to_global_ * detail::local_shape(length_, phi_, xi) * chain_;
 
   PointInterpolation p;
   const double scale = w.cwiseAbs().maxCoeff();
@@ -42,7 +55,7 @@ PointInterpolation beam_point_interpolation(const Model& model, int beam, double
     for (int k = 0; k < 12; ++k) {
       const double v = w(c, k);
       if (std::abs(v) <= 1e-15 * scale) continue;  // round-off of exact zeros
-      const int node = k < 6 ? b.node_i : b.node_j;
+      const int node = k < 6 ? node_i_ : node_j_;
       p.component[static_cast<size_t>(c)].emplace_back(kDofsPerNode * node + k % 6, v);
     }
   return p;

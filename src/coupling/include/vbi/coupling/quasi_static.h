@@ -7,6 +7,7 @@
 
 #include "vbi/coupling/vbi_system.h"
 #include "vbi/fem/assembly.h"
+#include "vbi/fem/deck.h"
 
 namespace vbi::coupling {
 
@@ -19,8 +20,7 @@ class InfluenceLine {
   double at(double x, double y) const;
 
  private:
-  const fem::Model& model_;
-  const fem::Deck& deck_;
+  fem::DeckSampler deck_;   ///< the deck's beams sampled at every crossing position
   Eigen::VectorXd y_full_;  ///< T K^-1 T^T w_probe
 };
 

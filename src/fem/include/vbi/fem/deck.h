@@ -40,6 +40,21 @@ struct DeckPointWeights {
 };
 DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double x, double y);
 
+/// deck_point_weights at many points of one deck (influence lines sample a crossing every
+/// few cm): each deck beam's BeamInterpolator is made once. weights(x, y) equals
+/// deck_point_weights(model, deck, x, y) bit for bit. Refers to model and deck, which
+/// must outlive it.
+class DeckSampler {
+ public:
+  DeckSampler(const Model& model, const Deck& deck);
+  DeckPointWeights weights(double x, double y) const;
+
+ private:
+  const Model* model_;
+  const Deck* deck_;
+  std::vector<std::vector<BeamInterpolator>> lines_;  ///< per deck line, per beam
+};
+
 /// The interval [x_lo, x_hi] (m) around x over which deck_point_weights(x', y) keeps
 /// the same beams, so that its weights are one cubic polynomial in x' (the Hermite
 /// shape functions of those beams). x must lie on the deck.

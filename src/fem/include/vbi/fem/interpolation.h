@@ -21,6 +21,22 @@ struct PointInterpolation {
 };
 PointInterpolation beam_point_interpolation(const Model& model, int beam, double xi);
 
+/// beam_point_interpolation for one beam at many points: the part that does not depend
+/// on xi (frame, condensed releases, node-to-local map) is made once. at(xi) equals
+/// beam_point_interpolation(model, beam, xi) bit for bit (the same operations).
+class BeamInterpolator {
+ public:
+  BeamInterpolator(const Model& model, int beam);
+  PointInterpolation at(double xi) const;
+
+ private:
+  int node_i_ = -1, node_j_ = -1;
+  double length_ = 0;
+  Eigen::Vector2d phi_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 6, 6> to_global_;
+  Eigen::Matrix<double, 12, 12> chain_;
+};
+
 /// Applies weights to a full displacement vector. Call it qualified (fem::apply): an
 /// unqualified call with non-const arguments finds std::apply through ADL.
 double apply(const DofWeights& w, const Eigen::VectorXd& full);

@@ -271,6 +271,34 @@ TEST(ModeCache, AnEntryOfTheFirstFormatIsAMiss) {
   EXPECT_TRUE(readable(cache, file.stem().string()));
 }
 
+TEST(ModeCache, AFormatOneEntryIsConvertedToTheFreshResult) {
+  // An older cache holds the raw eigenpairs under the version-1 key: they are read and
+  // post-processed (no solve) into exactly the fresh result, which is stored as format 2.
+  TempDir tmp;
+  const ModeCache cache(tmp.path());
+  const Model m = cantilever(20);
+  const AssembledModel sys = assemble(m);
+  const ModalResult fresh = modal_analysis(m, sys, lowest(6));
+  // The request text as modal.cpp forms it for lowest(6) (count 6, no limit, shift -1).
+  const std::string request = "sliced-lanczos-1 count=6 lambda_max=0x0p+0 shift=-0x1p+0";
+  const std::string old_key = ModeCache::format1_key(sys.K, sys.M, request);
+  EXPECT_NE(old_key, ModeCache::key(sys.K, sys.M, request));
+  // Raw pairs with the sign convention undone on mode 2 and eigenvalues scaled: the
+  // conversion must apply the convention and use these values (so no solve happened).
+  ModeCache::Format1Pairs pairs{fresh.omega.array().square().matrix() * 4.0, fresh.shapes};
+  pairs.vectors.col(2) *= -1.0;
+  cache.store_format1(old_key, pairs);
+  const ModalResult converted = modal_analysis(m, sys, lowest(6), &cache);
+  for (Eigen::Index k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(converted.omega[k], 2.0 * fresh.omega[k]);
+  EXPECT_TRUE(converted.shapes == fresh.shapes);
+  EXPECT_TRUE(converted.shapes_full == fresh.shapes_full);
+  EXPECT_EQ(converted.dominant_direction, fresh.dominant_direction);
+  EXPECT_EQ(entries(tmp.path()).size(), 2u);  // the format-2 entry beside the old one
+  EXPECT_TRUE(readable(cache, ModeCache::key(sys.K, sys.M, request)));
+  const ModalResult again = modal_analysis(m, sys, lowest(6), &cache);  // now a format-2 hit
+  EXPECT_TRUE(again.omega == converted.omega);
+}
+
 TEST(ModeCache, AnyChangeToModelOrRequestIsAMiss) {
   TempDir tmp;
   const ModeCache cache(tmp.path());

@@ -204,7 +204,20 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
       }
     }
   }
-  linsolve::EigenPairs ep = solve_pairs_uncached(model, sys, nev, lambda_max);
+  linsolve::EigenPairs ep;
+  bool converted = false;
+  if (cache) {
+    // An entry of format 1 (raw eigenpairs) converts to the same result a fresh solve gets.
+    const std::string old_key = ModeCache::format1_key(sys.K, sys.M, request);
+    if (auto old = cache->load_format1(old_key);
+        old && old->vectors.rows() == n && old->values.size() <= nev) {
+      log::verbose("modes converted from a format-1 cache entry ({})",
+                   cache->path_of(old_key).string());
+      ep = {std::move(old->values), std::move(old->vectors)};
+      converted = true;
+    }
+  }
+  if (!converted) ep = solve_pairs_uncached(model, sys, nev, lambda_max);
   const Eigen::VectorXd lambda = ep.values;
   std::vector<std::int32_t> dominant;
   ModalResult r = post_process(model, sys, ep, dominant);

@@ -151,16 +151,112 @@ std::filesystem::path ModeCache::default_dir() {
   return {};
 }
 
-std::string ModeCache::key(const Eigen::SparseMatrix<double>& K,
-                           const Eigen::SparseMatrix<double>& M, const std::string& request) {
+namespace {
+
+std::string versioned_key(std::uint32_t version, const Eigen::SparseMatrix<double>& K,
+                          const Eigen::SparseMatrix<double>& M, const std::string& request) {
   Hash128 h;
-  h.value(kFormatVersion);
+  h.value(version);
   hash_sparse(h, K);
   hash_sparse(h, M);
   h.value(static_cast<std::uint64_t>(request.size()));
   h.bytes(request.data(), request.size());
   const auto d = h.digest();
   return fmt::format("{:016x}{:016x}", d[0], d[1]);
+}
+
+/// Format 1's header: sizes of the raw pairs.
+struct Header1 {
+  std::array<char, 8> magic;
+  std::uint32_t version;
+  std::uint32_t reserved;
+  char key[32];
+  std::int64_t rows;
+  std::int64_t modes;
+};
+static_assert(sizeof(Header1) == 64);
+
+}  // namespace
+
+std::string ModeCache::key(const Eigen::SparseMatrix<double>& K,
+                           const Eigen::SparseMatrix<double>& M, const std::string& request) {
+  return versioned_key(kFormatVersion, K, M, request);
+}
+
+std::string ModeCache::format1_key(const Eigen::SparseMatrix<double>& K,
+                                   const Eigen::SparseMatrix<double>& M,
+                                   const std::string& request) {
+  return versioned_key(1, K, M, request);
+}
+
+std::optional<ModeCache::Format1Pairs> ModeCache::load_format1(const std::string& key) const {
+  const std::filesystem::path path = path_of(key);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  auto bad = [&](const char* why) -> std::optional<Format1Pairs> {
+    log::warn("mode cache entry {} (format 1) is unusable ({}); the modes are computed again",
+              path.string(), why);
+    return std::nullopt;
+  };
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) return bad("cannot be read");
+  std::ifstream in(path, std::ios::binary);
+  Header1 h;
+  if (!in || file_size < sizeof h + sizeof(std::uint64_t) ||
+      !in.read(reinterpret_cast<char*>(&h), sizeof h))
+    return bad("truncated");
+  if (h.magic != kMagic || h.version != 1) return bad("unknown format");
+  if (std::string(h.key, 32) != key) return bad("holds another key");
+  if (h.rows < 0 || h.modes < 0 || h.rows > (std::int64_t{1} << 31) ||
+      h.modes > (std::int64_t{1} << 31))
+    return bad("bad dimensions");
+  const auto rows = static_cast<std::size_t>(h.rows), modes = static_cast<std::size_t>(h.modes);
+  const std::size_t value_bytes = sizeof(double) * modes, vector_bytes = value_bytes * rows;
+  if (file_size != sizeof h + value_bytes + vector_bytes + sizeof(std::uint64_t))
+    return bad("truncated or oversized");
+  Format1Pairs p;
+  p.values.resize(h.modes);
+  p.vectors.resize(h.rows, h.modes);
+  std::uint64_t stored = 0;
+  if (!in.read(reinterpret_cast<char*>(p.values.data()),
+               static_cast<std::streamsize>(value_bytes)) ||
+      !in.read(reinterpret_cast<char*>(p.vectors.data()),
+               static_cast<std::streamsize>(vector_bytes)) ||
+      !in.read(reinterpret_cast<char*>(&stored), sizeof stored))
+    return bad("truncated");
+  Hash128 sum;
+  sum.words(&h, sizeof h);
+  sum.words(p.values.data(), value_bytes);
+  sum.words(p.vectors.data(), vector_bytes);
+  sum.end_words();
+  if (stored != sum.digest()[0]) return bad("checksum mismatch");
+  return p;
+}
+
+void ModeCache::store_format1(const std::string& key, const Format1Pairs& pairs) const {
+  std::filesystem::create_directories(dir_);
+  Header1 h{};
+  h.magic = kMagic;
+  h.version = 1;
+  std::memcpy(h.key, key.data(), std::min<std::size_t>(key.size(), 32));
+  h.rows = pairs.vectors.rows();
+  h.modes = pairs.values.size();
+  const std::size_t value_bytes = sizeof(double) * static_cast<std::size_t>(h.modes);
+  const std::size_t vector_bytes = value_bytes * static_cast<std::size_t>(h.rows);
+  Hash128 sum;
+  sum.words(&h, sizeof h);
+  sum.words(pairs.values.data(), value_bytes);
+  sum.words(pairs.vectors.data(), vector_bytes);
+  sum.end_words();
+  const std::uint64_t digest = sum.digest()[0];
+  AtomicFile file(path_of(key), true);
+  file.stream().write(reinterpret_cast<const char*>(&h), sizeof h);
+  file.stream().write(reinterpret_cast<const char*>(pairs.values.data()),
+                      static_cast<std::streamsize>(value_bytes));
+  file.stream().write(reinterpret_cast<const char*>(pairs.vectors.data()),
+                      static_cast<std::streamsize>(vector_bytes));
+  file.stream().write(reinterpret_cast<const char*>(&digest), sizeof digest);
+  file.commit();
 }
 
 std::filesystem::path ModeCache::path_of(const std::string& key) const {

@@ -80,6 +80,20 @@ class ModeCache {
   /// Full DOFs per checksummed block of a stored entry (for tests).
   static int block_dofs();
 
+  /// Format 1 held the raw eigenpairs (values, reduced DOFs x modes vectors) under a key
+  /// that hashed version 1. A format-2 miss looks for such an entry and converts it (the
+  /// same post-processing a fresh solve gets), so an older cache stays warm.
+  struct Format1Pairs {
+    Eigen::VectorXd values;
+    Eigen::MatrixXd vectors;
+  };
+  static std::string format1_key(const Eigen::SparseMatrix<double>& K,
+                                 const Eigen::SparseMatrix<double>& M, const std::string& request);
+  /// The format-1 entry of `key`, or nothing (absent; a damaged one with a warning).
+  std::optional<Format1Pairs> load_format1(const std::string& key) const;
+  /// Writes a format-1 entry, as vbi 1 did (for the conversion's tests).
+  void store_format1(const std::string& key, const Format1Pairs& pairs) const;
+
  private:
   std::filesystem::path dir_;
 };

@@ -96,9 +96,9 @@ void expect_same_run(const RealisationResult& a, const RealisationResult& b) {
 
 TEST(ModeRows, DeckRowsGiveTheRunOfEveryRowBitForBit) {
   const CaseSpec spec = with_pier();
-  const PreparedCase every(spec, {}, ShapeScope::kEveryDof);
-  const PreparedCase deck(spec, {}, ShapeScope::kDeck);
-  const auto dofs = deck_dofs(spec.bridge->model, spec.bridge->deck);
+  const PreparedCase every(spec, {}, ShapeScope{});
+  const PreparedCase deck(spec, {}, ShapeScope::deck());
+  const auto dofs = fem::deck_dofs(spec.bridge->model, spec.bridge->deck, deck_positions(spec));
   ASSERT_LT(static_cast<int>(dofs.size()), every.system().full_size());  // the pier is left out
   EXPECT_EQ(deck.modes().rows.by_dof.cols(), static_cast<Eigen::Index>(dofs.size()));
   EXPECT_EQ(deck.modes().rows.by_dof.rows(), kDeckModes);
@@ -123,10 +123,10 @@ TEST(ModeRows, DeckRowsGiveTheRunOfEveryRowBitForBit) {
 TEST(ModeRows, CachedDeckRowsGiveTheUncachedRun) {
   TempDir tmp;
   const CaseSpec spec = with_pier();
-  const RealisationResult fresh = run(PreparedCase(spec, {}, ShapeScope::kEveryDof));
-  const PreparedCase stored(spec, tmp.path(), ShapeScope::kDeck);  // miss: solved, stored
-  const PreparedCase read(spec, tmp.path(), ShapeScope::kDeck);    // hit: rows read
-  const PreparedCase read_all(spec, tmp.path(), ShapeScope::kEveryDof);
+  const RealisationResult fresh = run(PreparedCase(spec, {}, ShapeScope{}));
+  const PreparedCase stored(spec, tmp.path(), ShapeScope::deck());  // miss: solved, stored
+  const PreparedCase read(spec, tmp.path(), ShapeScope::deck());    // hit: rows read
+  const PreparedCase read_all(spec, tmp.path(), ShapeScope{});
   expect_same_run(fresh, run(stored));
   expect_same_run(fresh, run(read));
   expect_same_run(fresh, run(read_all));

@@ -38,6 +38,25 @@ void add_scaled(DofWeights& out, const DofWeights& in, double scale) {
   for (const auto& [dof, w] : in) out.emplace_back(dof, w * scale);
 }
 
+/// The lines a point at lateral position y is interpolated from (deck_lines_at), without
+/// allocating (deck_point_weights runs in the time loop): their count, 1 or 2, and indices.
+int lines_around(const Deck& deck, double y, std::size_t at[2]) {
+  const auto& lines = deck.lines;
+  std::size_t hi = 0;
+  while (hi < lines.size() && lines[hi].y < y) ++hi;
+  if (lines.size() == 1 || hi == 0) {
+    at[0] = 0;
+    return 1;
+  }
+  if (hi == lines.size()) {
+    at[0] = lines.size() - 1;
+    return 1;
+  }
+  at[0] = hi - 1;
+  at[1] = hi;
+  return 2;
+}
+
 /// deck_point_weights with the interpolation of a line's beam given by `interpolate(line
 /// index, point)`: one body for the plain function and DeckSampler.
 template <class Interpolate>
@@ -47,9 +66,6 @@ DeckPointWeights weights_at(const Model& model, const Deck& deck, double x, doub
   if (deck.lines.empty() || x < deck.x_start || x > deck.x_end) return out;
   out.on_deck = true;
   const auto& lines = deck.lines;
-  // Lateral interpolation between the two lines around y; rigid cross-section beyond.
-  std::size_t hi = 0;
-  while (hi < lines.size() && lines[hi].y < y) ++hi;
   auto add_line = [&](std::size_t l, double weight, double eccentricity) {
     LinePoint p = locate_on_line(model, lines[l], x);
     PointInterpolation pi = interpolate(l, p);
@@ -58,20 +74,45 @@ DeckPointWeights weights_at(const Model& model, const Deck& deck, double x, doub
     add_scaled(out.vertical, pi.component[kRx], weight * eccentricity);
     add_scaled(out.lateral, pi.component[kUy], weight);
   };
-  if (lines.size() == 1 || hi == 0 || hi == lines.size()) {
-    const std::size_t l = hi == 0 ? 0 : (hi == lines.size() ? lines.size() - 1 : 0);
-    add_line(l, 1.0, y - lines[l].y);
+  // Lateral interpolation between the two lines around y; rigid cross-section beyond.
+  std::size_t at[2];
+  if (lines_around(deck, y, at) == 1) {
+    add_line(at[0], 1.0, y - lines[at[0]].y);
   } else {
-    const DeckLine& a = lines[hi - 1];
-    const DeckLine& b = lines[hi];
+    const DeckLine& a = lines[at[0]];
+    const DeckLine& b = lines[at[1]];
     double t = (y - a.y) / (b.y - a.y);
-    add_line(hi - 1, 1.0 - t, 0.0);
-    add_line(hi, t, 0.0);
+    add_line(at[0], 1.0 - t, 0.0);
+    add_line(at[1], t, 0.0);
   }
   return out;
 }
 
 }  // namespace
+
+std::vector<std::size_t> deck_lines_at(const Deck& deck, double y) {
+  if (deck.lines.empty()) return {};
+  std::size_t at[2];
+  const int n = lines_around(deck, y, at);
+  return {at, at + n};
+}
+
+std::vector<int> deck_dofs(const Model& model, const Deck& deck, const std::vector<double>& y) {
+  std::vector<bool> used(deck.lines.size(), false);
+  for (double yi : y)
+    for (std::size_t l : deck_lines_at(deck, yi)) used[l] = true;
+  std::vector<int> dofs;
+  for (std::size_t l = 0; l < deck.lines.size(); ++l) {
+    if (!used[l]) continue;
+    for (int b : deck.lines[l].beams)
+      for (int node : {model.beams[static_cast<std::size_t>(b)].node_i,
+                       model.beams[static_cast<std::size_t>(b)].node_j})
+        for (int k = 0; k < kDofsPerNode; ++k) dofs.push_back(kDofsPerNode * node + k);
+  }
+  std::sort(dofs.begin(), dofs.end());
+  dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
+  return dofs;
+}
 
 DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double x, double y) {
   return weights_at(model, deck, x, y, [&](std::size_t, const LinePoint& p) {

@@ -121,10 +121,30 @@ std::size_t table_bytes(std::size_t modes, std::size_t blocks) {
   return sizeof(double) * (modes * 8 + 3) + dominant + sizeof(std::uint64_t) * blocks;
 }
 
+/// Checksum of one shape block (bytes a multiple of 8). Four independent lanes over 32-byte
+/// stripes, each step acc = rotl(acc + w * P2, 31) * P1 (the accumulator round of xxHash64,
+/// Y. Collet, xxHash specification, with its primes P1, P2), so the lanes proceed in
+/// parallel: a warm run checks every block it reads at memory speed. The lanes, the block
+/// index and any words past the last stripe are then folded through Hash128.
 std::uint64_t block_sum(std::int64_t block, const void* data, std::size_t bytes) {
+  constexpr std::uint64_t kP1 = 0x9E3779B185EBCA87ULL, kP2 = 0xC2B2AE3D27D4EB4FULL;
+  auto round = [](std::uint64_t acc, std::uint64_t w) {
+    acc += w * kP2;
+    acc = (acc << 31) | (acc >> 33);
+    return acc * kP1;
+  };
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::uint64_t lane[4] = {kP1 + kP2, kP2, 0, 0 - kP1};
+  std::size_t i = 0;
+  for (; i + 32 <= bytes; i += 32) {
+    std::uint64_t w[4];
+    std::memcpy(w, p + i, 32);
+    for (int k = 0; k < 4; ++k) lane[k] = round(lane[k], w[k]);
+  }
   Hash128 h;
   h.value(block);
-  h.words(data, bytes);
+  h.words(lane, sizeof lane);
+  h.words(p + i, bytes - i);
   h.end_words();
   return h.digest()[0];
 }
@@ -354,7 +374,7 @@ bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen:
   // Runs of consecutive needed blocks are read at once, up to kRun blocks (a few MB).
   constexpr int kRun = 16;
   std::vector<double> buffer;
-  std::size_t next = 0;
+  std::size_t next = 0, blocks_read = 0;
   while (next < order.size()) {
     const int first = order[next].first / block_dofs_;
     int last = first;  // inclusive
@@ -376,6 +396,7 @@ bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen:
                 path_.string());
       return false;
     }
+    blocks_read += static_cast<std::size_t>(last - first + 1);
     for (int b = first; b <= last; ++b) {
       const std::size_t offset = static_cast<std::size_t>(b - first) * block_doubles;
       const std::size_t size =
@@ -396,6 +417,9 @@ bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen:
       out.col(order[next].second) = Eigen::Map<const Eigen::VectorXd>(row, modes);
     }
   }
+  log::verbose("mode cache: {} of {} DOFs' rows read from {} of {} blocks ({:.1f} MB)", dofs.size(),
+               full_dofs_, blocks_read, block_sums_.size(),
+               1e-6 * static_cast<double>(blocks_read * block_doubles * sizeof(double)));
   return true;
 }
 

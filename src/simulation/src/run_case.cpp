@@ -73,24 +73,19 @@ double pass_time(const coupling::VehicleInstance& v, const fem::Deck& deck, doub
 
 }  // namespace
 
-std::vector<int> deck_dofs(const fem::Model& model, const fem::Deck& deck) {
-  // Every point of the deck (tyres, probes, envelope stations, the deck-modes CSV) is
-  // interpolated from the end nodes of its deck-line beam (fem::deck_point_weights): their
-  // six DOFs are all the runs read.
-  std::vector<int> dofs;
-  for (const auto& line : deck.lines)
-    for (int b : line.beams)
-      for (int node : {model.beams[static_cast<std::size_t>(b)].node_i,
-                       model.beams[static_cast<std::size_t>(b)].node_j})
-        for (int k = 0; k < fem::kDofsPerNode; ++k) dofs.push_back(fem::kDofsPerNode * node + k);
-  std::sort(dofs.begin(), dofs.end());
-  dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
-  return dofs;
+std::vector<double> deck_positions(const CaseSpec& spec) {
+  // Tyres (TyreChannels: lane_y + direction * tyre y), probes, and the first lane (the
+  // envelopes' DeckLine and the deck-modes CSV; 0 without vehicles).
+  std::vector<double> y{spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y};
+  for (const auto& v : spec.vehicles)
+    for (const auto& t : v.model.tyres) y.push_back(v.lane_y + v.direction * t.position.y());
+  for (const auto& p : spec.bridge->probes) y.push_back(p.y);
+  return y;
 }
 
 std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
                                                      const std::filesystem::path& mode_cache,
-                                                     ShapeScope scope) {
+                                                     const ShapeScope& scope) {
   const auto& bridge = *spec.bridge;
   fem::validate_deck(bridge.model, bridge.deck);
   auto r = std::make_shared<BridgeAnalysis>();
@@ -100,19 +95,18 @@ std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
   const fem::ModalSelection selection{a.modes, a.max_frequency_hz};
   std::optional<fem::ModeCache> cache;
   if (!mode_cache.empty()) cache.emplace(mode_cache);
-  // The modal form keeps only the rows its runs read: the deck's, or every DOF's for frames
-  // (issue 11: memory stays bounded). The full form reads no mode shapes at all.
+  // The modal form keeps only the rows its runs read: those of the deck lines under its
+  // tyres, probes and envelopes, or every DOF's for frames (issue 11: memory stays
+  // bounded). The full form keeps the deck rows of the first modes (deck-modes CSV).
   fem::ShapeSelection shapes;
   shapes.matrices = false;
-  if (a.representation == Representation::kModal) {
-    if (scope == ShapeScope::kEveryDof) {
-      shapes.dofs.resize(static_cast<std::size_t>(r->system.full_size()));
-      for (int i = 0; i < r->system.full_size(); ++i) shapes.dofs[static_cast<std::size_t>(i)] = i;
-    } else {
-      shapes.dofs = deck_dofs(bridge.model, bridge.deck);
-    }
+  if (a.representation == Representation::kModal && scope.every_dof) {
+    shapes.dofs.resize(static_cast<std::size_t>(r->system.full_size()));
+    for (int i = 0; i < r->system.full_size(); ++i) shapes.dofs[static_cast<std::size_t>(i)] = i;
   } else {
-    shapes.dofs = deck_dofs(bridge.model, bridge.deck);  // for the deck-modes CSV
+    std::vector<double> y = deck_positions(spec);
+    y.insert(y.end(), scope.deck_y.begin(), scope.deck_y.end());
+    shapes.dofs = fem::deck_dofs(bridge.model, bridge.deck, y);
   }
   r->modes =
       fem::selected_modes(bridge.model, r->system, selection, cache ? &*cache : nullptr, shapes);
@@ -155,7 +149,7 @@ bool same_bridge_analysis(const CaseSpec& a, const CaseSpec& b) {
 }
 
 PreparedCase::PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache,
-                           ShapeScope scope)
+                           const ShapeScope& scope)
     : PreparedCase(spec, analyse_bridge(spec, mode_cache, scope)) {}
 
 PreparedCase::PreparedCase(const CaseSpec& spec, std::shared_ptr<const BridgeAnalysis> analysis)

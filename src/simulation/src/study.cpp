@@ -477,9 +477,18 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
       const std::size_t i = leaders[k];
       log::verbose("{}: assembling and analysing the bridge", outcomes[i].spec->name);
       const auto t_case = Clock::now();
-      // Numbers only: the deck's mode-shape rows are all the runs read (issue 11).
-      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache,
-                                   options.render ? ShapeScope::kEveryDof : ShapeScope::kDeck);
+      // Numbers only: the rows of the deck lines under every sharing case's tyres and
+      // probes are all the runs read (issue 11).
+      ShapeScope scope;
+      if (!options.render) {
+        scope.every_dof = false;
+        for (std::size_t j = 0; j < n_cases; ++j)
+          if (leader[j] == i) {
+            const std::vector<double> y = deck_positions(*outcomes[j].spec);
+            scope.deck_y.insert(scope.deck_y.end(), y.begin(), y.end());
+          }
+      }
+      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache, scope);
       times[i].modal = seconds_since(t_case);
       progress.update(static_cast<double>(++prepared));
     });

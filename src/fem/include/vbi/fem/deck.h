@@ -40,6 +40,14 @@ struct DeckPointWeights {
 };
 DeckPointWeights deck_point_weights(const Model& model, const Deck& deck, double x, double y);
 
+/// The deck lines (indices) deck_point_weights(model, deck, x, y) interpolates from at any
+/// x: the two around y, or the nearest outer (or only) line.
+std::vector<std::size_t> deck_lines_at(const Deck& deck, double y);
+
+/// The full DOFs (ascending) of the nodes of the deck lines that points at the lateral
+/// positions `y` are interpolated from: every DOF deck_point_weights gives them weight on.
+std::vector<int> deck_dofs(const Model& model, const Deck& deck, const std::vector<double>& y);
+
 /// deck_point_weights at many points of one deck (influence lines sample a crossing every
 /// few cm): each deck beam's BeamInterpolator is made once. weights(x, y) equals
 /// deck_point_weights(model, deck, x, y) bit for bit. Refers to model and deck, which

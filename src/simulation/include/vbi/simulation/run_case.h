@@ -61,8 +61,8 @@ struct RealisationResult {
 /// lanes or vehicles) share one, so a 77-point sweep holds 7 of them, not 77.
 struct BridgeAnalysis {
   fem::AssembledModel system;
-  /// Per-mode data of every mode found; of the shapes only `rows`: the deck DOFs (or every
-  /// DOF, ShapeScope::kEveryDof) of the first kDeckModes modes (the deck-modes CSV). The
+  /// Per-mode data of every mode found; of the shapes only `rows`: the kept DOFs
+  /// (ShapeScope) of the first kDeckModes modes (the deck-modes CSV). The
   /// retained modes' rows live in `bridge`. No DOFs x modes matrix is kept (issue 11).
   fem::ModalResult modes;
   int modes_used = 0;  ///< modes retained by the modal representation
@@ -72,17 +72,25 @@ struct BridgeAnalysis {
 /// Modes whose shapes BridgeAnalysis::modes keeps (the deck-modes CSV's count).
 inline constexpr int kDeckModes = 12;
 
-/// Which mode-shape rows a modal bridge keeps: the deck's (every run's tyres, probes and
-/// envelopes read only those) or every DOF's (full displacements: frames).
-enum class ShapeScope { kDeck, kEveryDof };
+/// Which mode-shape rows a modal bridge keeps: every DOF's (full displacements: frames),
+/// or those of the deck lines under the lateral positions the runs read (tyre paths,
+/// probes, the first lane's envelopes), which is all a numbers-only run needs.
+struct ShapeScope {
+  bool every_dof = true;
+  /// With every_dof false: lateral positions (m) read besides the case's own
+  /// (deck_positions), e.g. those of the other cases sharing the analysis.
+  std::vector<double> deck_y;
+  static ShapeScope deck(std::vector<double> y = {}) { return {false, std::move(y)}; }
+};
 
 /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
 std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
                                                      const std::filesystem::path& mode_cache = {},
-                                                     ShapeScope scope = ShapeScope::kEveryDof);
+                                                     const ShapeScope& scope = {});
 
-/// The full DOFs of the deck lines' nodes: those fem::deck_point_weights combines.
-std::vector<int> deck_dofs(const fem::Model& model, const fem::Deck& deck);
+/// The lateral positions (m) at which a case's runs read the deck: each tyre's path, each
+/// probe, and the first vehicle's lane (envelopes, deck-modes CSV).
+std::vector<double> deck_positions(const CaseSpec& spec);
 
 /// True when analyse_bridge gives the same result for both: the same bridge object and the
 /// same representation, mode selection and damping.
@@ -94,7 +102,7 @@ class PreparedCase {
  public:
   /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
   explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {},
-                        ShapeScope scope = ShapeScope::kEveryDof);
+                        const ShapeScope& scope = {});
   /// On an analysis of spec's bridge (same_bridge_analysis with the case it was made for).
   PreparedCase(const CaseSpec& spec, std::shared_ptr<const BridgeAnalysis> analysis);
   const CaseSpec& spec() const { return spec_; }

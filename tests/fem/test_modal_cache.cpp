@@ -221,7 +221,7 @@ TEST(ModeCache, APartialReadChecksTheBlocksItReads) {
   // the modes are then recomputed; a read that needs only sound blocks still succeeds.
   TempDir tmp;
   const ModeCache cache(tmp.path());
-  const Model m = cantilever(30);  // 31 nodes, 186 full DOFs: 8 blocks of 24
+  const Model m = cantilever(30);  // 31 nodes, 186 full DOFs: 31 blocks of 6
   const AssembledModel sys = assemble(m);
   const ModalResult full = modal_analysis(m, sys, lowest(8), &cache);
   const fs::path file = entries(tmp.path()).at(0);

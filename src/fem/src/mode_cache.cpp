@@ -111,10 +111,11 @@ struct Header {
 };
 static_assert(sizeof(Header) == 96);
 
-// 24 DOFs = 4 nodes per block: about 270 kB at 1,400 modes. Small enough that a run
-// reading only the deck lines' rows reads little beyond them, large enough that the
-// checksum table stays a few kB.
-constexpr std::int64_t kBlockDofs = 24;
+// One node (6 DOFs) per block: about 67 kB at 1,400 modes. The arch's deck-line nodes are
+// spread through the node numbering, so larger blocks would be read mostly for one node
+// (4-node blocks read 2.4 x the rows a numbers-only run keeps); the checksum table stays
+// small (27 kB for 3,400 nodes). Readers take the block size from the header.
+constexpr std::int64_t kBlockDofs = 6;
 
 std::size_t table_bytes(std::size_t modes, std::size_t blocks) {
   const std::size_t dominant = (4 * modes + 7) / 8 * 8;

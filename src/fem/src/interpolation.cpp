@@ -34,10 +34,16 @@ BeamInterpolator::BeamInterpolator(const Model& model, int beam) {
   length_ = frame.length;
   node_i_ = b.node_i;
   node_j_ = b.node_j;
-  const detail::Matrix12 kl = detail::local_stiffness(s, frame.length, phi_);
   // Same chain as the element matrices: node DOFs -> local end DOFs -> releases
-  // condensed -> shape functions -> back to global axes.
-  chain_ = detail::release_map(kl, b.release_i, b.release_j) * detail::node_to_local(frame, b);
+  // condensed -> shape functions -> back to global axes. Without moment releases the
+  // release map is the identity, so it (and the stiffness it condenses with) is skipped:
+  // the vehicle's deck points are interpolated thousands of times per run.
+  chain_ = detail::node_to_local(frame, b);
+  constexpr DofMask kMoments = (1u << kRx) | (1u << kRy) | (1u << kRz);
+  if (((b.release_i | b.release_j) & kMoments) != 0) {
+    const detail::Matrix12 kl = detail::local_stiffness(s, frame.length, phi_);
+    chain_ = (detail::release_map(kl, b.release_i, b.release_j) * chain_).eval();
+  }
   to_global_.setZero();
   to_global_.topLeftCorner<3, 3>() = frame.R.transpose();
   to_global_.bottomRightCorner<3, 3>() = frame.R.transpose();
@@ -47,9 +53,13 @@ PointInterpolation BeamInterpolator::at(double xi) const {
   if (!(xi >= 0.0 && xi <= 1.0))
     throw InputError(SourceLocation{}, "beam",
                      fmt::format("position xi = {} is outside [0, 1]", xi));
-  const detail::Matrix6x12 w = to_global_ * detail::local_shape(length_, phi_, xi) * chain_;
+  // Coefficient-wise products: at 6 x 12 x 12 the blocked matrix-product kernel's packing
+  // costs more than the arithmetic.
+  const detail::Matrix6x12 shape = detail::local_shape(length_, phi_, xi);
+  const detail::Matrix6x12 w = to_global_.lazyProduct(shape).lazyProduct(chain_);
 
   PointInterpolation p;
+  for (auto& component : p.component) component.reserve(12);  // one allocation each
   const double scale = w.cwiseAbs().maxCoeff();
   for (int c = 0; c < 6; ++c)
     for (int k = 0; k < 12; ++k) {

@@ -17,3 +17,4 @@ foreach(level avx2 baseline)
   set_tests_properties(EnvelopeKernels.AllAtVbiSimd_${level} PROPERTIES LABELS unit
     ENVIRONMENT "VBI_SIMD=${level}")
 endforeach()
+vbi_add_test(test_mode_rows SOURCES test_mode_rows.cpp DEPS vbi::simulation vbi::scene LABELS unit)

@@ -133,7 +133,9 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
   const auto& spec = *c.spec;
   const auto& modes = c.prepared->modes();
   const auto& deck = spec.bridge->deck;
-  const long count = std::min<long>(12, modes.shapes_full.cols());
+  // The analysis keeps the deck rows of the first modes for this (run_case.h, kDeckModes).
+  const long count = std::min<long>(
+      kDeckModes, std::max<long>(modes.shapes_full.cols(), modes.rows.by_dof.rows()));
   if (count == 0 || !(deck.x_end > deck.x_start)) return;
   const double y = spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y;
   fmt::memory_buffer csv;
@@ -148,7 +150,7 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
     fmt::format_to(std::back_inserter(csv), FMT_COMPILE("{:.4f}"), x);
     for (long k = 0; k < count; ++k)
       fmt::format_to(std::back_inserter(csv), FMT_COMPILE(",{:.6e}"),
-                     fem::apply(w.vertical, modes.shapes_full.col(k)));
+                     fem::mode_at(modes, w.vertical, static_cast<int>(k)));
     csv.push_back('\n');
   }
   write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"), fmt::to_string(csv));
@@ -479,7 +481,18 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
       const std::size_t i = leaders[k];
       log::verbose("{}: assembling and analysing the bridge", outcomes[i].spec->name);
       const auto t_case = Clock::now();
-      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache);
+      // Numbers only: the rows of the deck lines under every sharing case's tyres and
+      // probes are all the runs read (issue 11).
+      ShapeScope scope;
+      if (!options.render) {
+        scope.every_dof = false;
+        for (std::size_t j = 0; j < n_cases; ++j)
+          if (leader[j] == i) {
+            const std::vector<double> y = deck_positions(*outcomes[j].spec);
+            scope.deck_y.insert(scope.deck_y.end(), y.begin(), y.end());
+          }
+      }
+      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache, scope);
       times[i].modal = seconds_since(t_case);
       progress.update(static_cast<double>(++prepared));
     });

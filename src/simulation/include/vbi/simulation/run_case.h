@@ -61,15 +61,36 @@ struct RealisationResult {
 /// lanes or vehicles) share one, so a 77-point sweep holds 7 of them, not 77.
 struct BridgeAnalysis {
   fem::AssembledModel system;
-  /// `shapes` (reduced DOFs) is released after set-up, `shapes_full` kept.
+  /// Per-mode data of every mode found; of the shapes only `rows`: the kept DOFs
+  /// (ShapeScope) of the first kDeckModes modes (the deck-modes CSV). The
+  /// retained modes' rows live in `bridge`. No DOFs x modes matrix is kept (issue 11).
   fem::ModalResult modes;
   int modes_used = 0;  ///< modes retained by the modal representation
   std::unique_ptr<coupling::BridgeRepresentation> bridge;
 };
 
+/// Modes whose shapes BridgeAnalysis::modes keeps (the deck-modes CSV's count).
+inline constexpr int kDeckModes = 12;
+
+/// Which mode-shape rows a modal bridge keeps: every DOF's (full displacements: frames),
+/// or those of the deck lines under the lateral positions the runs read (tyre paths,
+/// probes, the first lane's envelopes), which is all a numbers-only run needs.
+struct ShapeScope {
+  bool every_dof = true;
+  /// With every_dof false: lateral positions (m) read besides the case's own
+  /// (deck_positions), e.g. those of the other cases sharing the analysis.
+  std::vector<double> deck_y;
+  static ShapeScope deck(std::vector<double> y = {}) { return {false, std::move(y)}; }
+};
+
 /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
 std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
-                                                     const std::filesystem::path& mode_cache = {});
+                                                     const std::filesystem::path& mode_cache = {},
+                                                     const ShapeScope& scope = {});
+
+/// The lateral positions (m) at which a case's runs read the deck: each tyre's path, each
+/// probe, and the first vehicle's lane (envelopes, deck-modes CSV).
+std::vector<double> deck_positions(const CaseSpec& spec);
 
 /// True when analyse_bridge gives the same result for both: the same bridge object and the
 /// same representation, mode selection and damping.
@@ -80,12 +101,13 @@ bool same_bridge_analysis(const CaseSpec& a, const CaseSpec& b);
 class PreparedCase {
  public:
   /// `mode_cache`: folder of the mode cache (vbi/fem/mode_cache.h); empty: no cache.
-  explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {});
+  explicit PreparedCase(const CaseSpec& spec, const std::filesystem::path& mode_cache = {},
+                        const ShapeScope& scope = {});
   /// On an analysis of spec's bridge (same_bridge_analysis with the case it was made for).
   PreparedCase(const CaseSpec& spec, std::shared_ptr<const BridgeAnalysis> analysis);
   const CaseSpec& spec() const { return spec_; }
   const fem::AssembledModel& system() const { return analysis_->system; }
-  /// The case's modes; `shapes` (reduced DOFs) is released after set-up, `shapes_full` kept.
+  /// The case's modes (BridgeAnalysis::modes: per-mode data, the first modes' deck rows).
   const fem::ModalResult& modes() const { return analysis_->modes; }
   /// Modes retained by the modal representation.
   int modes_used() const { return analysis_->modes_used; }

@@ -7,7 +7,7 @@ namespace vbi::coupling {
 
 InfluenceLine::InfluenceLine(const fem::Model& model, const fem::AssembledModel& system,
                              const fem::Deck& deck, const fem::DofWeights& probe_vertical)
-    : deck_(model, deck) {
+    : model_(model), deck_(deck), sampler_(model, deck) {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(system.full_size());
   for (const auto& [dof, weight] : probe_vertical) w[dof] += weight;
   linsolve::CholmodFactor factor;
@@ -17,7 +17,7 @@ InfluenceLine::InfluenceLine(const fem::Model& model, const fem::AssembledModel&
 }
 
 double InfluenceLine::at(double x, double y) const {
-  fem::DeckPointWeights w = deck_.weights(x, y);
+  fem::DeckPointWeights w = sampler_.weights(x, y);
   // A unit downward force at the point does -w^T y of work on the probe's field.
   return -fem::apply(w.vertical, y_full_);
 }

@@ -23,8 +23,10 @@ class InfluenceLine {
   const fem::Deck& deck() const { return deck_; }
 
  private:
-  fem::DeckSampler deck_;   ///< the deck's beams sampled at every crossing position
-  Eigen::VectorXd y_full_;  ///< T K^-1 T^T w_probe
+  const fem::Model& model_;
+  const fem::Deck& deck_;
+  fem::DeckSampler sampler_;  ///< the deck's beams, their interpolation made once
+  Eigen::VectorXd y_full_;    ///< T K^-1 T^T w_probe
 };
 
 /// Static probe deflection (m) with the vehicles at their positions at each time.

@@ -207,8 +207,13 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   linsolve::EigenPairs ep;
   bool converted = false;
   if (cache) {
-    // An entry of format 1 (raw eigenpairs) converts to the same result a fresh solve gets.
-    const std::string old_key = ModeCache::format1_key(sys.K, sys.M, request);
+    // An entry of format 1 (raw eigenpairs) converts to the result of the solver that
+    // wrote it: format 1 was written only by solver version 1, whose pairs pass the same
+    // Sturm checks and agree with version 2's to ~1e-10, so an existing cache stays warm.
+    const std::string old_key = ModeCache::format1_key(
+        sys.K, sys.M,
+        fmt::format("sliced-lanczos-1 count={} lambda_max={:a} shift={:a}", nev, lambda_max,
+                    kShift));
     if (auto old = cache->load_format1(old_key);
         old && old->vectors.rows() == n && old->values.size() <= nev) {
       log::verbose("modes converted from a format-1 cache entry ({})",

@@ -84,6 +84,54 @@ TEST(ModalBridge, WithEveryModeEqualsTheFullBridge) {
   EXPECT_EQ(af.get(), full.effective(beta_dt2, gamma_dt).get());
 }
 
+// A modal bridge that keeps only some mode-shape rows (a numbers-only run keeps the deck's)
+// gives every projection of a kept DOF exactly as the bridge with every row, through both
+// the per-weight path and the fused cubic path, and refuses DOFs and full displacements it
+// cannot give. The kept rows are scattered and stored in reverse order, so an index that
+// used the DOF number instead of its kept column would read another DOF's row.
+TEST(ModalBridge, KeptRowsProjectLikeEveryRow) {
+  const auto& b = beam();
+  const Vector zeta = rayleigh_modal_damping(b.modes.omega, kA0, kA1);
+  const ModalBridge every(b.modes, zeta);
+  const Matrix& full = b.modes.shapes_full;  // full DOFs x modes
+  fem::ModeRows rows;
+  rows.column.assign(static_cast<std::size_t>(full.rows()), -1);
+  std::vector<int> kept;
+  for (int dof = 1; dof < full.rows(); dof += 3) kept.push_back(dof);
+  rows.by_dof.resize(full.cols(), static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const auto col = static_cast<Eigen::Index>(kept.size() - 1 - i);
+    rows.column[static_cast<std::size_t>(kept[i])] = static_cast<int>(col);
+    rows.by_dof.col(col) = full.row(kept[i]).transpose();
+  }
+  Vector bound = Vector::Zero(b.modes.omega.size());
+  for (Eigen::Index m = 0; m < bound.size(); ++m) bound[m] = full.col(m).cwiseAbs().maxCoeff();
+  const ModalBridge some(rows, b.modes.omega, zeta, bound);
+
+  std::vector<CubicTerm> terms;
+  fem::DofWeights weights;
+  for (std::size_t i = 0; i < kept.size(); i += 2) {
+    CubicTerm t;
+    t.dof = kept[i];
+    for (int p = 0; p < 4; ++p) t.c[p] = 0.25 * (p + 1) + 0.01 * static_cast<double>(i);
+    terms.push_back(t);
+    weights.push_back({kept[i], 1.0 + 0.1 * static_cast<double>(i)});
+  }
+  EXPECT_TRUE(some.project(weights) == every.project(weights));
+  Matrix a = Matrix::Zero(every.size(), 4), c = Matrix::Zero(every.size(), 4);
+  every.add_cubic_projection(terms.data(), static_cast<int>(terms.size()), a);
+  some.add_cubic_projection(terms.data(), static_cast<int>(terms.size()), c);
+  EXPECT_TRUE(a == c);
+  EXPECT_GT(a.norm(), 0.0);
+  // Not kept: an error, never another row or a zero.
+  EXPECT_THROW(some.project(fem::DofWeights{{0, 1.0}}), Error);
+  CubicTerm missing;
+  missing.dof = 0;
+  EXPECT_THROW(some.add_cubic_projection(&missing, 1, c), Error);
+  EXPECT_THROW(some.full_displacement(Vector::Zero(some.size())), Error);
+  EXPECT_THROW(some.full_displacements(Matrix::Zero(some.size(), 2)), Error);
+}
+
 TEST(VbiSystem, BlockEliminationEqualsAMonolithicSolve) {
   const auto& b = beam();
   ModalBridge bridge(b.modes, rayleigh_modal_damping(b.modes.omega, kA0, kA1));

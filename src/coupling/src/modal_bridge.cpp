@@ -153,22 +153,27 @@ void ModalBridge::add_cubic_projection(const CubicTerm* terms, int count,
   for (int k0 = 0; k0 < count; k0 += kChunk) {
     const int k1 = std::min(count, k0 + kChunk);
     for (int k = k0; k < k1; ++k) {
-      rows[k - k0] = shapes_by_dof_.col(terms[k].dof).data();
+      rows[k - k0] = shapes_by_dof_.col(column(terms[k].dof)).data();
       for (int p = 0; p < 4; ++p) c[4 * (k - k0) + p] = terms[k].c[p];
     }
     kernels::add_cubic_rows(size(), k1 - k0, rows, c, out.data(), out.outerStride());
   }
 }
 
-Vector ModalBridge::full_displacement(const Vector& q) const {
+void ModalBridge::require_every_row() const {
   if (!column_.empty())
     throw Error(
         "the modal bridge keeps only the mode shape rows of the deck; full displacements (frames, "
         "VTK) need the analysis to keep every DOF");
+}
+
+Vector ModalBridge::full_displacement(const Vector& q) const {
+  require_every_row();
   return shapes_by_dof_.transpose() * q;
 }
 
 Matrix ModalBridge::full_displacements(const Matrix& qs) const {
+  require_every_row();
   return shapes_by_dof_.transpose() * qs;
 }
 

@@ -51,6 +51,7 @@ class ModalBridge : public BridgeRepresentation {
   /// Checks the sizes and damping ratios, and forms C and K.
   void set_up();
   Eigen::Index column(int dof) const;  ///< of shapes_by_dof_; throws when not kept
+  void require_every_row() const;      ///< throws when only some rows are kept
   Vector omega_, zeta_, c_, k_;
   Vector max_translation_;  ///< per mode, max |phi| over the translational DOFs
   mutable std::mutex mutex_;

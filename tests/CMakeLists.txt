@@ -7,6 +7,7 @@ function(vbi_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} vbi_options GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${name} PRIVATE
     VBI_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VBI_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(NOT ARG_TIMEOUT)
@@ -19,6 +20,17 @@ function(vbi_add_test name)
     PROPERTIES LABELS "${_labels}" TIMEOUT ${ARG_TIMEOUT}
                ENVIRONMENT "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache"
     DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# The tests of a file of hand-written vector kernels once more at each narrower SIMD level
+# (vbi/core/simd.h: VBI_SIMD caps it), so a machine with AVX-512 checks the AVX2 and
+# portable variants too.
+function(vbi_add_simd_levels name prefix)
+  foreach(level avx2 baseline)
+    add_test(NAME ${prefix}.AllAtVbiSimd_${level} COMMAND ${name})
+    set_tests_properties(${prefix}.AllAtVbiSimd_${level} PROPERTIES LABELS unit
+      ENVIRONMENT "VBI_SIMD=${level}")
+  endforeach()
 endfunction()
 
 add_subdirectory(core)

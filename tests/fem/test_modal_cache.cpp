@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "fem_test_models.h"
+#include "temp_dir.h"
 #include "vbi/core/error.h"
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/modal.h"
@@ -23,22 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("vbi-mode-cache-test-" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using vbi::test::TempDir;
 
 /// A cantilever in 3D, `elements` beams of the test section, stiffnesses scaled.
 Model cantilever(int elements, double stiffness_scale = 1.0) {

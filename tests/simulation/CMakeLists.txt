@@ -10,11 +10,5 @@ vbi_add_test(test_envelope SOURCES test_envelope.cpp DEPS vbi::simulation vbi::s
 # The envelope's private float kernel (src/simulation/src/envelope_kernels.h).
 vbi_add_test(test_envelope_kernels SOURCES test_envelope_kernels.cpp DEPS vbi::simulation LABELS unit)
 target_include_directories(test_envelope_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src/simulation/src)
-# The same tests with the narrower kernel variants forced (vbi/core/simd.h), so a machine
-# with AVX-512 checks the AVX2 and portable code paths too.
-foreach(level avx2 baseline)
-  add_test(NAME EnvelopeKernels.AllAtVbiSimd_${level} COMMAND test_envelope_kernels)
-  set_tests_properties(EnvelopeKernels.AllAtVbiSimd_${level} PROPERTIES LABELS unit
-    ENVIRONMENT "VBI_SIMD=${level}")
-endforeach()
+vbi_add_simd_levels(test_envelope_kernels EnvelopeKernels)
 vbi_add_test(test_mode_rows SOURCES test_mode_rows.cpp DEPS vbi::simulation vbi::scene LABELS unit)

@@ -8,6 +8,7 @@
 
 #include "case_text.h"
 #include "paper_beam.h"
+#include "temp_dir.h"
 #include "vbi/core/error.h"
 #include "vbi/simulation/run_case.h"
 
@@ -56,21 +57,7 @@ CaseSpec with_pier() {
   return c;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("vbi-mode-rows-test-" + std::to_string(rd()));
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using vbi::test::TempDir;
 
 RealisationResult run(const PreparedCase& p) {
   return run_realisation(p, p.base_seed(), RunOptions{});

@@ -7,7 +7,7 @@ namespace vbi::coupling {
 
 InfluenceLine::InfluenceLine(const fem::Model& model, const fem::AssembledModel& system,
                              const fem::Deck& deck, const fem::DofWeights& probe_vertical)
-    : model_(model), deck_(deck), sampler_(model, deck) {
+    : sampler_(model, deck) {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(system.full_size());
   for (const auto& [dof, weight] : probe_vertical) w[dof] += weight;
   linsolve::CholmodFactor factor;

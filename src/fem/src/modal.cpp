@@ -190,8 +190,11 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
 
   // Every parameter the solver sees is in the key; the solver's version too, so a
   // change to it invalidates old entries.
-  const std::string request =
-      fmt::format("sliced-lanczos-2 count={} lambda_max={:a} shift={:a}", nev, lambda_max, kShift);
+  const auto request_of = [&](int solver_version) {
+    return fmt::format("sliced-lanczos-{} count={} lambda_max={:a} shift={:a}", solver_version, nev,
+                       lambda_max, kShift);
+  };
+  const std::string request = request_of(2);
   std::string key;
   if (cache) {
     key = ModeCache::key(sys.K, sys.M, request);
@@ -210,10 +213,7 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
     // An entry of format 1 (raw eigenpairs) converts to the result of the solver that
     // wrote it: format 1 was written only by solver version 1, whose pairs pass the same
     // Sturm checks and agree with version 2's to ~1e-10, so an existing cache stays warm.
-    const std::string old_key = ModeCache::format1_key(
-        sys.K, sys.M,
-        fmt::format("sliced-lanczos-1 count={} lambda_max={:a} shift={:a}", nev, lambda_max,
-                    kShift));
+    const std::string old_key = ModeCache::format1_key(sys.K, sys.M, request_of(1));
     if (auto old = cache->load_format1(old_key);
         old && old->vectors.rows() == n && old->values.size() <= nev) {
       log::verbose("modes converted from a format-1 cache entry ({})",

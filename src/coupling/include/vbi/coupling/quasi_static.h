@@ -19,12 +19,10 @@ class InfluenceLine {
                 const fem::DofWeights& probe_vertical);
   /// Probe displacement (m, up positive) under a unit downward force at (x, y) on the deck.
   double at(double x, double y) const;
-  const fem::Model& model() const { return model_; }
-  const fem::Deck& deck() const { return deck_; }
+  const fem::Model& model() const { return sampler_.model(); }
+  const fem::Deck& deck() const { return sampler_.deck(); }
 
  private:
-  const fem::Model& model_;
-  const fem::Deck& deck_;
   fem::DeckSampler sampler_;  ///< the deck's beams, their interpolation made once
   Eigen::VectorXd y_full_;    ///< T K^-1 T^T w_probe
 };

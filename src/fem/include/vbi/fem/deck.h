@@ -56,6 +56,8 @@ class DeckSampler {
  public:
   DeckSampler(const Model& model, const Deck& deck);
   DeckPointWeights weights(double x, double y) const;
+  const Model& model() const { return *model_; }
+  const Deck& deck() const { return *deck_; }
 
  private:
   const Model* model_;

@@ -40,6 +40,11 @@ DeckLine::DeckLine(const fem::Model& model, const fem::Deck& deck,
     for (std::size_t i = 0; i < rows.size(); ++i)
       dense_rows_.col(static_cast<Eigen::Index>(i)) = rows[i].cast<float>();
     zeros_ = Eigen::VectorXf::Zero(n);
+    if (kernels::stations_kernel_applies(static_cast<int>(n))) {
+      const Eigen::Index padded = (dense_rows_.cols() + 15) / 16 * 16;
+      dense_rows_t_ = Eigen::MatrixXf::Zero(padded, n);
+      dense_rows_t_.topRows(dense_rows_.cols()) = dense_rows_.transpose();
+    }
   } else {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(static_cast<std::size_t>(nonzeros));
@@ -55,6 +60,13 @@ void DeckLine::apply(const Eigen::Ref<const Eigen::MatrixXf>& q, Eigen::MatrixXd
   if (dense_) {
     assert(q.rows() == dense_rows_.rows());
     out.resize(dense_rows_.cols(), q.cols());
+    if (dense_rows_t_.size() > 0) {
+      kernels::stations_dot_columns(static_cast<int>(q.rows()),
+                                    static_cast<int>(dense_rows_.cols()), dense_rows_t_.data(),
+                                    dense_rows_t_.outerStride(), static_cast<int>(q.cols()),
+                                    q.data(), q.outerStride(), out.data(), out.outerStride());
+      return;
+    }
     kernels::rows_dot_columns(static_cast<int>(q.rows()), static_cast<int>(dense_rows_.cols()),
                               dense_rows_.data(), dense_rows_.outerStride(),
                               static_cast<int>(q.cols()), q.data(), q.outerStride(), zeros_.data(),
@@ -92,11 +104,20 @@ void EnvelopeObserver::flush() {
   // The last block may be partial: only the columns filled.
   line_.apply(d_.leftCols(used_), pw_);
   line_.apply(a_.leftCols(used_), pa_);
-  for (Eigen::Index i = 0; i < pw_.rows(); ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    out_.w_min_m[k] = std::min(out_.w_min_m[k], pw_.row(i).minCoeff());
-    out_.w_max_m[k] = std::max(out_.w_max_m[k], pw_.row(i).maxCoeff());
-    out_.a_absmax_m_s2[k] = std::max(out_.a_absmax_m_s2[k], pa_.row(i).cwiseAbs().maxCoeff());
+  // Column by column: the products are column-major, so the stations are contiguous (the
+  // extremes do not depend on the order they are taken in).
+  const auto m = static_cast<std::size_t>(pw_.rows());
+  double* w_min = out_.w_min_m.data();
+  double* w_max = out_.w_max_m.data();
+  double* a_max = out_.a_absmax_m_s2.data();
+  for (Eigen::Index j = 0; j < pw_.cols(); ++j) {
+    const double* w = pw_.col(j).data();
+    const double* a = pa_.col(j).data();
+    for (std::size_t k = 0; k < m; ++k) {
+      w_min[k] = std::min(w_min[k], w[k]);
+      w_max[k] = std::max(w_max[k], w[k]);
+      a_max[k] = std::max(a_max[k], std::abs(a[k]));
+    }
   }
   used_ = 0;
 }

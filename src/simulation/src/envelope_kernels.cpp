@@ -1,5 +1,7 @@
 #include "envelope_kernels.h"
 
+#include <cmath>
+
 #include "vbi/core/simd.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -79,7 +81,62 @@ void tile_default(int n, const float* const* a, const float* const* b, float* t)
   tile_body(n, a, b, t, vec_end);
 }
 
+// Sixteen stations per register: lane l of `sum` is station i0 + l. The two chains per pass
+// are the tile kernel's lanes p and p + 8 (modes p, p + 16, ... and p + 8, p + 24, ...).
+[[gnu::target("avx512f,avx2,fma")]] void stations_avx512(int n, int rows, const float* Rt, long ldt,
+                                                         int cols, const float* Q, long ldq,
+                                                         double* out, long ldo) {
+  for (int j = 0; j < cols; ++j) {
+    const float* q = Q + j * ldq;
+    double* o = out + j * ldo;
+    for (int i0 = 0; i0 < rows; i0 += 16) {
+      const float* r = Rt + i0;
+      __m512 sum = _mm512_setzero_ps();
+      for (int p = 0; p < 8; ++p) {
+        __m512 lo = _mm512_setzero_ps(), hi = _mm512_setzero_ps();
+        for (int m = p; m < n; m += 16)
+          lo = _mm512_fmadd_ps(_mm512_loadu_ps(r + m * ldt), _mm512_set1_ps(q[m]), lo);
+        for (int m = p + 8; m < n; m += 16)
+          hi = _mm512_fmadd_ps(_mm512_loadu_ps(r + m * ldt), _mm512_set1_ps(q[m]), hi);
+        sum = _mm512_add_ps(sum, _mm512_add_ps(lo, hi));
+      }
+      // Widened through memory: the cast and extract intrinsics read an undefined register,
+      // which GCC 12 warns about inside a target function (so does the plain cvtps_pd).
+      alignas(64) float v[16];
+      _mm512_store_ps(v, sum);
+      const __mmask8 all = 0xFF;
+      const __m512d first = _mm512_maskz_cvtps_pd(all, _mm256_load_ps(v));
+      const __m512d second = _mm512_maskz_cvtps_pd(all, _mm256_load_ps(v + 8));
+      const int left = rows - i0;
+      if (left >= 16) {
+        _mm512_storeu_pd(o + i0, first);
+        _mm512_storeu_pd(o + i0 + 8, second);
+      } else {
+        const unsigned bits = (1u << left) - 1u;
+        _mm512_mask_storeu_pd(o + i0, static_cast<__mmask8>(bits & 0xFFu), first);
+        _mm512_mask_storeu_pd(o + i0 + 8, static_cast<__mmask8>(bits >> 8), second);
+      }
+    }
+  }
+}
+
 #endif
+
+// The same order of operations one station at a time.
+void stations_scalar(int n, int rows, const float* Rt, long ldt, int cols, const float* Q, long ldq,
+                     double* out, long ldo) {
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) {
+      float sum = 0.0f;
+      for (int p = 0; p < 8; ++p) {
+        float lo = 0.0f, hi = 0.0f;
+        for (int m = p; m < n; m += 16) lo = std::fma(Rt[m * ldt + i], Q[j * ldq + m], lo);
+        for (int m = p + 8; m < n; m += 16) hi = std::fma(Rt[m * ldt + i], Q[j * ldq + m], hi);
+        sum += lo + hi;
+      }
+      out[j * ldo + i] = static_cast<double>(sum);
+    }
+}
 
 int level() { return static_cast<int>(core::simd_level()); }
 
@@ -108,6 +165,23 @@ void rows_dot_columns(int n, int rows, const float* R, long ldr, int cols, const
         for (int q = 0; q < 4 && j0 + q < cols; ++q)
           out[(j0 + q) * ldo + (i0 + p)] = static_cast<double>(t[4 * p + q]);
     }
+}
+
+bool stations_kernel_applies(int n) {
+  // Past a few chunks of sixteen modes the tiles' reduction is a small share of their work,
+  // and they read the rows once per four steps instead of once per step.
+  return level() == 2 && n <= 64;
+}
+
+void stations_dot_columns(int n, int rows, const float* Rt, long ldt, int cols, const float* Q,
+                          long ldq, double* out, long ldo) {
+#ifdef VBI_X86_DISPATCH
+  if (level() == 2) {
+    stations_avx512(n, rows, Rt, ldt, cols, Q, ldq, out, ldo);
+    return;
+  }
+#endif
+  stations_scalar(n, rows, Rt, ldt, cols, Q, ldq, out, ldo);
 }
 
 }  // namespace vbi::simulation::kernels

@@ -52,7 +52,11 @@ class DeckLine {
   // the SIMD width; 7 significant digits are far more than an envelope plot or table shows)
   // and through a kernel compiled for the machine's vector width (envelope_kernels.h).
   bool dense_ = true;
-  Eigen::MatrixXf dense_rows_;                 ///< bridge size x stations
+  Eigen::MatrixXf dense_rows_;  ///< bridge size x stations
+  // With few modes, the same rows transposed (stations padded to a multiple of 16 with zero
+  // rows) for the kernel that puts stations side by side in the vector lanes; empty if the
+  // tile kernel is used (kernels::stations_kernel_applies).
+  Eigen::MatrixXf dense_rows_t_;               ///< padded stations x bridge size
   Eigen::VectorXf zeros_;                      ///< bridge size zeros: the kernel's padding
   Eigen::SparseMatrix<double> sparse_rows_t_;  ///< stations x bridge size
 };

@@ -4,6 +4,7 @@
 // terms (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., eq. 4.4).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -45,9 +46,9 @@ TEST(EnvelopeKernels, RowsDotColumnsIsTheProductOfTheStationRowsAndTheStates) {
 
 // The order of operations of the AVX-512F tile kernel, written out: lane l sums the modes
 // m = l mod 16 by FMA from zero, then the lane pairs (l, l + 8) are added in order of l to
-// a zero. stations_dot_columns must give exactly these numbers at every SIMD level, and
-// rows_dot_columns must too at the AVX-512F level (a station's envelope does not depend on
-// which of the two kernels the deck line picked).
+// a zero. station_extremes must fold exactly these numbers at every SIMD level, and
+// rows_dot_columns must give them too at the AVX-512F level (a station's envelope does not
+// depend on which of the two kernels the deck line picked).
 float avx512_order(int n, const float* r, const float* q) {
   float lanes[16];
   for (int l = 0; l < 16; ++l) {
@@ -59,42 +60,59 @@ float avx512_order(int n, const float* r, const float* q) {
   return s;
 }
 
-TEST(EnvelopeKernels, StationsKernelSumsInTheTileKernelsOrder) {
+TEST(EnvelopeKernels, StationExtremesFoldTheTileKernelsSums) {
   std::mt19937 g(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   const bool avx512 = vbi::core::simd_level() == vbi::core::SimdLevel::avx512;
   for (int n : {1, 7, 8, 9, 16, 24, 33, 64})
     for (int rows : {1, 5, 16, 17, 201})
-      for (int cols : {1, 3, 64}) {
+      for (int cols : {1, 3, 4, 7, 64}) {
         const long ldr = n + 2, ldq = n + 1, ldo = rows + 3;
         const long ldt = (rows + 15) / 16 * 16;
         std::vector<float> R(static_cast<std::size_t>(ldr * rows)),
             Q(static_cast<std::size_t>(ldq * cols)), zeros(static_cast<std::size_t>(n), 0.0f);
         for (float& x : R) x = u(g);
         for (float& x : Q) x = u(g);
-        // Exact zeros times negative states: a zero row (a support station) must come out
-        // +0 as from the tiles, not -0.
+        // Station 0 is a zero row (a support): its sums are exact zeros, +0 from the tiles,
+        // and must stay +0 (a -0 minimum would print as "-0.000000e+00").
         for (int m = 0; m < n; ++m) R[m] = 0.0f;
         std::vector<float> Rt(static_cast<std::size_t>(ldt * n), 0.0f);
         for (int i = 0; i < rows; ++i)
           for (int m = 0; m < n; ++m) Rt[m * ldt + i] = R[i * ldr + m];
-        std::vector<double> out(static_cast<std::size_t>(ldo * cols), -7.0), tiles = out;
-        vbi::simulation::kernels::stations_dot_columns(n, rows, Rt.data(), ldt, cols, Q.data(), ldq,
-                                                       out.data(), ldo);
+        // Start values the columns must beat (and ones they cannot), past `rows` a guard.
+        const auto size = static_cast<std::size_t>(rows) + 3;
+        std::vector<float> lo(size, 0.25f), hi(size, -0.25f), ab(size, 0.5f);
+        lo[0] = 1e30f;
+        hi[0] = -1e30f;
+        ab[0] = 0.0f;
+        const std::vector<float> lo0 = lo, hi0 = hi, ab0 = ab;
+        vbi::simulation::kernels::station_extremes(n, rows, Rt.data(), ldt, cols, Q.data(), ldq,
+                                                   lo.data(), hi.data(), ab.data());
+        std::vector<double> tiles(static_cast<std::size_t>(ldo * cols), -7.0);
         vbi::simulation::kernels::rows_dot_columns(n, rows, R.data(), ldr, cols, Q.data(), ldq,
                                                    zeros.data(), tiles.data(), ldo);
-        for (int j = 0; j < cols; ++j) {
-          for (int i = 0; i < rows; ++i) {
-            const double want = avx512_order(n, &R[i * ldr], &Q[j * ldq]);
-            const double got = out[j * ldo + i];
-            ASSERT_EQ(got, want) << n << " modes, station " << i << ", step " << j;
-            ASSERT_EQ(std::signbit(got), std::signbit(want)) << n << " modes, station " << i;
+        for (int i = 0; i < rows; ++i) {
+          const auto k = static_cast<std::size_t>(i);
+          float want_lo = lo0[k], want_hi = hi0[k], want_ab = ab0[k];
+          for (int j = 0; j < cols; ++j) {
+            const float s = avx512_order(n, &R[i * ldr], &Q[j * ldq]);
+            want_lo = std::min(want_lo, s);
+            want_hi = std::max(want_hi, s);
+            want_ab = std::max(want_ab, std::abs(s));
             if (avx512) {
-              ASSERT_EQ(tiles[j * ldo + i], got) << n << " modes, station " << i;
-              ASSERT_EQ(std::signbit(tiles[j * ldo + i]), std::signbit(got));
+              ASSERT_EQ(tiles[j * ldo + i], static_cast<double>(s))
+                  << n << " modes, station " << i << ", step " << j;
             }
           }
-          for (long i = rows; i < ldo; ++i) ASSERT_EQ(out[j * ldo + i], -7.0);
+          ASSERT_EQ(lo[k], want_lo) << n << " modes, " << cols << " steps, station " << i;
+          ASSERT_EQ(hi[k], want_hi) << n << " modes, " << cols << " steps, station " << i;
+          ASSERT_EQ(ab[k], want_ab) << n << " modes, " << cols << " steps, station " << i;
+        }
+        EXPECT_FALSE(std::signbit(lo[0]) || std::signbit(hi[0])) << n << " modes";
+        for (std::size_t k = static_cast<std::size_t>(rows); k < size; ++k) {
+          ASSERT_EQ(lo[k], 0.25f);
+          ASSERT_EQ(hi[k], -0.25f);
+          ASSERT_EQ(ab[k], 0.5f);
         }
       }
 }

@@ -60,13 +60,6 @@ void DeckLine::apply(const Eigen::Ref<const Eigen::MatrixXf>& q, Eigen::MatrixXd
   if (dense_) {
     assert(q.rows() == dense_rows_.rows());
     out.resize(dense_rows_.cols(), q.cols());
-    if (dense_rows_t_.size() > 0) {
-      kernels::stations_dot_columns(static_cast<int>(q.rows()),
-                                    static_cast<int>(dense_rows_.cols()), dense_rows_t_.data(),
-                                    dense_rows_t_.outerStride(), static_cast<int>(q.cols()),
-                                    q.data(), q.outerStride(), out.data(), out.outerStride());
-      return;
-    }
     kernels::rows_dot_columns(static_cast<int>(q.rows()), static_cast<int>(dense_rows_.cols()),
                               dense_rows_.data(), dense_rows_.outerStride(),
                               static_cast<int>(q.cols()), q.data(), q.outerStride(), zeros_.data(),
@@ -74,6 +67,14 @@ void DeckLine::apply(const Eigen::Ref<const Eigen::MatrixXf>& q, Eigen::MatrixXd
   } else {
     out.noalias() = sparse_rows_t_ * q.cast<double>();
   }
+}
+
+void DeckLine::extremes(const Eigen::Ref<const Eigen::MatrixXf>& q, float* lo, float* hi,
+                        float* abs) const {
+  assert(folds_extremes() && q.rows() == dense_rows_t_.cols());
+  kernels::station_extremes(static_cast<int>(q.rows()), static_cast<int>(size()),
+                            dense_rows_t_.data(), dense_rows_t_.outerStride(),
+                            static_cast<int>(q.cols()), q.data(), q.outerStride(), lo, hi, abs);
 }
 
 EnvelopeObserver::EnvelopeObserver(const DeckLine& line, int bridge_size, long every, Envelope& out)
@@ -87,6 +88,12 @@ EnvelopeObserver::EnvelopeObserver(const DeckLine& line, int bridge_size, long e
   out_.a_absmax_m_s2.assign(m, 0.0);
   d_.resize(bridge_size, kBlock);
   a_.resize(bridge_size, kBlock);
+  if (line.folds_extremes()) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    for (auto* v : {&w_lo_, &a_lo_}) v->assign(m, kInf);
+    for (auto* v : {&w_hi_, &a_hi_}) v->assign(m, -kInf);
+    for (auto* v : {&w_abs_, &a_abs_}) v->assign(m, 0.0f);
+  }
 }
 
 void EnvelopeObserver::on_step(const integration::StepState& s) {
@@ -102,6 +109,17 @@ void EnvelopeObserver::flush() {
     return;
   }
   // The last block may be partial: only the columns filled.
+  if (line_.folds_extremes()) {
+    line_.extremes(d_.leftCols(used_), w_lo_.data(), w_hi_.data(), w_abs_.data());
+    line_.extremes(a_.leftCols(used_), a_lo_.data(), a_hi_.data(), a_abs_.data());
+    for (std::size_t k = 0; k < w_lo_.size(); ++k) {
+      out_.w_min_m[k] = w_lo_[k];
+      out_.w_max_m[k] = w_hi_[k];
+      out_.a_absmax_m_s2[k] = a_abs_[k];
+    }
+    used_ = 0;
+    return;
+  }
   line_.apply(d_.leftCols(used_), pw_);
   line_.apply(a_.leftCols(used_), pa_);
   // Column by column: the products are column-major, so the stations are contiguous (the

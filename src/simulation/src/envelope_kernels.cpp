@@ -1,5 +1,6 @@
 #include "envelope_kernels.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vbi/core/simd.h"
@@ -81,60 +82,96 @@ void tile_default(int n, const float* const* a, const float* const* b, float* t)
   tile_body(n, a, b, t, vec_end);
 }
 
+// The extremes of one step's sixteen stations (lambdas do not inherit the target). The
+// zero-masked forms with every lane set: the plain min/max intrinsics read an undefined
+// register, which GCC 12 warns about inside a target function.
+[[gnu::target("avx512f,avx2,fma"), gnu::always_inline]] inline void take(__m512 sum, __m512& lo,
+                                                                         __m512& hi, __m512& ab) {
+  const auto all = static_cast<__mmask16>(0xFFFF);
+  lo = _mm512_maskz_min_ps(all, lo, sum);
+  hi = _mm512_maskz_max_ps(all, hi, sum);
+  const __m512i magnitude = _mm512_set1_epi32(0x7FFFFFFF);
+  ab = _mm512_maskz_max_ps(
+      all, ab, _mm512_castsi512_ps(_mm512_and_epi32(_mm512_castps_si512(sum), magnitude)));
+}
+
 // Sixteen stations per register: lane l of `sum` is station i0 + l. The two chains per pass
 // are the tile kernel's lanes p and p + 8 (modes p, p + 16, ... and p + 8, p + 24, ...).
-[[gnu::target("avx512f,avx2,fma")]] void stations_avx512(int n, int rows, const float* Rt, long ldt,
+// Four steps per pass share each load of the rows; the extremes stay in registers.
+[[gnu::target("avx512f,avx2,fma")]] void extremes_avx512(int n, int rows, const float* Rt, long ldt,
                                                          int cols, const float* Q, long ldq,
-                                                         double* out, long ldo) {
-  for (int j = 0; j < cols; ++j) {
-    const float* q = Q + j * ldq;
-    double* o = out + j * ldo;
-    for (int i0 = 0; i0 < rows; i0 += 16) {
-      const float* r = Rt + i0;
+                                                         float* lo_out, float* hi_out,
+                                                         float* abs_out) {
+  for (int i0 = 0; i0 < rows; i0 += 16) {
+    const int left = rows - i0;
+    const auto k =
+        left >= 16 ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1u << left) - 1u);
+    const float* r = Rt + i0;
+    __m512 lo = _mm512_maskz_loadu_ps(k, lo_out + i0), hi = _mm512_maskz_loadu_ps(k, hi_out + i0),
+           ab = _mm512_maskz_loadu_ps(k, abs_out + i0);
+    int j = 0;
+    for (; j + 4 <= cols; j += 4) {
+      const float* q = Q + j * ldq;
+      __m512 sum[4];
+      for (auto& x : sum) x = _mm512_setzero_ps();
+      for (int p = 0; p < 8; ++p) {
+        __m512 a[4], b[4];
+        for (int c = 0; c < 4; ++c) a[c] = b[c] = _mm512_setzero_ps();
+        for (int m = p; m < n; m += 16) {
+          const __m512 x = _mm512_loadu_ps(r + m * ldt);
+          for (int c = 0; c < 4; ++c)
+            a[c] = _mm512_fmadd_ps(x, _mm512_set1_ps(q[c * ldq + m]), a[c]);
+        }
+        for (int m = p + 8; m < n; m += 16) {
+          const __m512 x = _mm512_loadu_ps(r + m * ldt);
+          for (int c = 0; c < 4; ++c)
+            b[c] = _mm512_fmadd_ps(x, _mm512_set1_ps(q[c * ldq + m]), b[c]);
+        }
+        for (int c = 0; c < 4; ++c) sum[c] = _mm512_add_ps(sum[c], _mm512_add_ps(a[c], b[c]));
+      }
+      for (int c = 0; c < 4; ++c) take(sum[c], lo, hi, ab);
+    }
+    for (; j < cols; ++j) {
+      const float* q = Q + j * ldq;
       __m512 sum = _mm512_setzero_ps();
       for (int p = 0; p < 8; ++p) {
-        __m512 lo = _mm512_setzero_ps(), hi = _mm512_setzero_ps();
+        __m512 a = _mm512_setzero_ps(), b = _mm512_setzero_ps();
         for (int m = p; m < n; m += 16)
-          lo = _mm512_fmadd_ps(_mm512_loadu_ps(r + m * ldt), _mm512_set1_ps(q[m]), lo);
+          a = _mm512_fmadd_ps(_mm512_loadu_ps(r + m * ldt), _mm512_set1_ps(q[m]), a);
         for (int m = p + 8; m < n; m += 16)
-          hi = _mm512_fmadd_ps(_mm512_loadu_ps(r + m * ldt), _mm512_set1_ps(q[m]), hi);
-        sum = _mm512_add_ps(sum, _mm512_add_ps(lo, hi));
+          b = _mm512_fmadd_ps(_mm512_loadu_ps(r + m * ldt), _mm512_set1_ps(q[m]), b);
+        sum = _mm512_add_ps(sum, _mm512_add_ps(a, b));
       }
-      // Widened through memory: the cast and extract intrinsics read an undefined register,
-      // which GCC 12 warns about inside a target function (so does the plain cvtps_pd).
-      alignas(64) float v[16];
-      _mm512_store_ps(v, sum);
-      const __mmask8 all = 0xFF;
-      const __m512d first = _mm512_maskz_cvtps_pd(all, _mm256_load_ps(v));
-      const __m512d second = _mm512_maskz_cvtps_pd(all, _mm256_load_ps(v + 8));
-      const int left = rows - i0;
-      if (left >= 16) {
-        _mm512_storeu_pd(o + i0, first);
-        _mm512_storeu_pd(o + i0 + 8, second);
-      } else {
-        const unsigned bits = (1u << left) - 1u;
-        _mm512_mask_storeu_pd(o + i0, static_cast<__mmask8>(bits & 0xFFu), first);
-        _mm512_mask_storeu_pd(o + i0 + 8, static_cast<__mmask8>(bits >> 8), second);
-      }
+      take(sum, lo, hi, ab);
     }
+    _mm512_mask_storeu_ps(lo_out + i0, k, lo);
+    _mm512_mask_storeu_ps(hi_out + i0, k, hi);
+    _mm512_mask_storeu_ps(abs_out + i0, k, ab);
   }
 }
 
 #endif
 
-// The same order of operations one station at a time.
-void stations_scalar(int n, int rows, const float* Rt, long ldt, int cols, const float* Q, long ldq,
-                     double* out, long ldo) {
+// The same sums one station at a time.
+float station_sum(int n, const float* Rt, long ldt, const float* q) {
+  float sum = 0.0f;
+  for (int p = 0; p < 8; ++p) {
+    float a = 0.0f, b = 0.0f;
+    for (int m = p; m < n; m += 16) a = std::fma(Rt[m * ldt], q[m], a);
+    for (int m = p + 8; m < n; m += 16) b = std::fma(Rt[m * ldt], q[m], b);
+    sum += a + b;
+  }
+  return sum;
+}
+
+void extremes_scalar(int n, int rows, const float* Rt, long ldt, int cols, const float* Q, long ldq,
+                     float* lo, float* hi, float* ab) {
   for (int j = 0; j < cols; ++j)
     for (int i = 0; i < rows; ++i) {
-      float sum = 0.0f;
-      for (int p = 0; p < 8; ++p) {
-        float lo = 0.0f, hi = 0.0f;
-        for (int m = p; m < n; m += 16) lo = std::fma(Rt[m * ldt + i], Q[j * ldq + m], lo);
-        for (int m = p + 8; m < n; m += 16) hi = std::fma(Rt[m * ldt + i], Q[j * ldq + m], hi);
-        sum += lo + hi;
-      }
-      out[j * ldo + i] = static_cast<double>(sum);
+      const float s = station_sum(n, Rt + i, ldt, Q + j * ldq);
+      lo[i] = std::min(lo[i], s);
+      hi[i] = std::max(hi[i], s);
+      ab[i] = std::max(ab[i], std::abs(s));
     }
 }
 
@@ -173,15 +210,15 @@ bool stations_kernel_applies(int n) {
   return level() == 2 && n <= 64;
 }
 
-void stations_dot_columns(int n, int rows, const float* Rt, long ldt, int cols, const float* Q,
-                          long ldq, double* out, long ldo) {
+void station_extremes(int n, int rows, const float* Rt, long ldt, int cols, const float* Q,
+                      long ldq, float* lo, float* hi, float* abs) {
 #ifdef VBI_X86_DISPATCH
   if (level() == 2) {
-    stations_avx512(n, rows, Rt, ldt, cols, Q, ldq, out, ldo);
+    extremes_avx512(n, rows, Rt, ldt, cols, Q, ldq, lo, hi, abs);
     return;
   }
 #endif
-  stations_scalar(n, rows, Rt, ldt, cols, Q, ldq, out, ldo);
+  extremes_scalar(n, rows, Rt, ldt, cols, Q, ldq, lo, hi, abs);
 }
 
 }  // namespace vbi::simulation::kernels

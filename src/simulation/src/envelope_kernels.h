@@ -13,20 +13,22 @@ namespace vbi::simulation::kernels {
 void rows_dot_columns(int n, int rows, const float* R, long ldr, int cols, const float* Q, long ldq,
                       const float* zeros, double* out, long ldo);
 
-/// Whether stations_dot_columns reproduces rows_dot_columns bit for bit at the process's
-/// SIMD level (AVX-512F: its order of sums has a closed description) and is the faster for
-/// `n` modes. With few modes the 4 x 4 tiles spend most of their time reducing sixteen
+/// Whether station_extremes reproduces rows_dot_columns bit for bit at the process's SIMD
+/// level (AVX-512F: its order of sums has a closed description) and is the faster for `n`
+/// modes. With few modes the 4 x 4 tiles spend most of their time reducing sixteen
 /// accumulators across lanes (24 modes: two FMAs per accumulator, then sixteen adds);
 /// stations side by side in the lanes need no reduction across lanes.
 bool stations_kernel_applies(int n);
 
-/// The same sums as rows_dot_columns at the AVX-512F level, bit for bit, from the rows
-/// stored transposed: Rt[m ldt + i] = R[i ldr + m], ldt a multiple of 16 and >= rows, Rt
-/// zero for rows <= i < ldt. Lane l of the tile kernel sums the modes m = l mod 16 by FMA
-/// from zero, and the tile adds lane pairs (l, l + 8) in order of l to a zero; here each
-/// station does the same with its own register lane. Without AVX-512F a scalar loop (std::fma)
-/// gives the same numbers, slowly (the tests use it).
-void stations_dot_columns(int n, int rows, const float* Rt, long ldt, int cols, const float* Q,
-                          long ldq, double* out, long ldo);
+/// The sums of rows_dot_columns at the AVX-512F level, bit for bit, folded into extremes
+/// over the columns: for i < rows, lo[i] = min(lo[i], s_ij), hi[i] = max(hi[i], s_ij),
+/// abs[i] = max(abs[i], |s_ij|) over j < cols. The rows are stored transposed:
+/// Rt[m ldt + i] = R[i ldr + m], ldt a multiple of 16 and >= rows, Rt zero for
+/// rows <= i < ldt. Lane l of the tile kernel sums the modes m = l mod 16 by FMA from zero,
+/// and the tile adds the lane pairs (l, l + 8) in order of l to a zero; here each station
+/// does the same in its own register lane. Without AVX-512F a scalar loop (std::fma) gives
+/// the same numbers, slowly (the tests use it).
+void station_extremes(int n, int rows, const float* Rt, long ldt, int cols, const float* Q,
+                      long ldq, float* lo, float* hi, float* abs);
 
 }  // namespace vbi::simulation::kernels

@@ -42,6 +42,11 @@ class DeckLine {
   Eigen::Index size() const { return static_cast<Eigen::Index>(x_.size()); }
   /// out (stations x k) = rows^T * q (bridge size x k).
   void apply(const Eigen::Ref<const Eigen::MatrixXf>& q, Eigen::MatrixXd& out) const;
+  /// Whether extremes() is available: few modes, the rows kept transposed.
+  bool folds_extremes() const { return dense_rows_t_.size() > 0; }
+  /// The same products as apply(), bit for bit, folded into per-station extremes over the
+  /// k columns (size() floats each): lo = min(lo, w), hi = max(hi, w), abs = max(abs, |w|).
+  void extremes(const Eigen::Ref<const Eigen::MatrixXf>& q, float* lo, float* hi, float* abs) const;
 
  private:
   std::vector<double> x_;
@@ -77,6 +82,9 @@ class EnvelopeObserver : public integration::StepObserver {
   Envelope& out_;
   Eigen::MatrixXf d_, a_;    ///< bridge size x block
   Eigen::MatrixXd pw_, pa_;  ///< stations x block
+  // With DeckLine::folds_extremes, the extremes so far in single precision (the products'
+  // own; widened to double exactly) instead of pw_ and pa_. Unused ones are scratch.
+  std::vector<float> w_lo_, w_hi_, w_abs_, a_lo_, a_hi_, a_abs_;
   Eigen::Index used_ = 0;
 };
 

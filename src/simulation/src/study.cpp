@@ -333,8 +333,15 @@ std::string format_times(const PhaseTimes& t) {
 // after the others have stopped: the one with the lowest index, so that which error is
 // reported does not depend on the thread count either (tasks above a failed index are
 // skipped; those below it still run, as they would have in order).
+// A single task runs on the calling thread: the arena is made lazily, so a run of one case
+// and one realisation starts no worker threads at all (their start-up, stacks and the
+// scalable allocator's first use were a tenth of the small case's process time, issue 11).
 template <class Body>
 void for_each_task(tbb::task_arena& arena, std::size_t n, Body&& body) {
+  if (n == 1) {
+    body(std::size_t{0});
+    return;
+  }
   std::vector<std::exception_ptr> errors(n);
   std::atomic<std::size_t> first_failed{n};
   arena.execute([&] {

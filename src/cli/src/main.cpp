@@ -5,6 +5,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <exception>
 #include <string>
 #include <vector>
@@ -30,6 +33,16 @@ std::string command_list(const std::vector<vbi::cli::Command>& commands) {
 
 int main(int argc, char** argv) {
   using namespace vbi;
+#if defined(__GLIBC__)
+  // glibc's allocator starts by giving blocks over 128 kB their own mappings and handing
+  // freed heap tops back to the system, and only raises both limits as it sees such blocks
+  // freed, up to 32 MB and 64 MB (mallopt(3), M_MMAP_THRESHOLD: "dynamic mmap threshold").
+  // Starting at those limits, a short run reuses the pages its modal analysis freed instead
+  // of faulting in new ones (about 3 us each on this VM: a tenth of the small case's system
+  // time, issue 11); a long run ends up there anyway.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
   CLI::App app{
       "vbi: vehicles crossing a 3D finite-element bridge over a rough road, rendered off-screen, "
       "compared in an HTML report"};

@@ -52,21 +52,22 @@ std::vector<double> weigh(Weighting w, const std::vector<double>& a, double dt_s
   // from wrapping the filter's response to the end of the record back to its start.
   std::size_t m = 1;
   while (m < 2 * n) m <<= 1;
-  std::vector<std::complex<double>> x(m, 0.0), X;
+  // A real transform (half spectrum: the input is real, so X(-f) = conj X(f)): half the
+  // work and memory of the complex one, the same filter up to round-off.
+  std::vector<double> x(m, 0.0), y;
   for (std::size_t i = 0; i < n; ++i) x[i] = std::isfinite(a[i]) ? a[i] : 0.0;
   Eigen::FFT<double> fft;
-  fft.fwd(X, x);
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  std::vector<std::complex<double>> X;
+  fft.fwd(X, x);  // bins 0 .. m/2
   const double df = 1.0 / (static_cast<double>(m) * dt_s);
-  for (std::size_t k = 0; k <= m / 2; ++k) {
-    const std::complex<double> h = weighting_response(w, static_cast<double>(k) * df);
-    X[k] *= h;
-    if (k > 0 && k < m - k) X[m - k] *= std::conj(h);  // real signal: H(-f) = conj H(f)
-  }
-  std::vector<std::complex<double>> y;
-  fft.inv(y, X);  // Eigen's inverse divides by m
-  std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = y[i].real();
-  return out;
+  for (std::size_t k = 0; k <= m / 2; ++k)
+    X[k] *= weighting_response(w, static_cast<double>(k) * df);
+  // Eigen's inverse divides by m; the DC and Nyquist bins count by their real parts, as the
+  // real part of the complex inverse did.
+  fft.inv(y, X, static_cast<Eigen::Index>(m));
+  y.resize(n);
+  return y;
 }
 
 double max_running_rms(const std::vector<double>& a, double dt_s, double window_s) {

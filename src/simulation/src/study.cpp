@@ -42,10 +42,14 @@ namespace {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-std::string write_history_csv(const History& h) {
-  // Formatted in place into one growing buffer: a temporary string per value cost more
-  // than the formatting itself on the arch study's histories.
+fmt::memory_buffer write_history_csv(const History& h) {
+  // Formatted in place into one buffer, sized once (a "{:.9g}" value and its comma take at
+  // most 16 characters) and written from there: growing it by doubling and copying it out
+  // to a string touched three times the file's size in fresh pages (issue 11).
   fmt::memory_buffer out;
+  std::size_t header = 0;
+  for (const auto& c : h.columns) header += c.size() + 1;
+  out.reserve(header + h.rows.size() * (16 * h.columns.size() + 1));
   for (std::size_t i = 0; i < h.columns.size(); ++i)
     fmt::format_to(std::back_inserter(out), "{}{}", i ? "," : "", h.columns[i]);
   out.push_back('\n');
@@ -57,7 +61,7 @@ std::string write_history_csv(const History& h) {
     }
     out.push_back('\n');
   }
-  return fmt::to_string(out);
+  return out;
 }
 
 // Road profile along the travelled stretch and its periodogram against the target PSD.
@@ -153,7 +157,8 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
                      fem::mode_at(modes, w.vertical, static_cast<int>(k)));
     csv.push_back('\n');
   }
-  write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"), fmt::to_string(csv));
+  write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"),
+                    std::string_view(csv.data(), csv.size()));
   j["modal"]["deck_shapes_csv"] = "deck-modes/" + spec.name + ".csv";
   j["modal"]["deck_shapes_y_m"] = y;
 }
@@ -403,8 +408,9 @@ json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* b
   json road = j["road"];
   write_road_files(out, c, road);
   j["road"] = road;
+  const fmt::memory_buffer history = write_history_csv(c.realisations.front().history);
   write_file_atomic(out / "histories" / (c.spec->name + ".csv"),
-                    write_history_csv(c.realisations.front().history));
+                    std::string_view(history.data(), history.size()));
   return j;
 }
 

@@ -1,5 +1,6 @@
 #include "vbi/simulation/envelope.h"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -143,11 +144,14 @@ void EnvelopeObserver::flush() {
 void EnvelopeObserver::finish() { flush(); }
 
 std::string envelope_csv(const Envelope& e) {
-  std::string csv = "x_m,w_min_m,w_max_m,a_absmax_m_s2\n";
+  // One buffer, compiled formats (the text of fmt::format with the same format string).
+  fmt::memory_buffer csv;
+  const std::string_view header = "x_m,w_min_m,w_max_m,a_absmax_m_s2\n";
+  csv.append(header.data(), header.data() + header.size());
   for (std::size_t i = 0; i < e.x_m.size(); ++i)
-    csv += fmt::format("{:.4f},{:.6e},{:.6e},{:.6e}\n", e.x_m[i], e.w_min_m[i], e.w_max_m[i],
-                       e.a_absmax_m_s2[i]);
-  return csv;
+    fmt::format_to(std::back_inserter(csv), FMT_COMPILE("{:.4f},{:.6e},{:.6e},{:.6e}\n"), e.x_m[i],
+                   e.w_min_m[i], e.w_max_m[i], e.a_absmax_m_s2[i]);
+  return fmt::to_string(csv);
 }
 
 void write_envelope(const std::filesystem::path& dir, const std::string& case_name,

@@ -16,6 +16,7 @@
 #include <optional>
 #include <unsupported/Eigen/FFT>
 
+#include "csv_number.h"
 #include "vbi/core/atomic_file.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
@@ -43,9 +44,10 @@ namespace {
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 fmt::memory_buffer write_history_csv(const History& h) {
-  // Formatted in place into one buffer, sized once (a "{:.9g}" value and its comma take at
-  // most 16 characters) and written from there: growing it by doubling and copying it out
-  // to a string touched three times the file's size in fresh pages (issue 11).
+  // Formatted in place into one buffer, sized once for the usual values (a "{:.9g}" value
+  // and its comma take at most 16 characters) and written from there: growing it by
+  // doubling and copying it out to a string touched three times the file's size in fresh
+  // pages (issue 11).
   fmt::memory_buffer out;
   std::size_t header = 0;
   for (const auto& c : h.columns) header += c.size() + 1;
@@ -54,12 +56,16 @@ fmt::memory_buffer write_history_csv(const History& h) {
     fmt::format_to(std::back_inserter(out), "{}{}", i ? "," : "", h.columns[i]);
   out.push_back('\n');
   for (const auto& row : h.rows) {
+    // The text of "{:.9g}" (csv_number.h), one value's room at a time.
+    std::size_t used = out.size();
+    out.resize(used + row.size() * (csv::kG9MaxChars + 1) + 1);
+    char* at = out.data() + used;
     for (std::size_t i = 0; i < row.size(); ++i) {
-      if (i > 0) out.push_back(',');
-      // Compiled format: the same text, without parsing "{:.9g}" for every value.
-      fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:.9g}"), row[i]);
+      if (i > 0) *at++ = ',';
+      at = csv::write_g9(row[i], at);
     }
-    out.push_back('\n');
+    *at++ = '\n';
+    out.resize(static_cast<std::size_t>(at - out.data()));
   }
   return out;
 }

@@ -1,0 +1,103 @@
+#include "csv_number.h"
+
+#include <fmt/compile.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+
+namespace vbi::simulation::csv {
+
+namespace {
+
+constexpr std::uint64_t kPow10[] = {1ull,
+                                    10ull,
+                                    100ull,
+                                    1000ull,
+                                    10000ull,
+                                    100000ull,
+                                    1000000ull,
+                                    10000000ull,
+                                    100000000ull,
+                                    1000000000ull,
+                                    10000000000ull,
+                                    100000000000ull,
+                                    1000000000000ull,
+                                    10000000000000ull,
+                                    100000000000000ull,
+                                    1000000000000000ull,
+                                    10000000000000000ull,
+                                    100000000000000000ull};
+
+int digit_count(std::uint64_t v) {
+  int n = 1;
+  while (n < 18 && v >= kPow10[n]) ++n;
+  return n;
+}
+
+char* slow(double x, char* out) { return fmt::format_to(out, FMT_COMPILE("{:.9g}"), x); }
+
+}  // namespace
+
+// From the shortest decimal D that reads back as x (Dragonbox, fmt's own shortest-form
+// algorithm: Jeon, "Dragonbox: a new floating-point binary-to-decimal conversion algorithm",
+// 2020), rounded to nine digits. Why that is the correctly rounded x:
+//  - D has 11 or more digits: were a nine-digit rounding boundary (a decimal of at most ten
+//    digits) between x and D, it would lie in x's rounding interval with them and read
+//    back as x, so D would not be the shortest. Rounding D itself cannot tie either: its
+//    last digit is not zero.
+//  - D has at most nine digits: x lies within half an ulp (< 2^-53 |x|) of D, far closer
+//    than a nine-digit boundary (half a unit in the ninth digit, > 5e-10 |x|) can be.
+//  - Ten digits (D may be a boundary itself), zeros, subnormals (whose ulp is not small
+//    against |x|), infinities and NaN: fmt's exact formatting.
+// Then printf's %g layout for precision 9: fixed if -4 <= exponent < 9, else d.ddde+XX,
+// trailing zeros dropped either way (C11 7.21.6.1).
+char* write_g9(double x, char* out) {
+  if (!std::isnormal(x)) return slow(x, out);
+  const auto dec = fmt::detail::dragonbox::to_decimal(x);
+  std::uint64_t s = dec.significand;
+  const int nd = digit_count(s);
+  if (nd == 10) return slow(x, out);
+  int exp10 = nd - 1 + dec.exponent;  // of the leading digit
+  if (nd > 10) {
+    const std::uint64_t p = kPow10[nd - 9];
+    const std::uint64_t r = s % p;
+    s /= p;
+    if (r >= p / 2 && ++s == kPow10[9]) {
+      s = kPow10[8];
+      ++exp10;
+    }
+  }
+  char digits[20];
+  int n = digit_count(s);
+  for (int i = n - 1; i >= 0; --i, s /= 10) digits[i] = static_cast<char>('0' + s % 10);
+  while (n > 1 && digits[n - 1] == '0') --n;
+  if (x < 0) *out++ = '-';
+  if (exp10 < -4 || exp10 >= 9) {
+    *out++ = digits[0];
+    if (n > 1) {
+      *out++ = '.';
+      for (int i = 1; i < n; ++i) *out++ = digits[i];
+    }
+    *out++ = 'e';
+    *out++ = exp10 < 0 ? '-' : '+';
+    const int a = exp10 < 0 ? -exp10 : exp10;
+    if (a >= 100) *out++ = static_cast<char>('0' + a / 100);
+    *out++ = static_cast<char>('0' + a / 10 % 10);
+    *out++ = static_cast<char>('0' + a % 10);
+  } else if (exp10 >= 0) {
+    for (int i = 0; i <= exp10; ++i) *out++ = i < n ? digits[i] : '0';
+    if (n > exp10 + 1) {
+      *out++ = '.';
+      for (int i = exp10 + 1; i < n; ++i) *out++ = digits[i];
+    }
+  } else {
+    *out++ = '0';
+    *out++ = '.';
+    for (int i = 0; i < -exp10 - 1; ++i) *out++ = '0';
+    for (int i = 0; i < n; ++i) *out++ = digits[i];
+  }
+  return out;
+}
+
+}  // namespace vbi::simulation::csv

@@ -16,24 +16,22 @@
 
 namespace {
 
-std::string printf_g9(double x) {
+std::string printf_as(const char* format, double x) {
   char buf[64];
-  const int n = std::snprintf(buf, sizeof buf, "%.9g", x);
+  const int n = std::snprintf(buf, sizeof buf, format, x);
   return std::string(buf, static_cast<std::size_t>(n));
 }
 
-std::string g9(double x) {
+std::string written(char* (*write)(double, char*), double x) {
   char buf[vbi::simulation::csv::kG9MaxChars];
-  return std::string(buf, vbi::simulation::csv::write_g9(x, buf));
+  return std::string(buf, write(x, buf));
 }
 
-TEST(CsvNumber, WritesWhatPrintfG9Writes) {
+// The test values, each passed to `check`; the decimals near rounding boundaries have
+// digits_lo to digits_hi digits.
+template <class Check>
+void values(int digits_lo, int digits_hi, Check&& check) {
   std::mt19937_64 g(20261216);
-  long checked = 0;
-  auto check = [&](double x) {
-    ++checked;
-    ASSERT_EQ(g9(x), printf_g9(x)) << "x = " << std::hexfloat << x;
-  };
   for (int i = 0; i < 400000; ++i) {
     const std::uint64_t bits = g();
     double x;
@@ -42,10 +40,10 @@ TEST(CsvNumber, WritesWhatPrintfG9Writes) {
   }
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 200000; ++i) check(u(g) * std::pow(10.0, static_cast<int>(g() % 40) - 20));
-  // m * 10^e with 9 to 11 digits of m, the midpoints (m + 1/2) * 10^(e-1) between nine-digit
-  // neighbours, and the doubles on either side of each.
+  // m * 10^e with digits_lo to digits_hi digits of m, the midpoints (m + 1/2) * 10^(e-1)
+  // between neighbours, and the doubles on either side of each.
   for (int i = 0; i < 100000; ++i) {
-    const int digits = 9 + static_cast<int>(g() % 3);
+    const int digits = digits_lo + static_cast<int>(g() % (digits_hi - digits_lo + 1));
     const double lo = std::pow(10.0, digits - 1);
     const double m = std::floor(lo + static_cast<double>(g() % 1000000000ull) * (9.0 * lo / 1e9));
     const double scale = std::pow(10.0, static_cast<int>(g() % 40) - 20 - digits);
@@ -80,6 +78,25 @@ TEST(CsvNumber, WritesWhatPrintfG9Writes) {
                    -HUGE_VAL,
                    std::nan("")})
     check(x);
+}
+
+TEST(CsvNumber, WritesWhatPrintfG9Writes) {
+  long checked = 0;
+  values(9, 11, [&](double x) {
+    ++checked;
+    ASSERT_EQ(written(vbi::simulation::csv::write_g9, x), printf_as("%.9g", x))
+        << "x = " << std::hexfloat << x;
+  });
+  EXPECT_GT(checked, 1000000);
+}
+
+TEST(CsvNumber, WritesWhatPrintfE6Writes) {
+  long checked = 0;
+  values(7, 9, [&](double x) {
+    ++checked;
+    ASSERT_EQ(written(vbi::simulation::csv::write_e6, x), printf_as("%.6e", x))
+        << "x = " << std::hexfloat << x;
+  });
   EXPECT_GT(checked, 1000000);
 }
 

@@ -37,6 +37,38 @@ int digit_count(std::uint64_t v) {
 
 char* slow(double x, char* out) { return fmt::format_to(out, FMT_COMPILE("{:.9g}"), x); }
 
+// x's significant digits rounded to `keep` (the shortest-form argument of write_g9, with
+// `keep` for nine) and the decimal exponent of the first; false where that argument does
+// not hold (zero, subnormal, infinite, NaN, or a shortest form of keep + 1 digits).
+bool rounded_digits(double x, int keep, std::uint64_t& s, int& exp10) {
+  if (!std::isnormal(x)) return false;
+  const auto dec = fmt::detail::dragonbox::to_decimal(x);
+  s = dec.significand;
+  const int nd = digit_count(s);
+  if (nd == keep + 1) return false;
+  exp10 = nd - 1 + dec.exponent;
+  if (nd > keep + 1) {
+    const std::uint64_t p = kPow10[nd - keep];
+    const std::uint64_t r = s % p;
+    s /= p;
+    if (r >= p / 2 && ++s == kPow10[keep]) {
+      s = kPow10[keep - 1];
+      ++exp10;
+    }
+  }
+  return true;
+}
+
+char* write_exponent(int exp10, char* out) {
+  *out++ = 'e';
+  *out++ = exp10 < 0 ? '-' : '+';
+  const int a = exp10 < 0 ? -exp10 : exp10;
+  if (a >= 100) *out++ = static_cast<char>('0' + a / 100);
+  *out++ = static_cast<char>('0' + a / 10 % 10);
+  *out++ = static_cast<char>('0' + a % 10);
+  return out;
+}
+
 }  // namespace
 
 // From the shortest decimal D that reads back as x (Dragonbox, fmt's own shortest-form
@@ -53,21 +85,9 @@ char* slow(double x, char* out) { return fmt::format_to(out, FMT_COMPILE("{:.9g}
 // Then printf's %g layout for precision 9: fixed if -4 <= exponent < 9, else d.ddde+XX,
 // trailing zeros dropped either way (C11 7.21.6.1).
 char* write_g9(double x, char* out) {
-  if (!std::isnormal(x)) return slow(x, out);
-  const auto dec = fmt::detail::dragonbox::to_decimal(x);
-  std::uint64_t s = dec.significand;
-  const int nd = digit_count(s);
-  if (nd == 10) return slow(x, out);
-  int exp10 = nd - 1 + dec.exponent;  // of the leading digit
-  if (nd > 10) {
-    const std::uint64_t p = kPow10[nd - 9];
-    const std::uint64_t r = s % p;
-    s /= p;
-    if (r >= p / 2 && ++s == kPow10[9]) {
-      s = kPow10[8];
-      ++exp10;
-    }
-  }
+  std::uint64_t s = 0;
+  int exp10 = 0;
+  if (!rounded_digits(x, 9, s, exp10)) return slow(x, out);
   char digits[20];
   int n = digit_count(s);
   for (int i = n - 1; i >= 0; --i, s /= 10) digits[i] = static_cast<char>('0' + s % 10);
@@ -79,12 +99,7 @@ char* write_g9(double x, char* out) {
       *out++ = '.';
       for (int i = 1; i < n; ++i) *out++ = digits[i];
     }
-    *out++ = 'e';
-    *out++ = exp10 < 0 ? '-' : '+';
-    const int a = exp10 < 0 ? -exp10 : exp10;
-    if (a >= 100) *out++ = static_cast<char>('0' + a / 100);
-    *out++ = static_cast<char>('0' + a / 10 % 10);
-    *out++ = static_cast<char>('0' + a % 10);
+    out = write_exponent(exp10, out);
   } else if (exp10 >= 0) {
     for (int i = 0; i <= exp10; ++i) *out++ = i < n ? digits[i] : '0';
     if (n > exp10 + 1) {
@@ -98,6 +113,22 @@ char* write_g9(double x, char* out) {
     for (int i = 0; i < n; ++i) *out++ = digits[i];
   }
   return out;
+}
+
+// Seven significant digits by the same argument (a seven-digit boundary is half a unit in
+// the seventh digit away, > 5e-8 |x|), in printf's %e layout: d.dddddde+XX, zeros kept.
+char* write_e6(double x, char* out) {
+  std::uint64_t s = 0;
+  int exp10 = 0;
+  if (!rounded_digits(x, 7, s, exp10)) return fmt::format_to(out, FMT_COMPILE("{:.6e}"), x);
+  s *= kPow10[7 - digit_count(s)];  // a shorter form padded with zeros to seven digits
+  char digits[7];
+  for (int i = 6; i >= 0; --i, s /= 10) digits[i] = static_cast<char>('0' + s % 10);
+  if (x < 0) *out++ = '-';
+  *out++ = digits[0];
+  *out++ = '.';
+  for (int i = 1; i < 7; ++i) *out++ = digits[i];
+  return write_exponent(exp10, out);
 }
 
 }  // namespace vbi::simulation::csv

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "csv_number.h"
 #include "envelope_kernels.h"
 #include "vbi/core/atomic_file.h"
 
@@ -144,13 +145,23 @@ void EnvelopeObserver::flush() {
 void EnvelopeObserver::finish() { flush(); }
 
 std::string envelope_csv(const Envelope& e) {
-  // One buffer, compiled formats (the text of fmt::format with the same format string).
+  // One buffer; the text of fmt::format("{:.4f},{:.6e},{:.6e},{:.6e}\n") per station.
   fmt::memory_buffer csv;
   const std::string_view header = "x_m,w_min_m,w_max_m,a_absmax_m_s2\n";
   csv.append(header.data(), header.data() + header.size());
-  for (std::size_t i = 0; i < e.x_m.size(); ++i)
-    fmt::format_to(std::back_inserter(csv), FMT_COMPILE("{:.4f},{:.6e},{:.6e},{:.6e}\n"), e.x_m[i],
-                   e.w_min_m[i], e.w_max_m[i], e.a_absmax_m_s2[i]);
+  for (std::size_t i = 0; i < e.x_m.size(); ++i) {
+    fmt::format_to(std::back_inserter(csv), FMT_COMPILE("{:.4f}"), e.x_m[i]);
+    // The text of ",{:.6e}" each (csv_number.h).
+    const std::size_t used = csv.size();
+    csv.resize(used + 3 * (csv::kG9MaxChars + 1) + 1);
+    char* at = csv.data() + used;
+    for (double v : {e.w_min_m[i], e.w_max_m[i], e.a_absmax_m_s2[i]}) {
+      *at++ = ',';
+      at = csv::write_e6(v, at);
+    }
+    *at++ = '\n';
+    csv.resize(static_cast<std::size_t>(at - csv.data()));
+  }
   return fmt::to_string(csv);
 }
 

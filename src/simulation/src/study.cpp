@@ -158,10 +158,16 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
     const auto w = fem::deck_point_weights(spec.bridge->model, deck, x, y);
     if (!w.on_deck) continue;
     fmt::format_to(std::back_inserter(csv), FMT_COMPILE("{:.4f}"), x);
-    for (long k = 0; k < count; ++k)
-      fmt::format_to(std::back_inserter(csv), FMT_COMPILE(",{:.6e}"),
-                     fem::mode_at(modes, w.vertical, static_cast<int>(k)));
-    csv.push_back('\n');
+    // The text of ",{:.6e}" per mode (csv_number.h).
+    const std::size_t used = csv.size();
+    csv.resize(used + static_cast<std::size_t>(count) * (csv::kG9MaxChars + 1) + 1);
+    char* at = csv.data() + used;
+    for (long k = 0; k < count; ++k) {
+      *at++ = ',';
+      at = csv::write_e6(fem::mode_at(modes, w.vertical, static_cast<int>(k)), at);
+    }
+    *at++ = '\n';
+    csv.resize(static_cast<std::size_t>(at - csv.data()));
   }
   write_file_atomic(dir / "deck-modes" / (spec.name + ".csv"),
                     std::string_view(csv.data(), csv.size()));

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -84,6 +86,50 @@ TEST(OutputFolderNames, TempNamesAreRecognisedAndNothingElse) {
   for (const char* other :
        {"a.csv", ".mine", "notes.tmp", ".a.tmp", ".a.tmpx-1.csv", ".a.tmp1-.csv", ".vbi-lock"})
     EXPECT_FALSE(is_vbi_temp_name(other)) << other;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A folder root does not have yet moves in whole (nested folders included); one it has
+// takes the new files, keeps the others and loses the stale ones; either way the staging
+// folder is gone afterwards and nothing else is left in root.
+TEST(OutputFolder, CommitMovesNewFoldersWholeAndMergesIntoExistingOnes) {
+  const fs::path root =
+      fs::temp_directory_path() / ("vbi-test-commit-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  {
+    OutputFolder out(root);
+    write_file_atomic(out.staging() / "histories" / "a.csv", "a1");
+    write_file_atomic(out.staging() / "frames" / "case" / "f1.png", "f1");
+    write_file_atomic(out.staging() / "frames" / "case" / "f2.png", "f2");
+    write_file_atomic(out.staging() / "summary.json", "{}");
+    out.commit();
+  }
+  EXPECT_EQ(read_text(root / "histories" / "a.csv"), "a1");
+  EXPECT_EQ(read_text(root / "frames" / "case" / "f2.png"), "f2");
+  {
+    OutputFolder out(root);
+    write_file_atomic(out.staging() / "histories" / "b.csv", "b2");
+    write_file_atomic(out.staging() / "frames" / "case" / "f1.png", "f1 again");
+    write_file_atomic(out.staging() / "envelopes" / "e.csv", "e2");
+    out.commit([](const fs::path& folder, const std::string& file) {
+      return folder == fs::path("frames") / "case" && file == "f2.png";
+    });
+  }
+  EXPECT_EQ(read_text(root / "histories" / "a.csv"), "a1");  // not rewritten: kept
+  EXPECT_EQ(read_text(root / "histories" / "b.csv"), "b2");
+  EXPECT_EQ(read_text(root / "frames" / "case" / "f1.png"), "f1 again");
+  EXPECT_FALSE(fs::exists(root / "frames" / "case" / "f2.png"));  // stale
+  EXPECT_EQ(read_text(root / "envelopes" / "e.csv"), "e2");
+  std::vector<std::string> top;
+  for (const auto& e : fs::directory_iterator(root)) top.push_back(e.path().filename().string());
+  std::sort(top.begin(), top.end());
+  EXPECT_EQ(top, (std::vector<std::string>{".vbi-lock", "envelopes", "frames", "histories",
+                                           "summary.json"}));
+  fs::remove_all(root);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cstring>
+#include <iterator>
 #include <system_error>
 #include <vector>
 
@@ -115,6 +116,22 @@ void OutputFolder::commit(const StalePredicate& stale) {
       }
     }
   }
+  // A top-level folder the destination does not have yet moves in whole: one rename
+  // instead of a folder made there, a rename per file and the emptied folder removed
+  // here (making and deleting folders was a twentieth of a small run's time, issue 11).
+  std::vector<fs::path> moved;
+  for (const auto& folder : folders) {
+    if (std::distance(folder.begin(), folder.end()) != 1) continue;
+    const fs::path dest = path_inside(root_, folder);
+    std::error_code ec;
+    if (fs::symlink_status(dest, ec).type() != fs::file_type::not_found) continue;
+    fs::rename(staging_ / folder, dest, ec);
+    if (!ec) moved.push_back(folder);
+  }
+  auto under_moved = [&](const fs::path& rel) {
+    return std::find(moved.begin(), moved.end(), *rel.begin()) != moved.end();
+  };
+  files.erase(std::remove_if(files.begin(), files.end(), under_moved), files.end());
   // The index last: a reader that finds the new summary.json finds the files it names.
   auto last = [](const fs::path& p) {
     return p == "summary.json" ? 2 : p == "report.html" ? 1 : 0;

@@ -25,9 +25,11 @@ DeckLine::DeckLine(const fem::Model& model, const fem::Deck& deck,
     : y_(y) {
   if (!(deck.x_end > deck.x_start) || stations < 2) return;
   std::vector<Eigen::VectorXd> rows;
+  // The deck's beams interpolated once for all the stations (the same weights bit for bit).
+  const fem::DeckSampler sampler(model, deck);
   for (int i = 0; i < stations; ++i) {
     const double x = deck.x_start + (deck.x_end - deck.x_start) * i / (stations - 1);
-    const auto w = fem::deck_point_weights(model, deck, x, y);
+    const auto w = sampler.weights(x, y);
     if (!w.on_deck) continue;
     x_.push_back(x);
     rows.push_back(bridge.project(w.vertical));

@@ -153,9 +153,10 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
   for (long k = 0; k < count; ++k) fmt::format_to(std::back_inserter(csv), ",mode_{}", k + 1);
   csv.push_back('\n');
   const int stations = 201;
+  const fem::DeckSampler sampler(spec.bridge->model, deck);  // DeckLine's weights, bit for bit
   for (int i = 0; i < stations; ++i) {
     const double x = deck.x_start + (deck.x_end - deck.x_start) * i / (stations - 1);
-    const auto w = fem::deck_point_weights(spec.bridge->model, deck, x, y);
+    const auto w = sampler.weights(x, y);
     if (!w.on_deck) continue;
     fmt::format_to(std::back_inserter(csv), FMT_COMPILE("{:.4f}"), x);
     // The text of ",{:.6e}" per mode (csv_number.h).

@@ -35,6 +35,19 @@ int digit_count(std::uint64_t v) {
   return n;
 }
 
+// The n decimal digits of v (n >= digits of v), two at a time.
+void digits_of(std::uint32_t v, int n, char* d) {
+  static constexpr char kPairs[] =
+      "0001020304050607080910111213141516171819202122232425262728293031323334353637383940414243"
+      "4445464748495051525354555657585960616263646566676869707172737475767778798081828384858687"
+      "888990919293949596979899";
+  for (; n >= 2; n -= 2, v /= 100) {
+    d[n - 2] = kPairs[2 * (v % 100)];
+    d[n - 1] = kPairs[2 * (v % 100) + 1];
+  }
+  if (n == 1) d[0] = static_cast<char>('0' + v);
+}
+
 char* slow(double x, char* out) { return fmt::format_to(out, FMT_COMPILE("{:.9g}"), x); }
 
 // x's significant digits rounded to `keep` (the shortest-form argument of write_g9, with
@@ -90,7 +103,7 @@ char* write_g9(double x, char* out) {
   if (!rounded_digits(x, 9, s, exp10)) return slow(x, out);
   char digits[20];
   int n = digit_count(s);
-  for (int i = n - 1; i >= 0; --i, s /= 10) digits[i] = static_cast<char>('0' + s % 10);
+  digits_of(static_cast<std::uint32_t>(s), n, digits);  // s < 10^9 now
   while (n > 1 && digits[n - 1] == '0') --n;
   if (x < 0) *out++ = '-';
   if (exp10 < -4 || exp10 >= 9) {
@@ -123,7 +136,7 @@ char* write_e6(double x, char* out) {
   if (!rounded_digits(x, 7, s, exp10)) return fmt::format_to(out, FMT_COMPILE("{:.6e}"), x);
   s *= kPow10[7 - digit_count(s)];  // a shorter form padded with zeros to seven digits
   char digits[7];
-  for (int i = 6; i >= 0; --i, s /= 10) digits[i] = static_cast<char>('0' + s % 10);
+  digits_of(static_cast<std::uint32_t>(s), 7, digits);
   if (x < 0) *out++ = '-';
   *out++ = digits[0];
   *out++ = '.';

@@ -11,22 +11,25 @@
 # histories/, envelopes/, deck-modes/, through the staged output folder). With --warm
 # a third row runs the same case reading its modes from a mode cache filled beforehand.
 #
-#   bench/startup/run-startup-bench.sh [--vbi BINARY]... [--runs N] [--warm]
-#   defaults: build/release/src/cli/vbi, 50 runs of each
+#   bench/startup/run-startup-bench.sh [--vbi BINARY]... [--runs N] [--batches K] [--warm]
+#   defaults: build/release/src/cli/vbi, 50 runs of each, 1 batch
 # Several --vbi binaries are measured alternately, run by run, so a loaded machine
-# slows all of them alike; compare medians from one invocation.
+# slows all of them alike; compare medians from one invocation. With --batches K the
+# whole alternation is repeated K times: each batch's medians, then the median of the K.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
 vbis=()
 runs=50
+batches=1
 warm=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --vbi) vbis+=("$2"); shift 2 ;;
     --runs) runs=$2; shift 2 ;;
+    --batches) batches=$2; shift 2 ;;
     --warm) warm=1; shift ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -42,11 +45,12 @@ grep -q '^tail_s = ' "$scene" || { echo "$scene has no tail_s line to add dt_s a
 case_toml=$work/p1ms.toml  # the vehicle preset is found under vbi's data folder, not here
 sed 's/^tail_s = .*/&\ndt_s = 0.001/' "$scene" >"$case_toml"
 
-python3 - "$work" "$case_toml" "$runs" "$warm" "${vbis[@]}" <<'PY'
+python3 - "$work" "$case_toml" "$runs" "$warm" "$batches" "${vbis[@]}" <<'PY'
 import os, shutil, statistics, subprocess, sys, time
 
 work, case_toml, runs, warm = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1"
-vbis = sys.argv[5:]
+batches = int(sys.argv[5])
+vbis = sys.argv[6:]
 devnull = os.open(os.devnull, os.O_WRONLY)
 
 def once(argv, out=None):
@@ -84,17 +88,27 @@ if warm:
         v, i, ["--cache", os.path.join(work, f"cache{i}")])))
 
 print(f"{runs} runs each, binaries alternating; medians in ms (wall = spawn to reap, "
-      f"cpu = user + system)")
+      f"cpu = user + system)" + (f"; {batches} batches, then the median of theirs" if batches > 1 else ""))
 print(f"{'what':<12} {'wall':>8} {'cpu':>8}  binary")
 for name, make in rows:
-    samples = {v: ([], []) for v in vbis}
-    for r in range(runs):
-        for i, v in enumerate(vbis):
-            argv, out = make(v, i)
-            wall, cpu = once(argv, out)
-            samples[v][0].append(wall)
-            samples[v][1].append(cpu)
-    for v in vbis:
-        w, c = samples[v]
-        print(f"{name:<12} {1e3 * statistics.median(w):8.2f} {1e3 * statistics.median(c):8.2f}  {v}")
+    medians = {v: ([], []) for v in vbis}
+    for b in range(batches):
+        samples = {v: ([], []) for v in vbis}
+        for r in range(runs):
+            for i, v in enumerate(vbis):
+                argv, out = make(v, i)
+                wall, cpu = once(argv, out)
+                samples[v][0].append(wall)
+                samples[v][1].append(cpu)
+        for v in vbis:
+            w, c = samples[v]
+            medians[v][0].append(statistics.median(w))
+            medians[v][1].append(statistics.median(c))
+            label = name if batches == 1 else f"{name}#{b + 1}"
+            print(f"{label:<12} {1e3 * medians[v][0][-1]:8.2f} {1e3 * medians[v][1][-1]:8.2f}  {v}")
+    if batches > 1:
+        for v in vbis:
+            w, c = medians[v]
+            print(f"{name + ' med':<12} {1e3 * statistics.median(w):8.2f} "
+                  f"{1e3 * statistics.median(c):8.2f}  {v}")
 PY

@@ -25,6 +25,12 @@ Command add_compare_command(CLI::App& parent);
 Command add_merge_command(CLI::App& parent);
 
 /// Every subcommand, in the order `vbi --help` lists them.
-const std::vector<AddCommand>& all_commands();
+/// A subcommand's name (as its add function gives it to CLI11) and that function.
+struct CommandEntry {
+  const char* name;
+  AddCommand add;
+};
+
+const std::vector<CommandEntry>& all_commands();
 
 }  // namespace vbi::cli

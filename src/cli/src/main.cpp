@@ -4,12 +4,14 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cassert>
 #include <cstdio>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 #include <exception>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.h"
@@ -20,11 +22,11 @@
 namespace {
 
 // "run, modal, validate and report": the registered names, for the unknown-command message.
-std::string command_list(const std::vector<vbi::cli::Command>& commands) {
+std::string command_list(const std::vector<vbi::cli::CommandEntry>& commands) {
   std::string out;
   for (std::size_t i = 0; i < commands.size(); ++i) {
     if (i > 0) out += i + 1 == commands.size() ? " and " : ", ";
-    out += commands[i].app->get_name();
+    out += commands[i].name;
   }
   return out;
 }
@@ -53,21 +55,32 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no progress line, no information messages");
   app.add_flag("-v,--verbose", verbose, "more detail on stderr");
 
-  std::vector<cli::Command> commands;
-  for (auto add : cli::all_commands()) commands.push_back(add(app));
-
-  // CLI11 would only say "A subcommand is required" for a mistyped command.
+  // The command named on the line: CLI11 would only say "A subcommand is required" for a
+  // mistyped one. Only that command is set up (CLI11 builds every option of every command
+  // it is given, a twentieth of `vbi --version`); all of them without one or after a
+  // top-level --help, whose text lists them.
+  const std::vector<cli::CommandEntry>& entries = cli::all_commands();
+  const cli::CommandEntry* named = nullptr;
+  bool help_first = false;
   for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
+    const std::string_view a = argv[i];
+    if (a == "-h" || a == "--help") help_first = true;
     if (a.empty() || a[0] == '-') continue;
-    bool known = false;
-    for (const auto& c : commands) known = known || c.app->get_name() == a;
-    if (!known) {
+    for (const auto& e : entries)
+      if (a == e.name) named = &e;
+    if (named == nullptr) {
       fmt::print(stderr, "vbi: unknown command '{}'; the commands are {} (vbi --help)\n", a,
-                 command_list(commands));
+                 command_list(entries));
       return static_cast<int>(ExitCode::kBadInput);
     }
     break;
+  }
+  std::vector<cli::Command> commands;
+  if (named != nullptr && !help_first) {
+    commands.push_back(named->add(app));
+    assert(commands.front().app->get_name() == named->name);
+  } else {
+    for (const auto& e : entries) commands.push_back(e.add(app));
   }
   try {
     app.parse(argc, argv);

@@ -25,12 +25,6 @@ Command add_compare_command(CLI::App& parent);
 Command add_merge_command(CLI::App& parent);
 
 /// Every subcommand, in the order `vbi --help` lists them.
-/// A subcommand's name (as its add function gives it to CLI11) and that function.
-struct CommandEntry {
-  const char* name;
-  AddCommand add;
-};
-
-const std::vector<CommandEntry>& all_commands();
+const std::vector<AddCommand>& all_commands();
 
 }  // namespace vbi::cli

@@ -4,14 +4,12 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <cassert>
 #include <cstdio>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 #include <exception>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "commands.h"
@@ -22,11 +20,11 @@
 namespace {
 
 // "run, modal, validate and report": the registered names, for the unknown-command message.
-std::string command_list(const std::vector<vbi::cli::CommandEntry>& commands) {
+std::string command_list(const std::vector<vbi::cli::Command>& commands) {
   std::string out;
   for (std::size_t i = 0; i < commands.size(); ++i) {
     if (i > 0) out += i + 1 == commands.size() ? " and " : ", ";
-    out += commands[i].name;
+    out += commands[i].app->get_name();
   }
   return out;
 }
@@ -55,32 +53,21 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no progress line, no information messages");
   app.add_flag("-v,--verbose", verbose, "more detail on stderr");
 
-  // The command named on the line: CLI11 would only say "A subcommand is required" for a
-  // mistyped one. Only that command is set up (CLI11 builds every option of every command
-  // it is given, a twentieth of `vbi --version`); all of them without one or after a
-  // top-level --help, whose text lists them.
-  const std::vector<cli::CommandEntry>& entries = cli::all_commands();
-  const cli::CommandEntry* named = nullptr;
-  bool help_first = false;
+  std::vector<cli::Command> commands;
+  for (auto add : cli::all_commands()) commands.push_back(add(app));
+
+  // CLI11 would only say "A subcommand is required" for a mistyped command.
   for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "-h" || a == "--help") help_first = true;
+    std::string a = argv[i];
     if (a.empty() || a[0] == '-') continue;
-    for (const auto& e : entries)
-      if (a == e.name) named = &e;
-    if (named == nullptr) {
+    bool known = false;
+    for (const auto& c : commands) known = known || c.app->get_name() == a;
+    if (!known) {
       fmt::print(stderr, "vbi: unknown command '{}'; the commands are {} (vbi --help)\n", a,
-                 command_list(entries));
+                 command_list(commands));
       return static_cast<int>(ExitCode::kBadInput);
     }
     break;
-  }
-  std::vector<cli::Command> commands;
-  if (named != nullptr && !help_first) {
-    commands.push_back(named->add(app));
-    assert(commands.front().app->get_name() == named->name);
-  } else {
-    for (const auto& e : entries) commands.push_back(e.add(app));
   }
   try {
     app.parse(argc, argv);

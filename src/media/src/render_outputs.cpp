@@ -11,13 +11,17 @@
 #include "vbi/media/render_outputs.h"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string_view>
@@ -298,23 +302,34 @@ std::string peak_note(const CaseDraw& d) {
                      mm < 0 ? "\u2212" : "", std::abs(mm), d.peak_time);
 }
 
-/// Draws frames 0..n-1 into DIR/frame_NNNNN.png over the TBB workers. `make` builds one
-/// painter per worker thread (its renderers own OSMesa contexts, current on that thread
-/// only); painter(i) returns frame i.
+/// Draws frames 0..n-1 into DIR/frame_NNNNN.png over the TBB workers and, with an
+/// `encoder`, hands them to it in order as they are done. `make` builds one painter per
+/// worker thread (its renderers own OSMesa contexts, current on that thread only);
+/// painter(i) returns frame i. Each free worker takes the next frame number, so frames
+/// finish nearly in order and only a few wait for their turn in the video.
 template <class Make>
 void draw_frames(std::size_t n, const fs::path& dir, Make make, Progress& progress,
-                 std::atomic<std::size_t>& done) {
+                 std::atomic<std::size_t>& done, render::AnimationEncoder* encoder) {
   using Painter = decltype(make());
   tbb::enumerable_thread_specific<std::optional<Painter>> painters;
-  std::mutex progress_mutex;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4), [&](const auto& range) {
+  std::mutex mutex;  // the progress line, and the frames waiting for the encoder
+  std::map<std::size_t, render::Image> waiting;
+  std::size_t next_to_encode = 0;
+  std::atomic<std::size_t> next{0};
+  const int workers = std::max(1, tbb::this_task_arena::max_concurrency());
+  tbb::parallel_for(0, workers, [&](int) {
     auto& p = painters.local();
     if (!p) p.emplace(make());
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      render::write_png(dir / fmt::format("frame_{:05d}.png", i), (*p)(i));
-      const std::size_t now = ++done;
-      std::lock_guard lock(progress_mutex);
-      progress.update(static_cast<double>(now));
+    for (std::size_t i = next++; i < n; i = next++) {
+      render::Image image = (*p)(i);
+      render::write_png(dir / fmt::format("frame_{:05d}.png", i), image);
+      std::lock_guard lock(mutex);
+      progress.update(static_cast<double>(++done));
+      if (encoder == nullptr) continue;
+      waiting.emplace(i, std::move(image));
+      for (auto it = waiting.begin(); it != waiting.end() && it->first == next_to_encode;
+           it = waiting.erase(it), ++next_to_encode)
+        encoder->add(it->second);
     }
   });
 }
@@ -423,6 +438,28 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     notice_shown = true;
   };
 
+  // Wall and CPU time of each stage (vbi's threads, llvmpipe's among them, and the ffmpeg
+  // processes it waited for), printed with --verbose: where the render phase goes.
+  auto cpu_now = [] {
+    double s = 0;
+    for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
+      rusage u{};
+      getrusage(who, &u);
+      for (const auto& t : {u.ru_utime, u.ru_stime})
+        s += static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+    }
+    return s;
+  };
+  auto clock = std::chrono::steady_clock::now();
+  double cpu = cpu_now();
+  auto stage = [&](std::string_view what) {
+    const auto now = std::chrono::steady_clock::now();
+    const double c = cpu_now();
+    log::verbose("render: {} {:.2f} s wall, {:.2f} s CPU", what,
+                 std::chrono::duration<double>(now - clock).count(), c - cpu);
+    clock = now;
+    cpu = c;
+  };
   Eigen::MatrixXd baseline_u;  // the baseline's displacements at side_times, if made
   auto& cases_json = summary["cases"];
   // Stills for the report, at the moment of each case's peak: every case and camera is
@@ -444,6 +481,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
                         r.render(s));
     });
   }
+  stage("stills");
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const CaseDraw& d = cases[k];
     const auto& spec = *d.c->spec;
@@ -469,6 +507,14 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     fs::create_directories(dir);
     const auto& t = times[k];
     Eigen::MatrixXd u = displacements_at(d, t);
+    stage(spec.name + " states");
+    const bool want_preview = &d == baseline || cases.size() == 1;
+    fs::path mp4 = fs::path("animation") / (spec.name + ".mp4");
+    fs::path preview = want_preview ? fs::path("animation") / (spec.name + ".webp") : fs::path();
+    fs::create_directories(out / "animation");
+    render::AnimationEncoder encoder(spec.render.fps, settings.width, settings.height,
+                                     path_inside(out, mp4),
+                                     preview.empty() ? fs::path() : path_inside(out, preview));
     draw_frames(
         t.size(), dir,
         [&] {
@@ -477,7 +523,8 @@ void render_outputs(const fs::path& out, const StudySpec& study,
                                                  amplification, &pool),
               &d, &t, &u};
         },
-        progress, done);
+        progress, done, encoder.active() ? &encoder : nullptr);
+    stage(spec.name + " frames");
     // The side-by-side animation's upper panel is the baseline at the same instants.
     if (&d == baseline && side && t == side_times) baseline_u = std::move(u);
     fs::path poster = fs::path("animation") / (spec.name + "-poster.png");
@@ -485,13 +532,8 @@ void render_outputs(const fs::path& out, const StudySpec& study,
       render::Renderer r(spec.bridge->model, spec.bridge->deck, settings, amplification, &pool);
       render::write_png(path_inside(out, poster), r.render(peak_state()));
     }
-    const bool want_preview = &d == baseline || cases.size() == 1;
-    fs::path mp4 = fs::path("animation") / (spec.name + ".mp4");
-    fs::path preview = want_preview ? fs::path("animation") / (spec.name + ".webp") : fs::path();
-    fs::create_directories(out / "animation");
-    auto anim =
-        render::assemble_animation(dir, spec.render.fps, path_inside(out, mp4),
-                                   preview.empty() ? fs::path() : path_inside(out, preview));
+    auto anim = encoder.finish();
+    stage(spec.name + " poster and video");
     if (cj) {
       (*cj)["frames"] = {{"folder", (fs::path("frames") / spec.name).string()},
                          {"count", t.size()},
@@ -535,13 +577,19 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     if (baseline_u.cols() != static_cast<Eigen::Index>(side_times.size()))
       baseline_u = displacements_at(*baseline, side_times);
     const Eigen::MatrixXd partner_u = displacements_at(*partner, side_times);
+    stage("side-by-side states");
     auto make_frame_painter = [&] {
       auto p = make();
       p.ua = &baseline_u;
       p.ub = &partner_u;
       return p;
     };
-    draw_frames(side_times.size(), dir, make_frame_painter, progress, done);
+    const fs::path mp4 = fs::path("animation") / "side-by-side.mp4";
+    fs::create_directories(out / "animation");
+    render::AnimationEncoder encoder(rs.fps, base.width, base.height, path_inside(out, mp4), {});
+    draw_frames(side_times.size(), dir, make_frame_painter, progress, done,
+                encoder.active() ? &encoder : nullptr);
+    stage("side-by-side frames");
     {
       std::vector<double> at_peak{baseline->peak_time};
       auto painter = make();
@@ -550,8 +598,8 @@ void render_outputs(const fs::path& out, const StudySpec& study,
                         painter(0));
       summary["side_by_side_poster"] = "animation/side-by-side-poster.png";
     }
-    fs::path mp4 = fs::path("animation") / "side-by-side.mp4";
-    auto anim = render::assemble_animation(dir, rs.fps, path_inside(out, mp4), {});
+    auto anim = encoder.finish();
+    stage("side-by-side poster and video");
     if (anim.made) summary["side_by_side"] = mp4.string();
     summary["side_by_side_cases"] = {baseline->c->spec->name, partner->c->spec->name};
     show_notice(anim);

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <pthread.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -80,13 +82,17 @@ struct Started {
   pid_t pid = 0;
   std::string error;
 };
-Started start(const std::vector<std::string>& args, const fs::path& log) {
+/// With `input` >= 0 the child's stdin is that descriptor (the read end of a pipe).
+Started start(const std::vector<std::string>& args, const fs::path& log, int input = -1) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  if (input >= 0)
+    posix_spawn_file_actions_adddup2(&actions, input, 0);
+  else
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   Started s;
@@ -124,16 +130,45 @@ RunResult finish(const Started& s, const std::string& program, const fs::path& l
 
 std::string fps_text(double fps) { return fmt::format("{:.6g}", fps); }
 
-}  // namespace
-
-AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const fs::path& mp4,
-                                   const fs::path& preview) {
+void check_arguments(double fps, const fs::path& preview) {
   if (!std::isfinite(fps) || fps <= 0 || fps > 240)
     throw InputError(fmt::format("animation frame rate must be in (0, 240] fps, found {}", fps));
   const std::string ext = preview.extension().string();
   if (!preview.empty() && ext != ".webp" && ext != ".gif")
     throw InputError(
         fmt::format("animation preview {} must end in .webp or .gif", preview.string()));
+}
+
+/// ffmpeg's arguments after the input for one output: the MP4 or the preview (by `mp4`).
+void add_output_arguments(std::vector<std::string>& args, bool mp4, const std::string& ext,
+                          double fps) {
+  if (mp4) {
+    // H.264 in yuv420p needs even dimensions; faststart lets browsers play it at once.
+    for (const char* a : {"-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-c:v", "libx264", "-preset",
+                          "medium", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
+      args.emplace_back(a);
+  } else if (ext == ".webp") {
+    const std::string vf =
+        fmt::format("fps={},scale='min(480,iw)':-2:flags=lanczos", fps_text(std::min(fps, 10.0)));
+    for (const char* a : {"-c:v", "libwebp_anim", "-lossless", "0", "-q:v", "55", "-loop", "0"})
+      args.emplace_back(a);
+    args.insert(args.end(), {"-vf", vf});
+  } else {
+    // A palette made from the frames keeps the GIF's colours faithful.
+    const std::string vf = fmt::format(
+        "fps={},scale='min(480,iw)':-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=128[p];"
+        "[b][p]paletteuse=dither=bayer",
+        fps_text(std::min(fps, 10.0)));
+    args.insert(args.end(), {"-vf", vf, "-loop", "0"});
+  }
+}
+
+}  // namespace
+
+AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const fs::path& mp4,
+                                   const fs::path& preview) {
+  check_arguments(fps, preview);
+  const std::string ext = preview.extension().string();
 
   // The first frame's number: ffmpeg's image2 reader needs it when it is not 0.
   static const std::regex pattern(R"(frame_(\d{5})\.png)");
@@ -178,26 +213,7 @@ AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const
             temp_name_for(out.parent_path() / (out.filename().string() + ".log")),
             {}};
     std::vector<std::string> args = common;
-    if (out == mp4) {
-      // H.264 in yuv420p needs even dimensions; faststart lets browsers play it at once.
-      for (const char* a :
-           {"-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-c:v", "libx264", "-preset", "medium",
-            "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
-        args.emplace_back(a);
-    } else if (ext == ".webp") {
-      const std::string vf =
-          fmt::format("fps={},scale='min(480,iw)':-2:flags=lanczos", fps_text(std::min(fps, 10.0)));
-      for (const char* a : {"-c:v", "libwebp_anim", "-lossless", "0", "-q:v", "55", "-loop", "0"})
-        args.emplace_back(a);
-      args.insert(args.end(), {"-vf", vf});
-    } else {
-      // A palette made from the frames keeps the GIF's colours faithful.
-      const std::string vf = fmt::format(
-          "fps={},scale='min(480,iw)':-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=128[p];"
-          "[b][p]paletteuse=dither=bayer",
-          fps_text(std::min(fps, 10.0)));
-      args.insert(args.end(), {"-vf", vf, "-loop", "0"});
-    }
+    add_output_arguments(args, out == mp4, ext, fps);
     args.push_back(ffmpeg_path_argument(job.temp, false));
     job.process = start(args, job.log);
     jobs.push_back(std::move(job));
@@ -216,6 +232,137 @@ AnimationResult assemble_animation(const fs::path& frames_dir, double fps, const
                           jobs[k].out.string(), results[k].last_error_line, frames_dir.string())};
     }
   for (const auto& job : jobs) commit_temp_file(job.temp, job.out);
+  return {true, ""};
+}
+
+// ---------------------------------------------------------------- streaming encoder
+
+struct AnimationEncoder::Output {
+  fs::path out, temp, log;
+  int pipe = -1;  // write end, -1 once closed
+  Started process;
+  bool broken = false;  // ffmpeg stopped reading
+};
+
+AnimationEncoder::AnimationEncoder(double fps, int width, int height, const fs::path& mp4,
+                                   const fs::path& preview)
+    : width_(width), height_(height) {
+  check_arguments(fps, preview);
+  if (width <= 0 || height <= 0)
+    throw InputError(
+        fmt::format("animation frames must be at least 1x1, found {}x{}", width, height));
+  const fs::path ffmpeg = find_on_path("ffmpeg");
+  if (ffmpeg.empty()) {
+    notice_ = fmt::format("ffmpeg not found on PATH: animation {} not made; the frames stay",
+                          mp4.string());
+    return;
+  }
+  ffmpeg_ = ffmpeg.string();
+  // Raw RGBA frames on stdin, in order: nothing to decode, and the encoders work while
+  // the next frames are drawn instead of after the last one.
+  const std::vector<std::string> common{
+      ffmpeg_,      "-nostdin",    "-hide_banner", "-loglevel",
+      "error",      "-y",          "-f",           "rawvideo",
+      "-pix_fmt",   "rgba",        "-s",           fmt::format("{}x{}", width, height),
+      "-framerate", fps_text(fps), "-i",           "pipe:0"};
+  const std::string ext = preview.extension().string();
+  std::error_code ec;
+  for (const auto& out : {mp4, preview}) {
+    if (out.empty()) continue;
+    if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
+    auto o = std::make_unique<Output>();
+    o->out = out;
+    o->temp = temp_name_for(out);
+    o->log = temp_name_for(out.parent_path() / (out.filename().string() + ".log"));
+    int fds[2];
+    // Close-on-exec, so that the second ffmpeg does not hold the first one's pipe open.
+    if (::pipe2(fds, O_CLOEXEC) != 0) {
+      o->broken = true;
+      o->process.error =
+          fmt::format("cannot make a pipe for ffmpeg: {}", std::generic_category().message(errno));
+      outputs_.push_back(std::move(o));
+      continue;
+    }
+    std::vector<std::string> args = common;
+    add_output_arguments(args, out == mp4, ext, fps);
+    args.push_back(ffmpeg_path_argument(o->temp, false));
+    o->process = start(args, o->log, fds[0]);
+    ::close(fds[0]);
+    o->pipe = fds[1];
+    if (o->process.pid == 0) o->broken = true;
+    outputs_.push_back(std::move(o));
+  }
+}
+
+AnimationEncoder::~AnimationEncoder() {
+  if (finished_) return;
+  try {
+    finish();
+  } catch (...) {
+    // A destructor must not throw; the temporaries are removed by finish() where it can.
+  }
+}
+
+bool AnimationEncoder::active() const { return !outputs_.empty(); }
+
+void AnimationEncoder::add(const Image& frame) {
+  if (frame.width != width_ || frame.height != height_)
+    throw Error(fmt::format("animation frame is {}x{}, the encoder takes {}x{}", frame.width,
+                            frame.height, width_, height_));
+  // A write to a pipe whose reader has gone raises SIGPIPE, which would end vbi: it is held
+  // back in this thread for the write (the write then fails with EPIPE), and taken off again.
+  sigset_t pipe_signal, previous;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_signal, &previous);
+  bool lost = false;
+  for (auto& o : outputs_) {
+    if (o->broken || o->pipe < 0) continue;
+    const auto* p = frame.rgba.data();
+    std::size_t left = frame.rgba.size();
+    while (left > 0) {
+      const ssize_t n = ::write(o->pipe, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        o->broken = lost = true;
+        break;
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+  if (lost) {
+    const timespec zero{0, 0};
+    while (sigtimedwait(&pipe_signal, nullptr, &zero) > 0) {
+    }
+  }
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  ++frames_;
+}
+
+AnimationResult AnimationEncoder::finish() {
+  if (finished_) return {false, "the animation encoder was already finished"};
+  finished_ = true;
+  if (outputs_.empty()) return {false, notice_};
+  std::vector<RunResult> results;
+  std::error_code ec;
+  for (auto& o : outputs_) {
+    if (o->pipe >= 0) ::close(o->pipe);  // end of input: ffmpeg writes the file and exits
+    o->pipe = -1;
+    results.push_back(::vbi::render::finish(o->process, ffmpeg_, o->log));
+    fs::remove(o->log, ec);
+  }
+  std::string failure;
+  for (std::size_t k = 0; k < outputs_.size() && failure.empty(); ++k)
+    if (!results[k].ok)
+      failure = fmt::format("ffmpeg could not make {}: {}; the frames stay",
+                            outputs_[k]->out.string(), results[k].last_error_line);
+  if (failure.empty() && frames_ == 0) failure = "no frames given: animation not made";
+  if (!failure.empty()) {
+    for (auto& o : outputs_) fs::remove(o->temp, ec);
+    return {false, failure};
+  }
+  for (auto& o : outputs_) commit_temp_file(o->temp, o->out);
   return {true, ""};
 }
 

@@ -34,6 +34,7 @@ namespace vbi::render {
   X(glCompileShader)                  \
   X(glCreateProgram)                  \
   X(glCreateShader)                   \
+  X(glCullFace)                       \
   X(glDeleteBuffers)                  \
   X(glDeleteFramebuffers)             \
   X(glDeleteProgram)                  \
@@ -50,6 +51,7 @@ namespace vbi::render {
   X(glEnableVertexAttribArray)        \
   X(glFinish)                         \
   X(glFramebufferRenderbuffer)        \
+  X(glFrontFace)                      \
   X(glGenBuffers)                     \
   X(glGenFramebuffers)                \
   X(glGenRenderbuffers)               \

@@ -65,12 +65,22 @@ void add_sweep(Mesh& mesh, const std::vector<Eigen::Vector3d>& centres,
       push(mesh, at(r, s.b), s.normal_b.x() * ys[r] + s.normal_b.y() * zs[r], colour);
     }
   }
+  // Triangles run counter-clockwise seen from outside (the engine culls back faces of
+  // solids). A counter-clockwise profile swept along +t faces outward when (y, z, t) is a
+  // right-handed frame, y x z . t > 0; for a left-handed one every triangle is flipped.
+  const bool flip = ys[0].cross(zs[0]).dot(centres[1] - centres[0]) < 0;
+  auto face = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    if (flip)
+      triangle(mesh, a, c, b);
+    else
+      triangle(mesh, a, b, c);
+  };
   for (std::size_t r = 0; r + 1 < rings; ++r) {
     for (std::size_t s = 0; s < segs; ++s) {
       const auto a = static_cast<std::uint32_t>(base + 2 * (r * segs + s));
       const auto b = static_cast<std::uint32_t>(base + 2 * ((r + 1) * segs + s));
-      triangle(mesh, a, a + 1, b + 1);
-      triangle(mesh, a, b + 1, b);
+      face(a, a + 1, b + 1);
+      face(a, b + 1, b);
     }
   }
   for (std::size_t end = 0; end < 2; ++end) {
@@ -85,7 +95,11 @@ void add_sweep(Mesh& mesh, const std::vector<Eigen::Vector3d>& centres,
     for (const auto& s : profile.segments) {
       const auto a = push(mesh, at(r, s.a), normal, colour);
       const auto b = push(mesh, at(r, s.b), normal, colour);
-      triangle(mesh, centre, a, b);
+      // The fan (centre, a, b) turns about +t: outward at the last ring, inward at the first.
+      if (end == 0)
+        face(centre, b, a);
+      else
+        face(centre, a, b);
     }
   }
 }

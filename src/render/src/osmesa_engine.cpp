@@ -126,8 +126,21 @@ class OsmesaEngine final : public Engine {
       gl_.glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                        static_cast<GLsizeiptr>(list.mesh.indices.size() * sizeof(std::uint32_t)),
                        list.mesh.indices.data(), GL_STREAM_DRAW);
-      gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(list.mesh.indices.size()),
-                         GL_UNSIGNED_INT, nullptr);
+      // Open surfaces from both sides, then the closed solids without their back faces:
+      // hidden behind their own front faces, they would only cost rasterisation (about a
+      // third of the arch frame's draw at 4x MSAA, measured in bench/render).
+      const std::size_t n = list.mesh.indices.size();
+      const std::size_t solid = std::min(list.mesh.solid_begin, n);
+      if (solid > 0)
+        gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(solid), GL_UNSIGNED_INT, nullptr);
+      if (solid < n) {
+        gl_.glEnable(GL_CULL_FACE);
+        gl_.glFrontFace(GL_CCW);
+        gl_.glCullFace(GL_BACK);
+        gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(n - solid), GL_UNSIGNED_INT,
+                           reinterpret_cast<const void*>(solid * sizeof(std::uint32_t)));
+        gl_.glDisable(GL_CULL_FACE);
+      }
     }
 
     // Sky: a full-screen triangle at the far plane (depth 1), drawn after the geometry

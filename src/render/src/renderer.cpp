@@ -134,6 +134,29 @@ std::vector<Profile> section_profiles(const fem::Section& section, double min_si
   }
 }
 
+/// The six planes of the view volume of a world -> clip matrix, unit normals pointing in:
+/// G. Gribb, K. Hartmann, "Fast extraction of viewing frustum planes from the
+/// world-view-projection matrix" (2001).
+std::array<Eigen::Vector4d, 6> frustum_planes(const Eigen::Matrix4d& view_projection) {
+  std::array<Eigen::Vector4d, 6> planes;
+  for (int k = 0; k < 3; ++k) {
+    planes[2 * k] = (view_projection.row(3) + view_projection.row(k)).transpose();
+    planes[2 * k + 1] = (view_projection.row(3) - view_projection.row(k)).transpose();
+  }
+  for (auto& p : planes) p /= std::max(p.head<3>().norm(), 1e-300);
+  return planes;
+}
+
+/// Whether a sphere reaches into the view volume. A margin of 1 % and 1 mm keeps members
+/// touching the edge despite float rounding.
+bool in_frustum(const std::array<Eigen::Vector4d, 6>& planes, const Eigen::Vector3d& centre,
+                double radius) {
+  const double r = 1.01 * radius + 1e-3;
+  for (const auto& p : planes)
+    if (p.head<3>().dot(centre) + p[3] < -r) return false;
+  return true;
+}
+
 struct BeamSample {
   Eigen::Vector3d position;  // m, undeformed
   fem::PointInterpolation weights;
@@ -244,10 +267,24 @@ struct Renderer::Impl {
     Eigen::Vector3d eye;
     double pixels_per_radian;
   };
-  void add_members(Mesh& mesh, const Eigen::VectorXd& u, const std::vector<ViewScale>& views,
-                   std::vector<MemberSpan>& spans) const;
-  double add_deck(Mesh& mesh, const Eigen::VectorXd& u, const std::vector<ViewScale>& views);
-  void add_surroundings(Mesh& mesh) const;
+  /// The view volume's six planes (a x + b y + c z + d >= 0 inside, unit normals), from a
+  /// world -> clip matrix.
+  using Frustum = std::array<Eigen::Vector4d, 6>;
+  /// This frame's deformed member centrelines and deck points, shared by every view the
+  /// frame is drawn in (the main view and the inset).
+  void deform_members(const Eigen::VectorXd& u);
+  void deform_deck(const Eigen::VectorXd& u);
+  /// The members the frustum can see, with the sides and pieces `views` need.
+  void add_members(Mesh& mesh, const std::vector<ViewScale>& views, const Frustum& frustum) const;
+  void add_deck(Mesh& mesh, const std::vector<ViewScale>& views) const;
+  /// The water plane (an open surface) and the approach roads with their embankments
+  /// (closed solids).
+  void add_water(Mesh& mesh) const;
+  void add_approaches(Mesh& mesh) const;
+  /// Everything a view draws of this frame's deformed shape (deform_* first): open surfaces,
+  /// then from mesh.solid_begin the closed solids; without the probe marker.
+  void add_scene(Mesh& mesh, const FrameState& frame, const std::vector<ViewScale>& views,
+                 const Eigen::Matrix4d& view_projection) const;
   void add_vehicle(Mesh& mesh, const VehicleFrame& v, const Eigen::VectorXd& u) const;
   void add_probe(Mesh& mesh, const FrameState& frame, const Camera& camera);
   /// Where the overlays go (px): margins, the strip under the 3D view, the inset.
@@ -268,9 +305,12 @@ struct Renderer::Impl {
   EnginePool* pool = nullptr;            // where the engines go back to, if anywhere
   EngineOptions engine_options, inset_options;
   double probe_head_z = 0;  // m, top of this frame's probe marker
-  std::pair<std::size_t, std::size_t> mesh_without_probe{0, 0};  // vertex, index counts
-  std::vector<MemberSpan> member_spans;    // this frame's members, in index order
-  std::vector<std::uint32_t> all_indices;  // this frame's mesh before culling (for the inset)
+  // This frame's deformed geometry (deform_members, deform_deck).
+  std::vector<std::vector<Eigen::Vector3d>> member_centres, member_twists;
+  std::vector<Eigen::Vector3d> deck_top_now, deck_bottom_now;
+  std::vector<Colour> deck_colours_now;
+  /// The inset's draw list for the frame last built (made by build() when an inset is drawn).
+  std::optional<DrawList> inset_list;
 };
 
 Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSettings settings,
@@ -563,16 +603,18 @@ void Renderer::Impl::link_chains() {
   }
 }
 
-void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
-                                 const std::vector<ViewScale>& views,
-                                 std::vector<MemberSpan>& spans) const {
-  spans.clear();
+void Renderer::Impl::deform_members(const Eigen::VectorXd& u) {
   const bool deformed = u.size() > 0;
   const double a = amplification;
-  // Pass 1: deformed centrelines and amplified section rotations of every member.
-  std::vector<std::vector<Eigen::Vector3d>> centres(members.size()), twists(members.size());
+  // Deformed centrelines and amplified section rotations of every member.
+  auto& centres = member_centres;
+  auto& twists = member_twists;
+  centres.resize(members.size());
+  twists.resize(members.size());
   for (std::size_t m = 0; m < members.size(); ++m) {
     const auto& d = members[m];
+    centres[m].clear();
+    twists[m].clear();
     if (d.truss) {
       for (int node : {d.node_i, d.node_j}) {
         Eigen::Vector3d p = model.nodes[static_cast<std::size_t>(node)].position;
@@ -595,6 +637,12 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
       twists[m].push_back(theta);
     }
   }
+}
+
+void Renderer::Impl::add_members(Mesh& mesh, const std::vector<ViewScale>& views,
+                                 const Frustum& frustum) const {
+  const auto& centres = member_centres;
+  const auto& twists = member_twists;
   // Bounding spheres, and for round members the sides to draw: the fewest that keep the
   // outline within a quarter pixel of the circle in every view (a rib chord 400 m away
   // is a pixel wide and needs 6, not the 14 of a close-up).
@@ -634,6 +682,9 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
     const auto& d = members[m];
     const auto& c = centres[m];
     const std::size_t n = c.size();
+    // A member wholly outside the view volume makes no fragment: it is not swept at all
+    // (a close-up sees a few members of thousands, and llvmpipe pays per triangle).
+    if (!in_frustum(frustum, bounds[m].centre, bounds[m].radius)) continue;
     ys.clear();
     zs.clear();
     for (std::size_t k = 0; k < n; ++k) {
@@ -687,8 +738,6 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
         cs = &c_sub, yp = &y_sub, zp = &z_sub;
       }
     }
-    MemberSpan span = bounds[m];
-    span.begin = mesh.indices.size();
     // A joint ring is shared only with a partner drawn with as many sides; else both
     // ends are capped (the step between the two outlines is under a quarter pixel).
     bool cap[2];
@@ -700,14 +749,10 @@ void Renderer::Impl::add_members(Mesh& mesh, const Eigen::VectorXd& u,
                                ? d.profiles
                                : d.lods[static_cast<std::size_t>(level)];
     for (const auto& p : profiles) add_sweep(mesh, *cs, *yp, *zp, p, d.colour, cap[0], cap[1]);
-    span.end = mesh.indices.size();
-    spans.push_back(span);
   }
 }
 
-double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u,
-                                const std::vector<ViewScale>& views) {
-  const int rows = static_cast<int>(stations.size()), cols = static_cast<int>(laterals.size());
+void Renderer::Impl::deform_deck(const Eigen::VectorXd& u) {
   std::vector<double> w(deck_top.size(), 0.0), v(deck_top.size(), 0.0);
   double largest = 0;
   if (u.size() > 0) {
@@ -720,14 +765,25 @@ double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u,
   }
   if (colour_range <= 0 && largest > 0) colour_range = largest;
   const double range = colour_range > 0 ? colour_range : 1e-3;
-  std::vector<Eigen::Vector3d> top(deck_top.size()), bottom(deck_top.size());
-  std::vector<Colour> colours(deck_top.size());
+  auto& top = deck_top_now;
+  auto& bottom = deck_bottom_now;
+  auto& colours = deck_colours_now;
+  top.resize(deck_top.size());
+  bottom.resize(deck_top.size());
+  colours.resize(deck_top.size());
   for (std::size_t k = 0; k < deck_top.size(); ++k) {
     top[k] = deck_top[k] + amplification * Eigen::Vector3d(0, v[k], w[k]);
     bottom[k] = top[k] - Eigen::Vector3d(0, 0, slab_thickness);
     const Rgb c = diverging_colour(w[k], range);
     colours[k] = rgba(c[0], c[1], c[2], 0.15);
   }
+}
+
+void Renderer::Impl::add_deck(Mesh& mesh, const std::vector<ViewScale>& views) const {
+  const int rows = static_cast<int>(stations.size()), cols = static_cast<int>(laterals.size());
+  const auto& top = deck_top_now;
+  const auto& bottom = deck_bottom_now;
+  const auto& colours = deck_colours_now;
   // The rows drawn: every element end, and the middles and quarter points where they are
   // at least kDeckRowPixels from the coarser station before them in the closest view. The
   // wide shot sees the 400 m arch deck at about 2 px/m, so its 0.25 m quarter points are
@@ -827,10 +883,20 @@ double Renderer::Impl::add_deck(Mesh& mesh, const Eigen::VectorXd& u,
                  i1 = static_cast<std::size_t>(r * cols + c + 1);
       add_quad(mesh, {top[i0], top[i1], bottom[i1], bottom[i0]}, kSlabSideColour);
     }
-  return range;
 }
 
-void Renderer::Impl::add_surroundings(Mesh& mesh) const {
+void Renderer::Impl::add_scene(Mesh& mesh, const FrameState& frame,
+                               const std::vector<ViewScale>& views,
+                               const Eigen::Matrix4d& view_projection) const {
+  add_water(mesh);
+  add_deck(mesh, views);
+  mesh.solid_begin = mesh.indices.size();
+  add_approaches(mesh);
+  add_members(mesh, views, frustum_planes(view_projection));
+  for (const auto& v : frame.vehicles) add_vehicle(mesh, v, frame.bridge_displacement);
+}
+
+void Renderer::Impl::add_water(Mesh& mesh) const {
   // Water plane reaching three model sizes around the bridge (hidden in haze).
   const Eigen::Vector3d c = 0.5 * (extent.min + extent.max);
   const double r = 3 * size;
@@ -840,6 +906,9 @@ void Renderer::Impl::add_surroundings(Mesh& mesh) const {
             Eigen::Vector3d(c.x() + r, c.y() + r, water_z),
             Eigen::Vector3d(c.x() - r, c.y() + r, water_z)},
            kWaterColour);
+}
+
+void Renderer::Impl::add_approaches(Mesh& mesh) const {
   // Approach roads at both deck ends, so vehicles have somewhere to come from.
   const double length = std::clamp(0.1 * (deck.x_end - deck.x_start), 5.0, 60.0);
   const double half = 0.5 * std::max(deck.width, 1.0);
@@ -1348,91 +1417,82 @@ void Renderer::Impl::add_probe(Mesh& mesh, const FrameState& frame, const Camera
 }
 
 namespace {
-/// The index list without the members that lie wholly outside the view volume of
-/// `view_projection` (world -> clip): their triangles make no fragment, so the picture
-/// is the same, and llvmpipe no longer transforms and sets them up (a close-up sees a
-/// few members of thousands). `all` holds the members' runs, in order, at `spans`.
-/// Planes of the view volume from the rows of the matrix: G. Gribb, K. Hartmann, "Fast
-/// extraction of viewing frustum planes from the world-view-projection matrix" (2001).
-template <class Span>
-std::vector<std::uint32_t> cull_members(const std::vector<std::uint32_t>& all,
-                                        const std::vector<Span>& spans,
-                                        const Eigen::Matrix4d& view_projection) {
-  if (spans.empty()) return all;
-  std::array<Eigen::Vector4d, 6> planes;
-  for (int k = 0; k < 3; ++k) {
-    planes[2 * k] = (view_projection.row(3) + view_projection.row(k)).transpose();
-    planes[2 * k + 1] = (view_projection.row(3) - view_projection.row(k)).transpose();
+
+/// Drops the triangles wholly outside the view volume of `view_projection` (world ->
+/// clip): those with all three corners beyond the same clip plane make no fragment, so
+/// the picture is the same, and llvmpipe no longer transforms, clips and sets them up (a
+/// close-up sees a few metres of a 400 m deck). Vertices stay; only indices go.
+void cull_triangles(Mesh& mesh, const Eigen::Matrix4d& view_projection) {
+  const Eigen::Matrix4f vp = view_projection.cast<float>();
+  std::vector<std::uint8_t> outside(mesh.vertices.size());
+  for (std::size_t k = 0; k < mesh.vertices.size(); ++k) {
+    const auto& p = mesh.vertices[k].position;
+    const Eigen::Vector4f c = vp * Eigen::Vector4f(p[0], p[1], p[2], 1.0f);
+    // A margin of 0.1 % of w keeps triangles touching an edge despite float rounding.
+    const float w = c.w() + 1e-3f * std::abs(c.w());
+    std::uint8_t code = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (c[i] < -w) code |= static_cast<std::uint8_t>(1u << (2 * i));
+      if (c[i] > w) code |= static_cast<std::uint8_t>(2u << (2 * i));
+    }
+    outside[k] = code;
   }
-  for (auto& p : planes) p /= std::max(p.head<3>().norm(), 1e-300);
-  auto visible = [&](const Span& s) {
-    // A margin of 1 % and 1 mm keeps members touching the edge despite float rounding.
-    const double r = 1.01 * s.radius + 1e-3;
-    for (const auto& p : planes)
-      if (p.head<3>().dot(s.centre) + p[3] < -r) return false;
-    return true;
-  };
-  std::vector<std::uint32_t> out;
-  out.reserve(all.size());
-  const auto first = all.begin();
-  out.insert(out.end(), first, first + static_cast<std::ptrdiff_t>(spans.front().begin));
-  for (const auto& s : spans)
-    if (visible(s))
-      out.insert(out.end(), first + static_cast<std::ptrdiff_t>(s.begin),
-                 first + static_cast<std::ptrdiff_t>(s.end));
-  out.insert(out.end(), first + static_cast<std::ptrdiff_t>(spans.back().end), all.end());
-  return out;
+  auto& idx = mesh.indices;
+  std::size_t kept = 0, solid_begin = mesh.solid_begin;
+  for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+    if (t == mesh.solid_begin) solid_begin = kept;
+    if ((outside[idx[t]] & outside[idx[t + 1]] & outside[idx[t + 2]]) != 0) continue;
+    idx[kept] = idx[t], idx[kept + 1] = idx[t + 1], idx[kept + 2] = idx[t + 2];
+    kept += 3;
+  }
+  if (mesh.solid_begin >= idx.size()) solid_begin = std::min(mesh.solid_begin, kept);
+  mesh.solid_begin = solid_begin;
+  idx.resize(kept);
 }
 
-/// Points the draw list at the inset camera and drops the overlays and the probe
-/// marker (added last to the mesh), keeping the rest of the geometry that it can see.
-template <class Span>
-void aim_at_inset(DrawList& list, const Camera& c, double aspect,
-                  std::pair<std::size_t, std::size_t> keep, std::vector<std::uint32_t>& all,
-                  const std::vector<Span>& spans) {
-  list.mesh.vertices.resize(keep.first);
-  all.resize(keep.second);
-  list.mesh.indices = cull_members(all, spans, c.projection(aspect) * c.view());
-  list.view = c.view().cast<float>();
-  list.projection = c.projection(aspect).cast<float>();
-  list.camera_position = c.eye.cast<float>();
-  list.lighting.fog_start = static_cast<float>(4 * (c.eye - c.target).norm());
-  list.overlay.clear();
-  list.scene_rows = 0;
-}
 }  // namespace
 
 DrawList Renderer::build(const FrameState& frame) {
   auto& m = *impl_;
   m.check(frame);
   DrawList list;
-  list.mesh.vertices.reserve(200000);
-  list.mesh.indices.reserve(400000);
+  list.mesh.vertices.reserve(150000);
+  list.mesh.indices.reserve(300000);
   const Impl::Layout layout = m.layout(frame);
   const double W = m.settings.width, H = m.settings.height;
   const double view_h = H - layout.strip_h;
   const double aspect = W / view_h;
   const Camera camera = m.camera_for("", frame, aspect);
-  // Round members get as many sides as the closer of the two views needs.
-  const bool inset = m.inset_engine && !frame.vehicles.empty();
-  auto scale = [](const Camera& c, double height_px) {
+  const Eigen::Matrix4d unsqueezed = camera.projection(aspect) * camera.view();
+  auto view_scale = [](const Camera& c, double height_px) {
     return Impl::ViewScale{c.eye,
                            height_px / (2 * std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180))};
   };
-  std::vector<Impl::ViewScale> views{scale(camera, view_h)};
-  if (inset) {
-    const double inset_aspect =
-        static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
-    views.push_back(
-        scale(m.camera_for("truck-close-up", frame, inset_aspect), m.inset_engine->height()));
-  }
 
-  m.add_surroundings(list.mesh);
-  m.add_deck(list.mesh, frame.bridge_displacement, views);
-  m.add_members(list.mesh, frame.bridge_displacement, views, m.member_spans);
-  for (const auto& v : frame.vehicles) m.add_vehicle(list.mesh, v, frame.bridge_displacement);
-  m.mesh_without_probe = {list.mesh.vertices.size(), list.mesh.indices.size()};
+  // The deformed shape once; each view then takes the members it sees, at its own level
+  // of detail (the wide shot does not draw the close-up's quarter-point rows).
+  m.deform_deck(frame.bridge_displacement);
+  m.deform_members(frame.bridge_displacement);
+  m.add_scene(list.mesh, frame, {view_scale(camera, view_h)}, unsqueezed);
+  m.inset_list.reset();
+  if (m.inset_engine && !frame.vehicles.empty()) {
+    // The picture-in-picture: the same deformed geometry from the truck close-up, without
+    // the probe marker and the overlays.
+    const double ia = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
+    const Camera c = m.camera_for("truck-close-up", frame, ia);
+    const Eigen::Matrix4d vp = c.projection(ia) * c.view();
+    DrawList& in = m.inset_list.emplace();
+    m.add_scene(in.mesh, frame, {view_scale(c, m.inset_engine->height())}, vp);
+    cull_triangles(in.mesh, vp);
+    in.view = c.view().cast<float>();
+    in.projection = c.projection(ia).cast<float>();
+    in.camera_position = c.eye.cast<float>();
+    in.lighting.sun_direction = Eigen::Vector3f(-0.35f, -0.55f, 0.76f).normalized();
+    in.lighting.fog_start = static_cast<float>(4 * (c.eye - c.target).norm());
+    in.lighting.fog_distance = static_cast<float>(1.2 * m.size);
+  }
   m.add_probe(list.mesh, frame, camera);
+  cull_triangles(list.mesh, unsqueezed);
   list.view = camera.view().cast<float>();
   // The 3D view fills the frame above the strip: the projection for a W x view_h
   // viewport, squeezed and shifted up in clip space (y' = a y + b w) so the sky shader,
@@ -1442,9 +1502,6 @@ DrawList Renderer::build(const FrameState& frame) {
   squeeze(1, 3) = layout.strip_h / H;
   const Eigen::Matrix4d projection = squeeze * camera.projection(aspect);
   list.projection = projection.cast<float>();
-  // The inset draws the same geometry from elsewhere: it gets the list before culling.
-  if (inset) m.all_indices = list.mesh.indices;
-  list.mesh.indices = cull_members(list.mesh.indices, m.member_spans, projection * camera.view());
   list.camera_position = camera.eye.cast<float>();
   list.lighting.sun_direction = Eigen::Vector3f(-0.35f, -0.55f, 0.76f).normalized();
   // Haze only beyond the structure, thick enough that the water's far edge melts
@@ -1462,12 +1519,7 @@ void Renderer::draw(const FrameState& frame) {
   auto& m = *impl_;
   DrawList list = build(frame);
   m.engine->draw(list);
-  if (m.inset_engine && !frame.vehicles.empty()) {
-    const double aspect = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
-    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe,
-                 m.all_indices, m.member_spans);
-    m.inset_engine->draw(list);
-  }
+  if (m.inset_list) m.inset_engine->draw(*m.inset_list);
 }
 Image Renderer::read_back() { return impl_->engine->read_back(); }
 Image Renderer::render(const FrameState& frame) {
@@ -1475,17 +1527,14 @@ Image Renderer::render(const FrameState& frame) {
   DrawList list = build(frame);
   m.engine->draw(list);
   Image image = m.engine->read_back();
-  if (m.inset_engine && !frame.vehicles.empty()) {
+  if (m.inset_list) {
     const auto layout = m.layout(frame);
-    const double aspect = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
-    aim_at_inset(list, m.camera_for("truck-close-up", frame, aspect), aspect, m.mesh_without_probe,
-                 m.all_indices, m.member_spans);
-    m.inset_engine->draw(list);
+    m.inset_engine->draw(*m.inset_list);
     const Image inset = m.inset_engine->read_back();
     const int x0 = static_cast<int>(layout.inset_x), y0 = static_cast<int>(layout.inset_y);
     for (int y = 0; y < inset.height && y0 + y < image.height; ++y)
-      for (int x = 0; x < inset.width && x0 + x < image.width; ++x)
-        std::copy_n(inset.pixel(x, y), 4, image.pixel(x0 + x, y0 + y));
+      std::copy_n(inset.pixel(0, y), 4 * std::min(inset.width, image.width - x0),
+                  image.pixel(x0, y0 + y));
   }
   return image;
 }

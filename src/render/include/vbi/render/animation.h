@@ -1,7 +1,11 @@
 #pragma once
 // Frame files and their assembly into an animation by ffmpeg (if installed).
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "vbi/render/image.h"
 
 namespace vbi::render {
 
@@ -23,6 +27,36 @@ struct AnimationResult {
 AnimationResult assemble_animation(const std::filesystem::path& frames_dir, double fps,
                                    const std::filesystem::path& mp4,
                                    const std::filesystem::path& preview);
+
+/// The same MP4 (and preview) as assemble_animation(), encoded while the frames are drawn:
+/// ffmpeg reads raw RGBA frames from a pipe, so it needs no PNG decoding and its encoding
+/// overlaps the drawing of later frames instead of waiting for the last one. Frames are
+/// given in order (add() from one thread at a time). Without ffmpeg on PATH the encoder is
+/// inactive and finish() returns the notice; an ffmpeg that fails is reported by finish()
+/// and leaves no output. Outputs are written atomically. Throws vbi::InputError for a bad
+/// fps, preview extension or size.
+class AnimationEncoder {
+ public:
+  AnimationEncoder(double fps, int width, int height, const std::filesystem::path& mp4,
+                   const std::filesystem::path& preview);
+  ~AnimationEncoder();
+  AnimationEncoder(const AnimationEncoder&) = delete;
+  AnimationEncoder& operator=(const AnimationEncoder&) = delete;
+  /// Whether ffmpeg was started (false: add() does nothing, finish() says why).
+  bool active() const;
+  /// The next frame, width x height as given to the constructor (else vbi::Error).
+  void add(const Image& frame);
+  /// Ends the input, waits for ffmpeg and commits the outputs. Once.
+  AnimationResult finish();
+
+ private:
+  struct Output;
+  std::vector<std::unique_ptr<Output>> outputs_;
+  std::string ffmpeg_, notice_;
+  int width_ = 0, height_ = 0;
+  long frames_ = 0;
+  bool finished_ = false;
+};
 
 /// Full path of an executable found in an absolute PATH entry, or empty. Empty and
 /// relative entries (the current folder) are skipped.

@@ -26,6 +26,11 @@ struct MeshVertex {
 struct Mesh {
   std::vector<MeshVertex> vertices;
   std::vector<std::uint32_t> indices;
+  /// Index position from which the triangles belong to closed solids (tubes, boxes, the
+  /// vehicles), wound counter-clockwise seen from outside: their back faces are never
+  /// visible and the engine culls them. Before it, open surfaces (water, deck slab) are
+  /// drawn from both sides. Clamped to indices.size(); by default there are no solids.
+  std::size_t solid_begin = static_cast<std::size_t>(-1);
   std::size_t triangle_count() const { return indices.size() / 3; }
 };
 

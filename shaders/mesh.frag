@@ -6,7 +6,8 @@
 // Inputs:   v_world_position (vec3, m), v_normal (vec3), v_colour (vec4: sRGB albedo, a = specular weight)
 // Uniforms: u_camera_position (vec3, m), u_sun_direction (vec3, unit, towards the sun),
 //           u_sun_colour, u_sky_ambient, u_ground_ambient (vec3, linear),
-//           u_horizon_colour (vec3, sRGB haze colour), u_fog_start (float, m, where haze
+//           u_haze_colour (vec3, linear: the sky's horizon colour decoded on the CPU, once
+//           per draw instead of per fragment), u_fog_start (float, m, where haze
 //           begins), u_fog_distance (float, m, haze scale beyond it; 0 = no haze)
 // Output:   o_colour (vec4, sRGB)
 uniform vec3 u_camera_position;
@@ -14,7 +15,7 @@ uniform vec3 u_sun_direction;
 uniform vec3 u_sun_colour;
 uniform vec3 u_sky_ambient;
 uniform vec3 u_ground_ambient;
-uniform vec3 u_horizon_colour;
+uniform vec3 u_haze_colour;
 uniform float u_fog_start;
 uniform float u_fog_distance;
 
@@ -44,7 +45,7 @@ void main() {
     // Quadratic onset: no visible ring where the haze begins.
     float beyond = max(distance_to_eye - u_fog_start, 0.0) / u_fog_distance;
     float haze = 1.0 - exp(-beyond * beyond);
-    lit = mix(lit, pow(u_horizon_colour, vec3(2.2)), haze);
+    lit = mix(lit, u_haze_colour, haze);
   }
   o_colour = vec4(pow(clamp(lit, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
 }

@@ -50,5 +50,23 @@ TEST(ColourMap, DivergingColourIsCentredOnZeroAndSaturates) {
   for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(nan[c]));
 }
 
+// The tabulated map behind diverging_colour() against the exact Msh interpolation, between
+// and at the table's knots: a deck coloured from the table is the same to far below one
+// 8-bit step (1/255 = 4e-3).
+TEST(ColourMap, TabulatedDivergingColourFollowsTheExactMap) {
+  double worst = 0;
+  for (int k = 0; k <= 20000; ++k) {
+    const double t = k / 20000.0;
+    const Rgb a = diverging_colour(2 * t - 1, 1.0), b = cool_warm(t);
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(a[c] - b[c]));
+  }
+  EXPECT_LT(worst, 1e-4);  // measured 6.8e-5
+  const Rgb below = diverging_colour(-7, 1.0), above = diverging_colour(7, 1.0);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_DOUBLE_EQ(below[c], cool_warm(0)[c]);
+    EXPECT_DOUBLE_EQ(above[c], cool_warm(1)[c]);
+  }
+}
+
 }  // namespace
 }  // namespace vbi::render

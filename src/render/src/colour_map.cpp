@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace vbi::render {
 namespace {
@@ -104,8 +105,24 @@ Rgb cool_warm(double t) {
 }
 
 Rgb diverging_colour(double value, double range) {
-  if (!(range > 0)) return cool_warm(0.5);
-  return cool_warm(0.5 + 0.5 * value / range);
+  // Every deck point of every frame takes a colour: the map is tabulated once at 1,024
+  // steps (the white centre, where the Msh path turns, is a knot) and interpolated
+  // linearly; within 1e-4 of cool_warm(), under 3 % of one 8-bit step (test_colour_map).
+  constexpr int kSteps = 1024;
+  static const std::vector<Rgb> table = [] {
+    std::vector<Rgb> t(kSteps + 1);
+    for (int k = 0; k <= kSteps; ++k)
+      t[static_cast<std::size_t>(k)] = cool_warm(double(k) / kSteps);
+    return t;
+  }();
+  double t = range > 0 ? 0.5 + 0.5 * value / range : 0.5;
+  if (!(t >= 0)) t = 0;  // also catches NaN
+  t = std::min(t, 1.0) * kSteps;
+  const int k = std::min(static_cast<int>(t), kSteps - 1);
+  const double w = t - k;
+  const Rgb& a = table[static_cast<std::size_t>(k)];
+  const Rgb& b = table[static_cast<std::size_t>(k) + 1];
+  return {a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2])};
 }
 
 double lightness(const Rgb& srgb) { return xyz_to_lab(srgb_to_xyz(srgb))[0]; }

@@ -82,6 +82,14 @@ void EnginePool::give(std::string_view backend, const EngineOptions& options,
   idle_.push_back({std::string(backend), options, std::move(engine)});
 }
 
+std::shared_ptr<const void> EnginePool::shared(
+    const std::string& key, const std::function<std::shared_ptr<const void>()>& make) {
+  std::lock_guard lock(mutex_);
+  auto& slot = shared_[key];
+  if (!slot) slot = make();  // under the lock: two renderers never make the same atlas
+  return slot;
+}
+
 int EnginePool::made() const {
   std::lock_guard lock(mutex_);
   return made_;

@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 
@@ -54,10 +55,11 @@ class OsmesaEngine final : public Engine {
     gl_.glDeleteVertexArrays(3, vaos);
     GLuint buffers[] = {mesh_vbo_, mesh_ebo_, overlay_vbo_};
     gl_.glDeleteBuffers(3, buffers);
-    GLuint renderbuffers[] = {ms_colour_, ms_depth_, resolve_colour_};
-    gl_.glDeleteRenderbuffers(3, renderbuffers);
-    GLuint fbos[] = {ms_fbo_, resolve_fbo_};
-    gl_.glDeleteFramebuffers(2, fbos);
+    GLuint renderbuffers[] = {ms_colour_, ms_depth_, resolve_colour_, background_colour_,
+                              background_depth_};
+    gl_.glDeleteRenderbuffers(5, renderbuffers);
+    GLuint fbos[] = {ms_fbo_, resolve_fbo_, background_fbo_};
+    gl_.glDeleteFramebuffers(3, fbos);
     if (glyph_texture_ != 0) gl_.glDeleteTextures(1, &glyph_texture_);
   }
 
@@ -82,83 +84,53 @@ class OsmesaEngine final : public Engine {
 
   void draw(const DrawList& list) override {
     context_.make_current();
-    gl_.glBindFramebuffer(GL_FRAMEBUFFER, samples_ > 1 ? ms_fbo_ : resolve_fbo_);
-    gl_.glViewport(0, 0, width_, height_);
-    gl_.glDisable(GL_BLEND);
-    gl_.glDepthMask(GL_TRUE);
-    gl_.glClearColor(0, 0, 0, 1);
-    gl_.glClearDepth(1.0);
-    gl_.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
+    const GLuint target = samples_ > 1 ? ms_fbo_ : resolve_fbo_;
     const Eigen::Matrix4f view_projection = list.projection * list.view;
-    const auto& light = list.lighting;
-
+    const auto& mesh = list.mesh;
+    const std::size_t n = mesh.indices.size();
+    const std::size_t solid = std::min(mesh.solid_begin, n);
+    const std::size_t background = std::min({mesh.background_end, solid, n});
     // The 3D scene only where the overlays leave it visible (the strip is opaque).
     const bool scissor = list.scene_rows > 0 && list.scene_rows < height_;
-    if (scissor) {
-      gl_.glEnable(GL_SCISSOR_TEST);
-      gl_.glScissor(0, height_ - list.scene_rows, width_, list.scene_rows);
-    }
 
-    // Lit geometry.
-    gl_.glEnable(GL_DEPTH_TEST);
-    gl_.glDepthFunc(GL_LESS);
-    gl_.glDepthMask(GL_TRUE);
-    gl_.glDisable(GL_CULL_FACE);  // some surfaces (slab edges, water) are open: light both sides
-    if (!list.mesh.indices.empty()) {
-      gl_.glUseProgram(mesh_program_);
-      gl_.glUniformMatrix4fv(uniform(gl_, mesh_program_, "u_view_projection"), 1, GL_FALSE,
-                             view_projection.data());
-      set3(gl_, mesh_program_, "u_camera_position", list.camera_position);
-      set3(gl_, mesh_program_, "u_sun_direction", light.sun_direction);
-      set3(gl_, mesh_program_, "u_sun_colour", light.sun_colour);
-      set3(gl_, mesh_program_, "u_sky_ambient", light.sky_ambient);
-      set3(gl_, mesh_program_, "u_ground_ambient", light.ground_ambient);
-      set3(gl_, mesh_program_, "u_horizon_colour", light.horizon_colour);
-      gl_.glUniform1f(uniform(gl_, mesh_program_, "u_fog_start"), light.fog_start);
-      gl_.glUniform1f(uniform(gl_, mesh_program_, "u_fog_distance"), light.fog_distance);
-      gl_.glBindVertexArray(mesh_vao_);
-      gl_.glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
-      gl_.glBufferData(GL_ARRAY_BUFFER,
-                       static_cast<GLsizeiptr>(list.mesh.vertices.size() * sizeof(MeshVertex)),
-                       list.mesh.vertices.data(), GL_STREAM_DRAW);
-      gl_.glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo_);
-      gl_.glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                       static_cast<GLsizeiptr>(list.mesh.indices.size() * sizeof(std::uint32_t)),
-                       list.mesh.indices.data(), GL_STREAM_DRAW);
-      // Open surfaces from both sides, then the closed solids without their back faces:
-      // hidden behind their own front faces, they would only cost rasterisation (about a
-      // third of the arch frame's draw at 4x MSAA, measured in bench/render).
-      const std::size_t n = list.mesh.indices.size();
-      const std::size_t solid = std::min(list.mesh.solid_begin, n);
-      if (solid > 0)
-        gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(solid), GL_UNSIGNED_INT, nullptr);
-      if (solid < n) {
-        gl_.glEnable(GL_CULL_FACE);
-        gl_.glFrontFace(GL_CCW);
-        gl_.glCullFace(GL_BACK);
-        gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(n - solid), GL_UNSIGNED_INT,
-                           reinterpret_cast<const void*>(solid * sizeof(std::uint32_t)));
-        gl_.glDisable(GL_CULL_FACE);
+    gl_.glDisable(GL_BLEND);
+    gl_.glDisable(GL_SCISSOR_TEST);
+    gl_.glDisable(GL_CULL_FACE);  // open surfaces (slab edges, water): light both sides
+    gl_.glViewport(0, 0, width_, height_);
+    if (n > 0) upload_mesh(list, view_projection);
+    if (background > 0) {
+      // The static background (water, roads) and the sky, drawn once for this camera and
+      // light and copied in since: the copy of the multisample colour and depth costs less
+      // than clearing them and shading half the frame's water again.
+      const std::uint64_t key = background_key(list, view_projection, background);
+      if (background_fbo_ == 0 || key != background_key_) {
+        if (background_fbo_ == 0) create_background_framebuffer();
+        gl_.glBindFramebuffer(GL_FRAMEBUFFER, background_fbo_);
+        clear_and_scissor(scissor, list.scene_rows);
+        draw_range(0, background, false);
+        draw_sky(list, view_projection);
+        if (scissor) gl_.glDisable(GL_SCISSOR_TEST);
+        background_key_ = key;
       }
+      gl_.glBindFramebuffer(GL_READ_FRAMEBUFFER, background_fbo_);
+      gl_.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+      gl_.glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_,
+                            GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+      gl_.glBindFramebuffer(GL_FRAMEBUFFER, target);
+      if (scissor) {
+        gl_.glEnable(GL_SCISSOR_TEST);
+        gl_.glScissor(0, height_ - list.scene_rows, width_, list.scene_rows);
+      }
+      draw_range(background, solid, false);
+      draw_range(solid, n, true);
+    } else {
+      gl_.glBindFramebuffer(GL_FRAMEBUFFER, target);
+      clear_and_scissor(scissor, list.scene_rows);
+      draw_range(0, solid, false);
+      draw_range(solid, n, true);
+      // Sky after the geometry, where the depth buffer is still clear (see draw_sky).
+      draw_sky(list, view_projection);
     }
-
-    // Sky: a full-screen triangle at the far plane (depth 1), drawn after the geometry
-    // where the depth buffer is still clear, so llvmpipe's early depth test skips its
-    // shader under the water and the bridge (most of a wide shot). The samples it covers
-    // get the colour they got when it was drawn first, behind everything.
-    gl_.glEnable(GL_DEPTH_TEST);
-    gl_.glDepthFunc(GL_LEQUAL);
-    gl_.glDepthMask(GL_FALSE);
-    gl_.glUseProgram(sky_program_);
-    const Eigen::Matrix4f inverse = view_projection.inverse();
-    gl_.glUniformMatrix4fv(uniform(gl_, sky_program_, "u_inverse_view_projection"), 1, GL_FALSE,
-                           inverse.data());
-    set3(gl_, sky_program_, "u_zenith_colour", light.zenith_colour);
-    set3(gl_, sky_program_, "u_horizon_colour", light.horizon_colour);
-    set3(gl_, sky_program_, "u_sun_direction", light.sun_direction);
-    gl_.glBindVertexArray(sky_vao_);
-    gl_.glDrawArrays(GL_TRIANGLES, 0, 3);
 
     if (scissor) gl_.glDisable(GL_SCISSOR_TEST);
 
@@ -193,6 +165,132 @@ class OsmesaEngine final : public Engine {
     const GLenum error = gl_.glGetError();
     context_.release();
     if (error != GL_NO_ERROR) throw Error(fmt::format("OpenGL error 0x{:x} while drawing", error));
+  }
+
+  void clear_and_scissor(bool scissor, int scene_rows) {
+    gl_.glDisable(GL_SCISSOR_TEST);
+    gl_.glDepthMask(GL_TRUE);
+    gl_.glClearColor(0, 0, 0, 1);
+    gl_.glClearDepth(1.0);
+    gl_.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (scissor) {
+      gl_.glEnable(GL_SCISSOR_TEST);
+      gl_.glScissor(0, height_ - scene_rows, width_, scene_rows);
+    }
+  }
+
+  /// The mesh program's uniforms and the frame's vertices and indices.
+  void upload_mesh(const DrawList& list, const Eigen::Matrix4f& view_projection) {
+    const auto& light = list.lighting;
+    gl_.glUseProgram(mesh_program_);
+    gl_.glUniformMatrix4fv(uniform(gl_, mesh_program_, "u_view_projection"), 1, GL_FALSE,
+                           view_projection.data());
+    set3(gl_, mesh_program_, "u_camera_position", list.camera_position);
+    set3(gl_, mesh_program_, "u_sun_direction", light.sun_direction);
+    set3(gl_, mesh_program_, "u_sun_colour", light.sun_colour);
+    set3(gl_, mesh_program_, "u_sky_ambient", light.sky_ambient);
+    set3(gl_, mesh_program_, "u_ground_ambient", light.ground_ambient);
+    // The haze colour in linear light (sRGB decoded with gamma 2.2, as the shader does).
+    set3(gl_, mesh_program_, "u_haze_colour",
+         light.horizon_colour.unaryExpr([](float c) { return std::pow(c, 2.2f); }));
+    gl_.glUniform1f(uniform(gl_, mesh_program_, "u_fog_start"), light.fog_start);
+    gl_.glUniform1f(uniform(gl_, mesh_program_, "u_fog_distance"), light.fog_distance);
+    gl_.glBindVertexArray(mesh_vao_);
+    gl_.glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+    gl_.glBufferData(GL_ARRAY_BUFFER,
+                     static_cast<GLsizeiptr>(list.mesh.vertices.size() * sizeof(MeshVertex)),
+                     list.mesh.vertices.data(), GL_STREAM_DRAW);
+    gl_.glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo_);
+    gl_.glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                     static_cast<GLsizeiptr>(list.mesh.indices.size() * sizeof(std::uint32_t)),
+                     list.mesh.indices.data(), GL_STREAM_DRAW);
+  }
+
+  /// Triangles [begin, end) of the uploaded mesh, depth-tested; closed solids (`cull`)
+  /// without their back faces: hidden behind their own front faces, they would only cost
+  /// rasterisation (about a third of the arch frame's draw at 4x MSAA, bench/render).
+  void draw_range(std::size_t begin, std::size_t end, bool cull) {
+    if (end <= begin) return;
+    gl_.glUseProgram(mesh_program_);
+    gl_.glBindVertexArray(mesh_vao_);
+    gl_.glEnable(GL_DEPTH_TEST);
+    gl_.glDepthFunc(GL_LESS);
+    gl_.glDepthMask(GL_TRUE);
+    if (cull) {
+      gl_.glEnable(GL_CULL_FACE);
+      gl_.glFrontFace(GL_CCW);
+      gl_.glCullFace(GL_BACK);
+    }
+    gl_.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(end - begin), GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(begin * sizeof(std::uint32_t)));
+    if (cull) gl_.glDisable(GL_CULL_FACE);
+  }
+
+  /// Sky: a full-screen triangle at the far plane (depth 1), drawn after the geometry
+  /// where the depth buffer is still clear, so llvmpipe's early depth test skips its
+  /// shader under the water and the bridge (most of a wide shot). The samples it covers
+  /// get the colour they got when it was drawn first, behind everything.
+  void draw_sky(const DrawList& list, const Eigen::Matrix4f& view_projection) {
+    const auto& light = list.lighting;
+    gl_.glEnable(GL_DEPTH_TEST);
+    gl_.glDepthFunc(GL_LEQUAL);
+    gl_.glDepthMask(GL_FALSE);
+    gl_.glUseProgram(sky_program_);
+    const Eigen::Matrix4f inverse = view_projection.inverse();
+    gl_.glUniformMatrix4fv(uniform(gl_, sky_program_, "u_inverse_view_projection"), 1, GL_FALSE,
+                           inverse.data());
+    set3(gl_, sky_program_, "u_zenith_colour", light.zenith_colour);
+    set3(gl_, sky_program_, "u_horizon_colour", light.horizon_colour);
+    set3(gl_, sky_program_, "u_sun_direction", light.sun_direction);
+    gl_.glBindVertexArray(sky_vao_);
+    gl_.glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  /// Everything the background picture depends on: the camera, the light, the scissor and
+  /// the background's own triangles and vertices (FNV-1a, 64 bits, over their bytes).
+  static std::uint64_t background_key(const DrawList& list, const Eigen::Matrix4f& vp,
+                                      std::size_t background) {
+    std::uint64_t h = 14695981039346656037ull;
+    auto add = [&h](const void* data, std::size_t bytes) {
+      const auto* p = static_cast<const unsigned char*>(data);
+      for (std::size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 1099511628211ull;
+    };
+    add(vp.data(), sizeof(float) * 16);
+    add(list.camera_position.data(), sizeof(float) * 3);
+    const auto& l = list.lighting;
+    for (const auto* v : {&l.sun_direction, &l.sun_colour, &l.sky_ambient, &l.ground_ambient,
+                          &l.zenith_colour, &l.horizon_colour})
+      add(v->data(), sizeof(float) * 3);
+    add(&l.fog_start, sizeof(float));
+    add(&l.fog_distance, sizeof(float));
+    add(&list.scene_rows, sizeof(int));
+    std::uint32_t last = 0;
+    for (std::size_t k = 0; k < background; ++k) last = std::max(last, list.mesh.indices[k]);
+    add(list.mesh.indices.data(), background * sizeof(std::uint32_t));
+    add(list.mesh.vertices.data(),
+        std::min<std::size_t>(last + 1, list.mesh.vertices.size()) * sizeof(MeshVertex));
+    return h;
+  }
+
+  void create_background_framebuffer() {
+    gl_.glGenFramebuffers(1, &background_fbo_);
+    gl_.glGenRenderbuffers(1, &background_colour_);
+    gl_.glGenRenderbuffers(1, &background_depth_);
+    auto storage = [&](GLuint rb, GLenum format) {
+      gl_.glBindRenderbuffer(GL_RENDERBUFFER, rb);
+      if (samples_ > 1)
+        gl_.glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, format, width_, height_);
+      else
+        gl_.glRenderbufferStorage(GL_RENDERBUFFER, format, width_, height_);
+    };
+    storage(background_colour_, GL_RGBA8);
+    storage(background_depth_, GL_DEPTH_COMPONENT24);
+    gl_.glBindFramebuffer(GL_FRAMEBUFFER, background_fbo_);
+    gl_.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                  background_colour_);
+    gl_.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                  background_depth_);
+    check_framebuffer(gl_, "background");
   }
 
   Image read_back() override {
@@ -297,6 +395,8 @@ class OsmesaEngine final : public Engine {
   GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ebo_ = 0, sky_vao_ = 0, overlay_vao_ = 0,
          overlay_vbo_ = 0;
   GLuint glyph_texture_ = 0;
+  GLuint background_fbo_ = 0, background_colour_ = 0, background_depth_ = 0;
+  std::uint64_t background_key_ = 0;
 };
 
 }  // namespace

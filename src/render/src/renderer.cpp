@@ -232,7 +232,7 @@ struct Renderer::Impl {
   double vehicle_amplification = 1;
   double colour_range = 0;
   std::unique_ptr<Engine> engine;
-  std::unique_ptr<FontAtlas> font;
+  std::shared_ptr<const FontAtlas> font;
   SceneExtent extent;
   double size = 1;  // m, model diagonal
   double water_z = 0;
@@ -283,8 +283,10 @@ struct Renderer::Impl {
   void add_approaches(Mesh& mesh) const;
   /// Everything a view draws of this frame's deformed shape (deform_* first): open surfaces,
   /// then from mesh.solid_begin the closed solids; without the probe marker.
+  /// With `static_background` the water and the approaches are marked as the background
+  /// (Mesh::background_end) that the engine may keep from one frame to the next.
   void add_scene(Mesh& mesh, const FrameState& frame, const std::vector<ViewScale>& views,
-                 const Eigen::Matrix4d& view_projection) const;
+                 const Eigen::Matrix4d& view_projection, bool static_background) const;
   void add_vehicle(Mesh& mesh, const VehicleFrame& v, const Eigen::VectorXd& u) const;
   void add_probe(Mesh& mesh, const FrameState& frame, const Camera& camera);
   /// Where the overlays go (px): margins, the strip under the 3D view, the inset.
@@ -381,7 +383,12 @@ Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSetting
   // (by the width too: a short, wide side-by-side panel keeps the text of a 16:9 frame).
   const double text_height = std::max<double>(m.settings.height, m.settings.width * 9.0 / 16.0);
   const int pixel_size = std::clamp(static_cast<int>(std::lround(text_height / 32.0)), 9, 48);
-  m.font = std::make_unique<FontAtlas>(font_file(), pixel_size);
+  auto make_font = [pixel_size]() -> std::shared_ptr<const void> {
+    return std::make_shared<const FontAtlas>(font_file(), pixel_size);
+  };
+  m.font = pool ? std::static_pointer_cast<const FontAtlas>(
+                      pool->shared(fmt::format("font {}", pixel_size), make_font))
+                : std::static_pointer_cast<const FontAtlas>(make_font());
   m.engine->set_glyph_texture(m.font->texture());
 }
 
@@ -887,11 +894,13 @@ void Renderer::Impl::add_deck(Mesh& mesh, const std::vector<ViewScale>& views) c
 
 void Renderer::Impl::add_scene(Mesh& mesh, const FrameState& frame,
                                const std::vector<ViewScale>& views,
-                               const Eigen::Matrix4d& view_projection) const {
+                               const Eigen::Matrix4d& view_projection,
+                               bool static_background) const {
   add_water(mesh);
+  add_approaches(mesh);
+  if (static_background) mesh.background_end = mesh.indices.size();
   add_deck(mesh, views);
   mesh.solid_begin = mesh.indices.size();
-  add_approaches(mesh);
   add_members(mesh, views, frustum_planes(view_projection));
   for (const auto& v : frame.vehicles) add_vehicle(mesh, v, frame.bridge_displacement);
 }
@@ -1423,30 +1432,35 @@ namespace {
 /// the picture is the same, and llvmpipe no longer transforms, clips and sets them up (a
 /// close-up sees a few metres of a 400 m deck). Vertices stay; only indices go.
 void cull_triangles(Mesh& mesh, const Eigen::Matrix4d& view_projection) {
-  const Eigen::Matrix4f vp = view_projection.cast<float>();
+  // Rows x, y, z and w of the matrix, in plain floats (a tight loop over every vertex).
+  float r[4][4];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) r[i][j] = static_cast<float>(view_projection(i, j));
   std::vector<std::uint8_t> outside(mesh.vertices.size());
   for (std::size_t k = 0; k < mesh.vertices.size(); ++k) {
-    const auto& p = mesh.vertices[k].position;
-    const Eigen::Vector4f c = vp * Eigen::Vector4f(p[0], p[1], p[2], 1.0f);
+    const float* p = mesh.vertices[k].position;
+    float c[4];
+    for (int i = 0; i < 4; ++i) c[i] = r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2] + r[i][3];
     // A margin of 0.1 % of w keeps triangles touching an edge despite float rounding.
-    const float w = c.w() + 1e-3f * std::abs(c.w());
-    std::uint8_t code = 0;
-    for (int i = 0; i < 3; ++i) {
-      if (c[i] < -w) code |= static_cast<std::uint8_t>(1u << (2 * i));
-      if (c[i] > w) code |= static_cast<std::uint8_t>(2u << (2 * i));
-    }
-    outside[k] = code;
+    const float w = c[3] + 1e-3f * std::abs(c[3]);
+    outside[k] = static_cast<std::uint8_t>((c[0] < -w) | (c[0] > w) << 1 | (c[1] < -w) << 2 |
+                                           (c[1] > w) << 3 | (c[2] < -w) << 4 | (c[2] > w) << 5);
   }
   auto& idx = mesh.indices;
-  std::size_t kept = 0, solid_begin = mesh.solid_begin;
-  for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
-    if (t == mesh.solid_begin) solid_begin = kept;
+  const std::size_t n = idx.size();
+  // The markers into the index list move with the triangles kept before them.
+  std::size_t solid = std::min(mesh.solid_begin, n), background = std::min(mesh.background_end, n);
+  std::size_t kept = 0, solid_kept = 0, background_kept = 0;
+  for (std::size_t t = 0; t + 2 < n; t += 3) {
+    if (t == solid) solid_kept = kept;
+    if (t == background) background_kept = kept;
     if ((outside[idx[t]] & outside[idx[t + 1]] & outside[idx[t + 2]]) != 0) continue;
     idx[kept] = idx[t], idx[kept + 1] = idx[t + 1], idx[kept + 2] = idx[t + 2];
     kept += 3;
   }
-  if (mesh.solid_begin >= idx.size()) solid_begin = std::min(mesh.solid_begin, kept);
-  mesh.solid_begin = solid_begin;
+  const std::size_t none = static_cast<std::size_t>(-1);  // Mesh's "no solids"
+  mesh.solid_begin = mesh.solid_begin == none ? none : (solid < n ? solid_kept : kept);
+  mesh.background_end = background < n ? background_kept : kept;
   idx.resize(kept);
 }
 
@@ -1473,7 +1487,12 @@ DrawList Renderer::build(const FrameState& frame) {
   // of detail (the wide shot does not draw the close-up's quarter-point rows).
   m.deform_deck(frame.bridge_displacement);
   m.deform_members(frame.bridge_displacement);
-  m.add_scene(list.mesh, frame, {view_scale(camera, view_h)}, unsqueezed);
+  // A camera that does not move (no path, a preset that frames the bridge, not the vehicle)
+  // sees the same water and roads in every frame: the engine keeps their picture.
+  const bool fixed_camera =
+      m.settings.camera_path.empty() &&
+      (m.settings.camera == "three-quarter" || m.settings.camera == "elevation");
+  m.add_scene(list.mesh, frame, {view_scale(camera, view_h)}, unsqueezed, fixed_camera);
   m.inset_list.reset();
   if (m.inset_engine && !frame.vehicles.empty()) {
     // The picture-in-picture: the same deformed geometry from the truck close-up, without
@@ -1482,7 +1501,7 @@ DrawList Renderer::build(const FrameState& frame) {
     const Camera c = m.camera_for("truck-close-up", frame, ia);
     const Eigen::Matrix4d vp = c.projection(ia) * c.view();
     DrawList& in = m.inset_list.emplace();
-    m.add_scene(in.mesh, frame, {view_scale(c, m.inset_engine->height())}, vp);
+    m.add_scene(in.mesh, frame, {view_scale(c, m.inset_engine->height())}, vp, false);
     cull_triangles(in.mesh, vp);
     in.view = c.view().cast<float>();
     in.projection = c.projection(ia).cast<float>();

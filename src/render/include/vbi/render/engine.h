@@ -6,6 +6,8 @@
 // and "null" (draws nothing, for fast tests of everything around the GPU).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -31,6 +33,12 @@ struct Mesh {
   /// visible and the engine culls them. Before it, open surfaces (water, deck slab) are
   /// drawn from both sides. Clamped to indices.size(); by default there are no solids.
   std::size_t solid_begin = static_cast<std::size_t>(-1);
+  /// Index position before which the triangles are a static background (water, approach
+  /// roads; drawn from both sides, before solid_begin), and the vertices they use come
+  /// first. The engine draws them and the sky once and copies that picture (colour and
+  /// depth) into later frames while the background, the camera and the light stay the
+  /// same; 0 = none.
+  std::size_t background_end = 0;
   std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
@@ -112,6 +120,11 @@ class EnginePool {
   void give(std::string_view backend, const EngineOptions& options, std::unique_ptr<Engine> engine);
   /// Engines made by take() so far (for tests).
   int made() const;
+  /// Something immutable the job's renderers share, made by `make` on the first request
+  /// for `key` (the overlay font atlas of a size: FreeType rasterises it in about as long
+  /// as a frame's draw, and there is a renderer per still, poster and worker).
+  std::shared_ptr<const void> shared(const std::string& key,
+                                     const std::function<std::shared_ptr<const void>()>& make);
 
  private:
   struct Idle {
@@ -122,6 +135,7 @@ class EnginePool {
   mutable std::mutex mutex_;
   std::vector<Idle> idle_;
   int made_ = 0;
+  std::map<std::string, std::shared_ptr<const void>> shared_;
 };
 
 /// Throws what make_engine() would when `backend` cannot start on this machine (for

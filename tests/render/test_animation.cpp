@@ -111,5 +111,46 @@ TEST(Animation, FfmpegAssemblesFramesUnderAFolderWithPercentAndColon) {
   EXPECT_GT(fs::file_size(dir / "out%s" / "a.mp4"), 100u);
 }
 
+// The streaming encoder: frames handed over in memory make the same outputs as files would,
+// and a failure or a missing ffmpeg leaves nothing behind.
+TEST(AnimationEncoder, FramesFromMemoryMakeMp4AndPreview) {
+  if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not installed";
+  const auto dir = fs::path(VBI_TEST_BINARY_DIR) / "test-render-scratch" / "encoder";
+  fs::remove_all(dir);
+  {
+    AnimationEncoder e(10, 33, 21, dir / "a.mp4", dir / "a.webp");  // odd size, as above
+    ASSERT_TRUE(e.active());
+    for (int k = 0; k < 6; ++k) e.add(Image(33, 21, static_cast<std::uint8_t>(40 * k), 90, 160));
+    EXPECT_THROW(e.add(Image(32, 21)), Error);  // another size is refused
+    const auto r = e.finish();
+    ASSERT_TRUE(r.made) << r.notice;
+  }
+  EXPECT_GT(fs::file_size(dir / "a.mp4"), 100u);
+  EXPECT_GT(fs::file_size(dir / "a.webp"), 20u);
+  int leftovers = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().front() == '.') ++leftovers;
+  EXPECT_EQ(leftovers, 0);  // no temporaries or logs
+  // No frames: ffmpeg has nothing to encode, and nothing is written.
+  AnimationEncoder none(10, 16, 16, dir / "b.mp4", {});
+  EXPECT_FALSE(none.finish().made);
+  EXPECT_FALSE(fs::exists(dir / "b.mp4"));
+}
+
+TEST(AnimationEncoder, WithoutFfmpegItIsInactiveWithANotice) {
+  const auto dir = fs::path(VBI_TEST_BINARY_DIR) / "test-render-scratch" / "encoder-none";
+  fs::remove_all(dir);
+  PathGuard path("/nonexistent-vbi-test");
+  AnimationEncoder e(25, 16, 16, dir / "a.mp4", dir / "a.webp");
+  EXPECT_FALSE(e.active());
+  e.add(Image(16, 16));  // does nothing
+  const auto r = e.finish();
+  EXPECT_FALSE(r.made);
+  EXPECT_NE(r.notice.find("ffmpeg not found"), std::string::npos) << r.notice;
+  EXPECT_FALSE(fs::exists(dir / "a.mp4"));
+  EXPECT_THROW(AnimationEncoder(0, 16, 16, dir / "a.mp4", {}), InputError);
+  EXPECT_THROW(AnimationEncoder(25, 16, 16, dir / "a.mp4", dir / "a.png"), InputError);
+}
+
 }  // namespace
 }  // namespace vbi::render

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 
 #include "scenes.h"
@@ -132,6 +133,59 @@ TEST(Renderer, NullBackendDrawsBridgeVehicleAndOverlay) {
   EXPECT_GT(bare.last_triangles, 1000u);
   EXPECT_GT(with_vehicle.last_triangles, bare.last_triangles);  // the vehicle adds geometry
   EXPECT_GT(with_vehicle.last_overlay_vertices, 100u);          // text and colour bar
+}
+
+// The engine culls the back faces of everything from Mesh::solid_begin on, so each of
+// those triangles must run counter-clockwise seen from outside: its winding normal points
+// the way its vertices' (outward) normals do. Left-handed section frames (the tyres, the
+// probe marker) and the start caps of sweeps are wound this way too; the picture would
+// lose their faces otherwise.
+TEST(Renderer, SolidsAreWoundCounterClockwiseSeenFromOutside) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  auto f = make_frame(scene, car, 20, -2, 1, 0.02, 0.005, car.dofs(-0.01, 0.002, 0.001));
+  f.probe_name = "midspan";
+  f.probe_xy = Eigen::Vector2d(20, scene.deck.lines.front().y);
+  for (const char* camera : {"three-quarter", "tracking", "truck-close-up"}) {
+    auto s = null_settings();
+    s.camera = camera;
+    Renderer r(scene.model, scene.deck, s, 10);
+    const DrawList list = r.build(f);
+    const auto& m = list.mesh;
+    ASSERT_LT(m.solid_begin, m.indices.size()) << camera;
+    long checked = 0, inward = 0;
+    for (std::size_t t = m.solid_begin; t + 2 < m.indices.size(); t += 3) {
+      Eigen::Vector3f p[3], n = Eigen::Vector3f::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const auto& v = m.vertices[m.indices[t + k]];
+        p[k] = Eigen::Vector3f(v.position[0], v.position[1], v.position[2]);
+        n += Eigen::Vector3f(v.normal[0], v.normal[1], v.normal[2]);
+      }
+      const Eigen::Vector3f face = (p[1] - p[0]).cross(p[2] - p[0]);
+      if (face.norm() < 1e-9f) continue;  // degenerate: no fragment either way
+      ++checked;
+      if (face.dot(n) <= 0) ++inward;
+    }
+    EXPECT_GT(checked, 500) << camera;
+    EXPECT_EQ(inward, 0) << camera << ": " << inward << " of " << checked << " wound inward";
+  }
+}
+
+// A fixed camera marks the water and roads as the background the engine may keep; one
+// that follows the vehicle does not, and every frame draws them.
+TEST(Renderer, OnlyAFixedCameraMarksAStaticBackground) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  const auto f = make_frame(scene, car, 20, -2, 1, 0.02, 0.005, car.dofs(-0.01, 0.002, 0.001));
+  auto s = null_settings();
+  s.camera = "three-quarter";
+  Renderer wide(scene.model, scene.deck, s, 10);
+  const auto a = wide.build(f).mesh;
+  EXPECT_GT(a.background_end, 0u);
+  EXPECT_LE(a.background_end, a.solid_begin);
+  s.camera = "tracking";
+  Renderer tracking(scene.model, scene.deck, s, 10);
+  EXPECT_EQ(tracking.build(f).mesh.background_end, 0u);
 }
 
 TEST(Renderer, VehicleBodyBouncesWithTheVehicleFactor) {

@@ -267,5 +267,36 @@ TEST(Golden, EngineFromAPoolDrawsTheSameBytesAsAFreshOne) {
   EXPECT_EQ(second.render(f).rgba, fresh.rgba);
 }
 
+// A fixed camera's water, roads and sky are drawn once and copied into later frames
+// (Mesh::background_end): every frame must still be exactly what a fresh engine draws, and
+// another camera or light must not see the kept picture.
+TEST(Golden, KeptBackgroundDrawsTheSameBytesAsAFreshEngine) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  const auto wide = settings(160, 90, "three-quarter");
+  const auto f1 = make_frame(scene, car, 12, -2, 1, 0.02, 0.01, car.dofs(-0.012, 0.002, 0.001));
+  const auto f2 = make_frame(scene, car, 28, -2, 1, -0.01, 0.02, car.dofs(0.004, -0.001, 0.0));
+  Image fresh2, fresh_close;
+  {
+    Renderer r(scene.model, scene.deck, wide, 50);
+    fresh2 = r.render(f2);
+  }
+  auto close = settings(160, 90, "elevation");
+  {
+    Renderer r(scene.model, scene.deck, close, 50);
+    fresh_close = r.render(f1);
+  }
+  EnginePool pool;
+  {
+    Renderer kept(scene.model, scene.deck, wide, 50, &pool);
+    const Image first = kept.render(f1);           // draws the background
+    EXPECT_EQ(kept.render(f2).rgba, fresh2.rgba);  // copies it
+    EXPECT_NE(first.rgba, fresh2.rgba);            // (the frames do differ)
+  }
+  Renderer other(scene.model, scene.deck, close, 50, &pool);
+  EXPECT_EQ(pool.made(), 1);
+  EXPECT_EQ(other.render(f1).rgba, fresh_close.rgba);
+}
+
 }  // namespace
 }  // namespace vbi::render

@@ -47,6 +47,27 @@ TEST(Png, RoundTripIsLossless) {
   EXPECT_EQ(files, 1);
 }
 
+TEST(Png, OpaqueImagesAreStoredAsRgbAndReadBackTheSame) {
+  // Every alpha 255: the file holds RGB (colour type 2 in the IHDR chunk, byte 25) and is
+  // read back as the same RGBA bytes.
+  const auto dir = scratch("png-rgb");
+  Image img = pattern(41, 19);
+  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+  write_png(dir / "opaque.png", img);
+  EXPECT_EQ(read_png(dir / "opaque.png").rgba, img.rgba);
+  std::ifstream in(dir / "opaque.png", std::ios::binary);
+  std::vector<char> head(26);
+  in.read(head.data(), 26);
+  EXPECT_EQ(head[25], 2);
+  // One translucent pixel keeps the alpha channel (colour type 6).
+  img.rgba[3] = 254;
+  write_png(dir / "translucent.png", img);
+  EXPECT_EQ(read_png(dir / "translucent.png").rgba, img.rgba);
+  std::ifstream in2(dir / "translucent.png", std::ios::binary);
+  in2.read(head.data(), 26);
+  EXPECT_EQ(head[25], 6);
+}
+
 TEST(Png, WritesIntoNewFolders) {
   const auto dir = scratch("png-folders");
   write_png(dir / "x" / "y" / "b.png", pattern(4, 4));

@@ -34,13 +34,20 @@ bool encode(std::FILE* file, const Image& image, png_bytep* rows, char* message)
   // Frames are many and large, and ffmpeg reads them once: favour speed. Measured on the
   // arch study's 960x540 frame (bench_render BM_ArchPng, CPU per frame): level 3 with the
   // Sub and Up filters tried per row 11.0 ms, 138 kB; level 1 with Sub alone 7.5 ms,
-  // 153 kB; level 1 with Up 8.1 ms, 159 kB; Z_RLE 9.9 ms, 241 kB.
+  // 153 kB; level 1 with Up 8.1 ms, 159 kB; Z_RLE 9.9 ms, 241 kB; RGB (below) at level 1 with
+  // Sub 6.7 ms, 135 kB.
   png_set_compression_level(png, 1);
   png_set_filter(png, 0, PNG_FILTER_SUB);
+  // An opaque image (every rendered frame) is stored as RGB: a quarter fewer bytes to
+  // filter and deflate (libpng drops the filler byte of each pixel as it writes).
+  bool opaque = true;
+  for (std::size_t i = 3; i < image.rgba.size() && opaque; i += 4) opaque = image.rgba[i] == 255;
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
-               static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
+               static_cast<png_uint_32>(image.height), 8,
+               opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
+  if (opaque) png_set_filler(png, 0, PNG_FILLER_AFTER);
   png_write_image(png, rows);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);

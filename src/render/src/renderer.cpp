@@ -246,6 +246,7 @@ struct Renderer::Impl {
   /// quarter points; and the distance along X to the nearest coarser station before it.
   std::vector<int> station_level;
   std::vector<double> station_spacing;
+  std::vector<int> station_coarser;       // the coarser station before (its index), -1 for none
   std::vector<Eigen::Vector3d> deck_top;  // undeformed road surface points
   std::vector<fem::DeckPointWeights> deck_weights;
 
@@ -266,6 +267,8 @@ struct Renderer::Impl {
   struct ViewScale {
     Eigen::Vector3d eye;
     double pixels_per_radian;
+    Eigen::Matrix4d view_projection;  ///< world -> clip of the view's 3D area
+    double half_width_px, half_height_px;
   };
   /// The view volume's six planes (a x + b y + c z + d >= 0 inside, unit normals), from a
   /// world -> clip matrix.
@@ -441,12 +444,15 @@ void Renderer::Impl::prepare_deck() {
   }
   for (std::size_t r = 0; r < stations.size(); ++r) {
     double spacing = 0;
+    int coarser = -1;
     for (std::size_t q = r; q-- > 0;)
       if (station_level[q] < station_level[r]) {
         spacing = stations[r] - stations[q];
+        coarser = static_cast<int>(q);
         break;
       }
     station_spacing.push_back(spacing);
+    station_coarser.push_back(coarser);
   }
   // Lateral positions: the slab edges, each line, and midpoints between lines.
   double y_mid = 0;
@@ -798,18 +804,31 @@ void Renderer::Impl::add_deck(Mesh& mesh, const std::vector<ViewScale>& views) c
   // so with MSAA); a close-up near the truck keeps all of them. Left out, a row's shape
   // and colour are the linear blend of its neighbours: the cubic's departure from its
   // chord over an element (about 1 m) at x1000 is a fraction of a millimetre.
+  // The distance is measured on the screen, between the two rows' middles as projected:
+  // a view along the deck (the truck close-up) sees rows foreshortened, a few 0.25 m steps
+  // within a pixel, where the distance from the eye alone would keep them all. Where a row
+  // cannot be projected (at or behind the eye) it is kept.
   constexpr double kDeckRowPixels = 2.5;
+  auto screen_px = [](const ViewScale& view, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector4d ca = view.view_projection * a.homogeneous();
+    const Eigen::Vector4d cb = view.view_projection * b.homogeneous();
+    if (ca.w() <= 1e-6 || cb.w() <= 1e-6) return std::numeric_limits<double>::infinity();
+    const double dx = (ca.x() / ca.w() - cb.x() / cb.w()) * view.half_width_px;
+    const double dy = (ca.y() / ca.w() - cb.y() / cb.w()) * view.half_height_px;
+    return std::hypot(dx, dy);
+  };
   std::vector<int> drawn;
   drawn.reserve(stations.size());
   for (int r = 0; r < rows; ++r) {
-    bool keep = station_level[static_cast<std::size_t>(r)] == 0 || views.empty();
+    const auto sr = static_cast<std::size_t>(r);
+    bool keep = station_level[sr] == 0 || views.empty() || station_coarser[sr] < 0;
     if (!keep) {
       const Eigen::Vector3d& p = top[static_cast<std::size_t>(r * cols + cols / 2)];
-      double px_per_m = 0;
-      for (const auto& view : views)
-        px_per_m =
-            std::max(px_per_m, view.pixels_per_radian / std::max((view.eye - p).norm(), 1e-6));
-      keep = px_per_m * station_spacing[static_cast<std::size_t>(r)] >= kDeckRowPixels;
+      const Eigen::Vector3d& q =
+          top[static_cast<std::size_t>(station_coarser[sr] * cols + cols / 2)];
+      double px = 0;
+      for (const auto& view : views) px = std::max(px, screen_px(view, p, q));
+      keep = px >= kDeckRowPixels;
     }
     if (keep) drawn.push_back(r);
   }
@@ -1478,9 +1497,10 @@ DrawList Renderer::build(const FrameState& frame) {
   const double aspect = W / view_h;
   const Camera camera = m.camera_for("", frame, aspect);
   const Eigen::Matrix4d unsqueezed = camera.projection(aspect) * camera.view();
-  auto view_scale = [](const Camera& c, double height_px) {
-    return Impl::ViewScale{c.eye,
-                           height_px / (2 * std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180))};
+  auto view_scale = [](const Camera& c, double width_px, double height_px) {
+    return Impl::ViewScale{
+        c.eye, height_px / (2 * std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180)),
+        c.projection(width_px / height_px) * c.view(), 0.5 * width_px, 0.5 * height_px};
   };
 
   // The deformed shape once; each view then takes the members it sees, at its own level
@@ -1492,7 +1512,7 @@ DrawList Renderer::build(const FrameState& frame) {
   const bool fixed_camera =
       m.settings.camera_path.empty() &&
       (m.settings.camera == "three-quarter" || m.settings.camera == "elevation");
-  m.add_scene(list.mesh, frame, {view_scale(camera, view_h)}, unsqueezed, fixed_camera);
+  m.add_scene(list.mesh, frame, {view_scale(camera, W, view_h)}, unsqueezed, fixed_camera);
   m.inset_list.reset();
   if (m.inset_engine && !frame.vehicles.empty()) {
     // The picture-in-picture: the same deformed geometry from the truck close-up, without
@@ -1501,7 +1521,8 @@ DrawList Renderer::build(const FrameState& frame) {
     const Camera c = m.camera_for("truck-close-up", frame, ia);
     const Eigen::Matrix4d vp = c.projection(ia) * c.view();
     DrawList& in = m.inset_list.emplace();
-    m.add_scene(in.mesh, frame, {view_scale(c, m.inset_engine->height())}, vp, false);
+    m.add_scene(in.mesh, frame, {view_scale(c, m.inset_engine->width(), m.inset_engine->height())},
+                vp, false);
     cull_triangles(in.mesh, vp);
     in.view = c.view().cast<float>();
     in.projection = c.projection(ia).cast<float>();

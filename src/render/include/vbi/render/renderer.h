@@ -8,8 +8,12 @@
 //                : automatic_amplification(model, max_abs_displacement_over_run);
 //   Renderer r(model, deck, settings, amp);
 //   r.set_deck_colour_range(max over frames of r.largest_deck_deflection(u));
-//   write_png(frame_path(out, case_name, k), r.render(frame_k));   // every frame
-//   assemble_animation(out / "frames" / case_name, settings.fps, mp4, preview);
+//   AnimationEncoder video(settings.fps, settings.width, settings.height, mp4, preview);
+//   for every frame k, in order:
+//     Image img = r.render(frame_k);
+//     write_png(frame_path(out, case_name, k), img);
+//     video.add(img);
+//   video.finish();   // or assemble_animation(out / "frames" / case_name, ...) afterwards
 // Side by side (original | reinforced): two Renderers with the same amplification
 // and colour range, side_by_side(a.render(fa), b.render(fb)) per frame.
 #include <Eigen/Core>

@@ -16,6 +16,7 @@
 #include "vbi/fem/mode_cache.h"
 #include "vbi/linsolve/cholmod_factor.h"
 #include "vbi/linsolve/eigen.h"
+#include "vbi/linsolve/ldlt_factor.h"
 
 namespace {
 
@@ -114,6 +115,7 @@ void BM_ArchModesBelow(benchmark::State& state) {
   vbi::linsolve::SliceStats stats;
   vbi::linsolve::SliceOptions options;
   options.stats = &stats;
+  options.spectra_windows = state.range(1) == 2;  // the windows' previous solver
   for (auto _ : state) {
     vbi::linsolve::EigenPairs ep =
         state.range(1) == 0 ? single_shift_below(sys, lambda_max)
@@ -124,12 +126,72 @@ void BM_ArchModesBelow(benchmark::State& state) {
   }
   state.counters["modes"] = static_cast<double>(modes);
   state.counters["dofs"] = sys.reduced_size();
-  if (state.range(1) == 1) {
+  if (state.range(1) >= 1) {
     // Work per converged mode: what the slicing strategy costs beyond the modes themselves.
     state.counters["factors"] = stats.factorizations;
     state.counters["lanczos"] = stats.lanczos_runs;
     state.counters["solves"] = static_cast<double>(stats.operator_solves);
     state.counters["careful"] = stats.careful_windows;
+  }
+}
+
+// The thick-restart window solver against Spectra's (the solver before sliced-lanczos-3)
+// on the arch below f_max: counters max_rel_dlambda (largest relative eigenvalue
+// difference) and min_mac (smallest modal assurance criterion |phi_a^T M phi_b| of
+// M-normalised pairs, over modes whose neighbours are 1e-6 relatively apart or more: inside
+// tighter clusters any rotation of the cluster's basis is an equally right answer).
+void BM_ArchWindowSolversAgree(benchmark::State& state) {
+  const AssembledModel& sys = arch_system();
+  const double lambda_max =
+      std::pow(2.0 * std::numbers::pi * static_cast<double>(state.range(0)), 2);
+  double max_rel = 0.0, min_mac = 1.0;
+  for (auto _ : state) {
+    vbi::linsolve::SliceOptions o;
+    const vbi::linsolve::EigenPairs a =
+        vbi::linsolve::sliced_eigenpairs(sys.K, sys.M, -1.0, lambda_max, sys.reduced_size(), o);
+    o.spectra_windows = true;
+    const vbi::linsolve::EigenPairs b =
+        vbi::linsolve::sliced_eigenpairs(sys.K, sys.M, -1.0, lambda_max, sys.reduced_size(), o);
+    if (a.values.size() != b.values.size()) {
+      state.SkipWithError("different mode counts");
+      return;
+    }
+    const Eigen::Index n = a.values.size();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      max_rel = std::max(max_rel, std::abs(a.values[j] - b.values[j]) / std::abs(b.values[j]));
+      const double lo = j > 0 ? b.values[j - 1] : -1e300;
+      const double hi = j + 1 < n ? b.values[j + 1] : 1e300;
+      const double gap = std::min(b.values[j] - lo, hi - b.values[j]) / std::abs(b.values[j]);
+      if (gap < 1e-6) continue;
+      const double mac = std::abs(a.vectors.col(j).dot(sys.M * b.vectors.col(j)));
+      min_mac = std::min(min_mac, mac);
+    }
+  }
+  state.counters["max_rel_dlambda"] = max_rel;
+  state.counters["one_minus_min_mac"] = 1.0 - min_mac;
+}
+
+// The two costs a slicing window trades against each other on the arch: one L D L^T
+// factorization of K - sigma M at a 30 Hz shift (arg 0), one solve with it (arg 1), one
+// mass product (arg 2).
+void BM_ArchShiftedLdlt(benchmark::State& state) {
+  const AssembledModel& sys = arch_system();
+  const double sigma = std::pow(2.0 * std::numbers::pi * 30.0, 2);
+  Eigen::SparseMatrix<double> A = sys.K - sigma * sys.M;
+  A.makeCompressed();
+  vbi::linsolve::CholmodLdlt f;
+  f.factor(A);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 1.0);
+  Eigen::VectorXd x(A.rows());
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      f.factor(A);
+    } else if (state.range(0) == 1) {
+      f.solve(b.data(), x.data());
+    } else {
+      x.noalias() = sys.M.transpose() * b;
+    }
+    benchmark::DoNotOptimize(x.data());
   }
 }
 
@@ -194,7 +256,13 @@ BENCHMARK(BM_ArchModesBelow)
     ->Args({12, 1})
     ->Args({30, 1})
     ->Args({30, 0})
+    ->Args({45, 1})
+    ->Args({45, 2})
     ->Iterations(1);
+BENCHMARK(BM_ArchWindowSolversAgree)->Unit(benchmark::kSecond)->Arg(45)->Iterations(1);
+BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(0)->Iterations(10);
+BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(1)->Iterations(200);
+BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(2)->Iterations(500);
 BENCHMARK(BM_ArchSliceWindow)
     ->Unit(benchmark::kSecond)
     ->ArgNames({"f_max_hz", "window"})

@@ -266,9 +266,9 @@ TEST(ModeCache, AFormatOneEntryIsConvertedToTheFreshResult) {
   const AssembledModel sys = assemble(m);
   const ModalResult fresh = modal_analysis(m, sys, lowest(6));
   // The request texts as modal.cpp forms them for lowest(6) (count 6, no limit, shift -1):
-  // format 1 was written by solver version 1, format 2 is keyed by today's version 2.
+  // format 1 was written by solver version 1, format 2 is keyed by today's version 3.
   const std::string request1 = "sliced-lanczos-1 count=6 lambda_max=0x0p+0 shift=-0x1p+0";
-  const std::string request = "sliced-lanczos-2 count=6 lambda_max=0x0p+0 shift=-0x1p+0";
+  const std::string request = "sliced-lanczos-3 count=6 lambda_max=0x0p+0 shift=-0x1p+0";
   const std::string old_key = ModeCache::format1_key(sys.K, sys.M, request1);
   EXPECT_NE(old_key, ModeCache::key(sys.K, sys.M, request1));
   // Raw pairs with the sign convention undone on mode 2 and eigenvalues scaled: the

@@ -189,6 +189,7 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
     o.parallel_min_modes = split;
     const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
     ASSERT_EQ(ep.values.size(), 150) << split;
+    EXPECT_EQ(stats.thick_restart_runs, stats.lanczos_runs);  // every window by thick restart
     if (split == 0) {
       // Simple, well separated eigenvalues: every window is verified by the next shift's
       // factorization, so there is one factorization per Lanczos run, plus the two at the
@@ -242,14 +243,19 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
   o.window_modes = 16;  // smaller than one level's six copies times three: many windows
   SliceStats stats;
   o.stats = &stats;
-  for (const int split : {0, 100}) {  // one interval; two halves solved concurrently
-    o.parallel_min_modes = split;
+  for (const int split : {0, 100, -1}) {  // one interval; two halves solved concurrently
+    // -1: one interval with Spectra's implicitly restarted Lanczos in the windows (the
+    // solver before the thick-restart one), the same checks.
+    o.parallel_min_modes = split < 0 ? 0 : split;
+    o.spectra_windows = split < 0;
     SCOPED_TRACE(split);
     const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
     ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
     // The next shift's count exposes the copies a window missed; those stretches are redone
     // with a count at the cut and deflation.
     EXPECT_GT(stats.careful_windows, 0);
+    // Every window, the deflated reruns included, by the solver asked for.
+    EXPECT_EQ(stats.thick_restart_runs, split < 0 ? 0 : stats.lanczos_runs);
     for (int j = 1; j <= levels; ++j)
       for (int c = 0; c < copies; ++c) {
         const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one

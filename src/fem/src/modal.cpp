@@ -194,7 +194,7 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
     return fmt::format("sliced-lanczos-{} count={} lambda_max={:a} shift={:a}", solver_version, nev,
                        lambda_max, kShift);
   };
-  const std::string request = request_of(2);
+  const std::string request = request_of(3);
   std::string key;
   if (cache) {
     key = ModeCache::key(sys.K, sys.M, request);
@@ -212,7 +212,7 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   if (cache) {
     // An entry of format 1 (raw eigenpairs) converts to the result of the solver that
     // wrote it: format 1 was written only by solver version 1, whose pairs pass the same
-    // Sturm checks and agree with version 2's to ~1e-10, so an existing cache stays warm.
+    // Sturm checks and agree with today's (version 3) to ~1e-10, so a cache stays warm.
     const std::string old_key = ModeCache::format1_key(sys.K, sys.M, request_of(1));
     if (auto old = cache->load_format1(old_key);
         old && old->vectors.rows() == n && old->values.size() <= nev) {

@@ -10,10 +10,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <vector>
 
+#include "thick_lanczos.h"
 #include "vbi/core/error.h"
 #include "vbi/linsolve/cholmod_factor.h"
 #include "vbi/linsolve/ldlt_factor.h"
@@ -182,7 +184,8 @@ struct Window {
 
 class Slicer {
  public:
-  Slicer(const SpMat& K, const SpMat& M, SliceStats& stats) : K_(K), M_(M), stats_(stats) {
+  Slicer(const SpMat& K, const SpMat& M, SliceStats& stats, bool spectra = false)
+      : K_(K), M_(M), stats_(stats), spectra_(spectra) {
     A_ = K - M;  // the pattern of K - sigma M for every sigma (Eigen keeps cancellations)
     A_.makeCompressed();
   }
@@ -223,9 +226,43 @@ class Slicer {
         sigma += step;  // exactly on an eigenvalue: any nearby shift serves
       }
     }
+    Eigen::Index ncv = std::min<Eigen::Index>(n, 2 * static_cast<Eigen::Index>(nev) + 1);
+    auto window = [&](EigenPairs&& r) {
+      normalise(r, M_);
+      sort_ascending(r);
+      Window w;
+      w.sigma = sigma;
+      w.below = below;
+      w.values = std::move(r.values);
+      w.vectors = std::move(r.vectors);
+      w.radius = (w.values.array() - sigma).abs().maxCoeff();
+      return w;
+    };
+    if (!spectra_) {
+      const std::function<void(const double*, double*)> solve = [this](const double* x, double* y) {
+        f_.solve(x, y);
+      };
+      for (int attempt = 0; attempt < 3; ++attempt) {
+        detail::LanczosResult lr = detail::thick_restart_lanczos(
+            solve, M_, deflate, nev, static_cast<int>(ncv), 1e-10, 1000);
+        ++stats_.lanczos_runs;
+        ++stats_.thick_restart_runs;
+        stats_.operator_solves += lr.operations;
+        if (lr.converged) {
+          EigenPairs r;
+          r.values = sigma + lr.theta.array().inverse();
+          r.vectors = std::move(lr.vectors);
+          return window(std::move(r));
+        }
+        ncv = std::min<Eigen::Index>(n, 2 * ncv);
+        if (ncv <= nev) break;
+      }
+      throw SolverError(fmt::format(
+          "thick-restart Lanczos did not converge for {} eigenpairs at shift {:g} (n = {})", nev,
+          sigma, n));
+    }
     LdltShiftInvert op(K_, M_, f_, deflate);
     MassProduct bop(M_);
-    Eigen::Index ncv = std::min<Eigen::Index>(n, 2 * static_cast<Eigen::Index>(nev) + 1);
     for (int attempt = 0; attempt < 3; ++attempt) {
       Spectra::SymGEigsShiftSolver<LdltShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert>
           solver(op, bop, nev, ncv, sigma);
@@ -233,18 +270,8 @@ class Slicer {
       solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10, Spectra::SortRule::SmallestAlge);
       ++stats_.lanczos_runs;
       stats_.operator_solves += solver.num_operations();
-      if (solver.info() == Spectra::CompInfo::Successful) {
-        EigenPairs r{solver.eigenvalues(), solver.eigenvectors()};
-        normalise(r, M_);
-        sort_ascending(r);
-        Window w;
-        w.sigma = sigma;
-        w.below = below;
-        w.values = std::move(r.values);
-        w.vectors = std::move(r.vectors);
-        w.radius = (w.values.array() - sigma).abs().maxCoeff();
-        return w;
-      }
+      if (solver.info() == Spectra::CompInfo::Successful)
+        return window(EigenPairs{solver.eigenvalues(), solver.eigenvectors()});
       ncv = std::min<Eigen::Index>(n, 2 * ncv);
       if (ncv <= nev) break;
     }
@@ -262,6 +289,7 @@ class Slicer {
   const SpMat& K_;
   const SpMat& M_;
   SliceStats& stats_;
+  bool spectra_;
   SpMat A_;
   CholmodLdlt f_;
 };
@@ -411,6 +439,7 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     stats.lanczos_runs += p.lanczos_runs;
     stats.operator_solves += p.operator_solves;
     stats.careful_windows += p.careful_windows;
+    stats.thick_restart_runs += p.thick_restart_runs;
   }
   EigenPairs out;
   const Eigen::Index n0 = parts[0].values.size(), n1 = parts[1].values.size();
@@ -427,7 +456,7 @@ namespace {
 EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double upper, int max_count,
                           const SliceOptions& options, SliceStats& stats) {
   const Eigen::Index n = K.rows();
-  Slicer slicer(K, M, stats);
+  Slicer slicer(K, M, stats, options.spectra_windows);
   const int below_lower = slicer.factor_at(lower);
   const bool bounded = std::isfinite(upper);
   const int below_upper =

@@ -19,10 +19,11 @@ EigenPairs lowest_eigenpairs(const Eigen::SparseMatrix<double>& K,
 
 /// Work counts of one sliced solve (for benchmarks: how much is done per converged mode).
 struct SliceStats {
-  int factorizations = 0;    ///< L D L^T factorizations of K - sigma M
-  int lanczos_runs = 0;      ///< shift-invert Lanczos runs (windows and their retries)
-  long operator_solves = 0;  ///< applications of (K - sigma M)^-1 M inside Lanczos
-  int careful_windows = 0;   ///< windows verified by a count at their own cut
+  int factorizations = 0;      ///< L D L^T factorizations of K - sigma M
+  int lanczos_runs = 0;        ///< shift-invert Lanczos runs (windows and their retries)
+  long operator_solves = 0;    ///< applications of (K - sigma M)^-1 M inside Lanczos
+  int careful_windows = 0;     ///< windows verified by a count at their own cut
+  int thick_restart_runs = 0;  ///< of lanczos_runs, those by the thick-restart solver
 };
 
 struct SliceOptions {
@@ -32,6 +33,9 @@ struct SliceOptions {
   /// halves sliced concurrently, in the caller's TBB arena; 0 or less: never split.
   int parallel_min_modes = 150;
   SliceStats* stats = nullptr;  ///< when set, filled with the solve's work counts
+  /// Each window by Spectra's implicitly restarted Lanczos (the solver before
+  /// sliced-lanczos-3) instead of the thick-restart one: for benchmarks and tests.
+  bool spectra_windows = false;
 };
 
 /// Spectrum slicing: the lowest `max_count` (>= 1) eigenpairs with lower < lambda < upper

@@ -1,0 +1,230 @@
+#include "thick_lanczos.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+namespace vbi::linsolve::detail {
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+
+/// The Krylov basis V, Z = M V and the projected matrix H = V^T M C V (symmetric).
+class Basis {
+ public:
+  Basis(const std::function<void(const double*, double*)>& solve, const SpMat& M,
+        const Eigen::MatrixXd* deflate, Eigen::Index m)
+      : solve_(solve), M_(M), D_(deflate != nullptr && deflate->cols() > 0 ? deflate : nullptr) {
+    const Eigen::Index n = M.rows();
+    V_.resize(n, m);
+    Z_.resize(n, m);
+    H_ = Eigen::MatrixXd::Zero(m, m);
+    f_.resize(n);
+    zf_.resize(n);
+    w_.resize(n);
+    if (D_ != nullptr) MD_ = M_.transpose() * *D_;  // M symmetric: row-wise product
+  }
+
+  Eigen::MatrixXd& V() { return V_; }
+  Eigen::MatrixXd& Z() { return Z_; }
+  Eigen::MatrixXd& H() { return H_; }
+  double beta() const { return beta_; }
+  long operations() const { return operations_; }
+
+  /// f = C x, then projected M-orthogonal to the deflated columns.
+  void apply(const double* x, Eigen::VectorXd& y) {
+    solve_(x, y.data());
+    ++operations_;
+    if (D_ != nullptr) y.noalias() -= *D_ * (MD_.transpose() * y);
+  }
+
+  /// A fresh direction M-orthogonal to the first j basis vectors (start, or after an
+  /// invariant subspace was found): a fixed pseudo-random vector passed through C once,
+  /// which puts it in the range of C (ARPACK does the same for its generalised modes, so a
+  /// singular M contributes nothing), then orthogonalised. Returns false when nothing of
+  /// it is left (the whole space is spanned).
+  bool fresh_residual(Eigen::Index j) {
+    std::uint64_t s = 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(j) * 0xBF58476D1CE4E5B9ull;
+    Eigen::VectorXd r(M_.rows());
+    for (Eigen::Index i = 0; i < r.size(); ++i) {
+      // splitmix64 (Steele, Lea, Flood, OOPSLA 2014): deterministic on every platform.
+      s += 0x9E3779B97F4A7C15ull;
+      std::uint64_t z = s;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      z ^= z >> 31;
+      r[i] = static_cast<double>(z >> 11) * 0x1.0p-53 - 0.5;
+    }
+    apply(r.data(), f_);
+    zf_.noalias() = M_.transpose() * f_;
+    const double before2 = f_.dot(zf_);
+    for (int pass = 0; pass < 2 && j > 0; ++pass) {
+      const Eigen::VectorXd c = Z_.leftCols(j).transpose() * f_;
+      f_.noalias() -= V_.leftCols(j) * c;
+    }
+    zf_.noalias() = M_.transpose() * f_;
+    const double after2 = f_.dot(zf_);
+    // Nothing left but round-off of what the basis already spans.
+    return before2 > 0.0 && after2 > 1e-20 * before2;
+  }
+
+  /// Sets column j of V and Z from the residual f (normalised by its M-norm).
+  void take_residual(Eigen::Index j) {
+    zf_.noalias() = M_.transpose() * f_;
+    beta_ = std::sqrt(std::max(f_.dot(zf_), 0.0));
+    V_.col(j) = f_ / beta_;
+    Z_.col(j) = zf_ / beta_;
+  }
+
+  /// Lanczos steps from column `from` to the basis size m. Column `from` of V and Z is
+  /// set; H holds the arrowhead part of column `from` (the coupling with the kept Ritz
+  /// vectors) or, for from = 0, nothing. On return f_, zf_ hold the last residual and
+  /// beta() its M-norm. Returns false if the space was exhausted.
+  bool extend(Eigen::Index from) {
+    const Eigen::Index m = V_.cols();
+    for (Eigen::Index j = from; j < m; ++j) {
+      apply(Z_.col(j).data(), w_);
+      // The recurrence's known components: the arrowhead right after a restart (from > 0),
+      // else beta_{j-1} v_{j-1}; then alpha_j v_j.
+      if (j == from && from > 0)
+        w_.noalias() -= V_.leftCols(from) * H_.col(j).head(from);
+      else if (j > 0)
+        w_ -= H_(j - 1, j) * V_.col(j - 1);
+      const double alpha = Z_.col(j).dot(w_);
+      w_ -= alpha * V_.col(j);
+      H_(j, j) = alpha;
+      // Full re-orthogonalisation by classical Gram-Schmidt in the M-inner product.
+      double scale2 = alpha * alpha + H_.col(j).head(j).squaredNorm();
+      for (int pass = 0; pass < 2; ++pass) {
+        const Eigen::VectorXd c = Z_.leftCols(j + 1).transpose() * w_;
+        w_.noalias() -= V_.leftCols(j + 1) * c;
+        H_.col(j).head(j + 1) += c;
+        zf_.noalias() = M_.transpose() * w_;
+        const double b2 = std::max(w_.dot(zf_), 0.0);
+        scale2 += c.squaredNorm();
+        // Twice is enough: a pass that removed less than what is left needs no second.
+        if (c.squaredNorm() <= b2) break;
+      }
+      H_.row(j).head(j + 1) = H_.col(j).head(j + 1).transpose();
+      f_.swap(w_);
+      const double b2 = std::max(f_.dot(zf_), 0.0);
+      beta_ = std::sqrt(b2);
+      // An invariant subspace (beta at round-off level against the step's size): the
+      // recurrence restarts from a fresh direction, with a zero coupling.
+      const bool invariant = beta_ <= 1e-13 * std::sqrt(scale2 + b2);
+      if (invariant) {
+        if (j + 1 == m) {
+          beta_ = 0.0;
+          return true;
+        }
+        if (!fresh_residual(j + 1)) return false;
+        take_residual(j + 1);
+        beta_ = 0.0;
+      } else if (j + 1 < m) {
+        V_.col(j + 1) = f_ / beta_;
+        Z_.col(j + 1) = zf_ / beta_;
+      }
+      if (j + 1 < m) H_(j, j + 1) = H_(j + 1, j) = beta_;
+    }
+    return true;
+  }
+
+  /// After a restart keeping k Ritz vectors: column k continues from the residual, or
+  /// from a fresh direction when the residual vanished (then with zero coupling, the
+  /// caller's arrowhead being beta() times the Ritz vectors' last components).
+  bool continue_from_residual(Eigen::Index k) {
+    if (beta_ > 0.0) {
+      V_.col(k) = f_ / beta_;
+      Z_.col(k) = zf_ / beta_;
+      return true;
+    }
+    if (!fresh_residual(k)) return false;
+    take_residual(k);
+    beta_ = 0.0;
+    return true;
+  }
+
+ private:
+  const std::function<void(const double*, double*)>& solve_;
+  const SpMat& M_;
+  const Eigen::MatrixXd* D_;
+  Eigen::MatrixXd MD_;
+  Eigen::MatrixXd V_, Z_, H_;
+  Eigen::VectorXd f_, zf_, w_;
+  double beta_ = 0.0;
+  long operations_ = 0;
+};
+
+}  // namespace
+
+LanczosResult thick_restart_lanczos(const std::function<void(const double*, double*)>& solve,
+                                    const SpMat& M, const Eigen::MatrixXd* deflate, int nev,
+                                    int ncv, double tol, int max_restarts) {
+  const Eigen::Index n = M.rows();
+  const Eigen::Index m = std::min<Eigen::Index>(ncv, n);
+  LanczosResult out;
+  if (nev < 1 || nev >= m) return out;
+  Basis basis(solve, M, deflate, m);
+  if (!basis.fresh_residual(0)) return out;
+  basis.take_residual(0);
+  const double eps23 = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
+  Eigen::Index from = 0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+  std::vector<Eigen::Index> order(static_cast<size_t>(m));
+  for (int it = 0; it < max_restarts; ++it) {
+    const bool spanned = !basis.extend(from);
+    out.operations = basis.operations();
+    es.compute(basis.H());
+    const Eigen::VectorXd& theta = es.eigenvalues();
+    const Eigen::MatrixXd& Y = es.eigenvectors();
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    // Largest |theta| first (nearest to the shift); ties by index, so deterministic.
+    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+      return std::abs(theta[a]) > std::abs(theta[b]);
+    });
+    const double beta = spanned ? 0.0 : basis.beta();
+    auto converged = [&](Eigen::Index i) {
+      return beta * std::abs(Y(m - 1, i)) < tol * std::max(eps23, std::abs(theta[i]));
+    };
+    int nconv = 0;
+    for (int i = 0; i < nev; ++i) nconv += converged(order[static_cast<size_t>(i)]) ? 1 : 0;
+    if (nconv >= nev) {
+      out.theta.resize(nev);
+      Eigen::MatrixXd Ynev(m, nev);
+      for (int i = 0; i < nev; ++i) {
+        out.theta[i] = theta[order[static_cast<size_t>(i)]];
+        Ynev.col(i) = Y.col(order[static_cast<size_t>(i)]);
+      }
+      out.vectors.noalias() = basis.V() * Ynev;
+      out.converged = true;
+      return out;
+    }
+    if (spanned) return out;
+    // Kept Ritz vectors: the wanted ones plus some of the converged count, ARPACK's rule
+    // (dsaup2; also Spectra's) for how far to restart, which balances the basis length
+    // against the number of restarts.
+    Eigen::Index k = nev + std::min<Eigen::Index>(nconv, (m - nev) / 2);
+    k = std::min(k, m - 1);
+    Eigen::MatrixXd Yk(m, k);
+    for (Eigen::Index i = 0; i < k; ++i) Yk.col(i) = Y.col(order[static_cast<size_t>(i)]);
+    Eigen::MatrixXd& V = basis.V();
+    Eigen::MatrixXd& Z = basis.Z();
+    Eigen::MatrixXd& H = basis.H();
+    V.leftCols(k) = (V * Yk).eval();
+    Z.leftCols(k) = (Z * Yk).eval();
+    H.setZero();
+    for (Eigen::Index i = 0; i < k; ++i) {
+      H(i, i) = theta[order[static_cast<size_t>(i)]];
+      H(i, k) = H(k, i) = beta * Yk(m - 1, i);
+    }
+    if (!basis.continue_from_residual(k)) return out;
+    from = k;
+  }
+  return out;
+}
+
+}  // namespace vbi::linsolve::detail

@@ -132,6 +132,7 @@ void BM_ArchModesBelow(benchmark::State& state) {
     state.counters["lanczos"] = stats.lanczos_runs;
     state.counters["solves"] = static_cast<double>(stats.operator_solves);
     state.counters["careful"] = stats.careful_windows;
+    state.counters["probes"] = stats.shift_probes;
   }
 }
 

@@ -195,7 +195,8 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
       // factorization, so there is one factorization per Lanczos run, plus the two at the
       // interval's ends (the old scheme needed a second one per window, at its cut).
       EXPECT_EQ(stats.careful_windows, 0);
-      EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2);
+      // (Plus any shift moved down before its window's Lanczos run.)
+      EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2 + stats.shift_probes);
       EXPECT_GT(stats.lanczos_runs, 5);
     }
     const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);

@@ -214,18 +214,27 @@ class Slicer {
 
   /// The `nev` eigenpairs nearest sigma (of the part M-orthogonal to deflate, if given).
   Window solve(double sigma, int nev, const Eigen::MatrixXd* deflate) {
-    const Eigen::Index n = K_.rows();
+    const int below = factor_near(sigma);
+    return lanczos(sigma, below, nev, deflate);
+  }
+
+  /// Factors K - sigma M at sigma or, when that is singular, a shift nudged just above
+  /// (sigma is updated); returns the number of eigenvalues below it.
+  int factor_near(double& sigma) {
     const double step = 1e-7 * std::max(std::abs(sigma), 1.0);
-    int below = 0;
     for (int k = 0;; ++k) {
       try {
-        below = factor_at(sigma);
-        break;
+        return factor_at(sigma);
       } catch (const SolverError&) {
         if (k == 3) throw;
         sigma += step;  // exactly on an eigenvalue: any nearby shift serves
       }
     }
+  }
+
+  /// The window at the shift factored last (sigma, with `below` eigenvalues under it).
+  Window lanczos(double sigma, int below, int nev, const Eigen::MatrixXd* deflate) {
+    const Eigen::Index n = K_.rows();
     Eigen::Index ncv = std::min<Eigen::Index>(n, 2 * static_cast<Eigen::Index>(nev) + 1);
     auto window = [&](EigenPairs&& r) {
       normalise(r, M_);
@@ -440,6 +449,7 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     stats.operator_solves += p.operator_solves;
     stats.careful_windows += p.careful_windows;
     stats.thick_restart_runs += p.thick_restart_runs;
+    stats.shift_probes += p.shift_probes;
   }
   EigenPairs out;
   const Eigen::Index n0 = parts[0].values.size(), n1 = parts[1].values.size();
@@ -542,7 +552,33 @@ EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double u
     const int open = wanted - accepted - static_cast<int>(pending.size());
     // A small remainder seen from b needs no more than itself (plus a gap to cut in).
     const int nev = offset == 0.0 ? std::min(m, std::max(open, 1) + 8) : m;
-    Window w = slicer.solve(b + offset, std::min<int>(nev, static_cast<int>(n / 2)), nullptr);
+    const int nev_w = std::min<int>(nev, static_cast<int>(n / 2));
+    Window w;
+    if (offset > 0.0) {
+      // The factorization at the shift counts the eigenvalues between b and it before any
+      // Lanczos step. A window reaches down to b only if fewer than about half its pairs
+      // lie there (the other half is above the shift), so a shift with more is moved
+      // down in proportion and factored again: a factorization (15 ms on the arch,
+      // bench_fem BM_ArchShiftedLdlt/0) instead of a whole window solved in vain (about
+      // one in five at 45 Hz before, each some 85 solves of 0.6 ms).
+      double sigma = b + offset;
+      int below = slicer.factor_near(sigma);
+      // Limits tried on the arch at 45 Hz (window 24): moving shifts with more than 0.5 of
+      // the window inside to 0.42 left 5 of 84 windows short; 0.45 to 0.4, none, and 6313
+      // solves instead of 8248 (0.42 to 0.38: 6687).
+      constexpr double kMostInside = 0.45, kAimInside = 0.4;
+      for (int probe = 0; probe < 3; ++probe) {
+        const int inside = below - below_P - static_cast<int>(pending.size());
+        if (inside <= kMostInside * nev_w) break;
+        offset *= kAimInside * nev_w / inside;
+        sigma = b + offset;
+        below = slicer.factor_near(sigma);
+        ++stats.shift_probes;
+      }
+      w = slicer.lanczos(sigma, below, nev_w, nullptr);
+    } else {
+      w = slicer.solve(b, nev_w, nullptr);
+    }
     if (w.sigma - w.radius >= b) {
       // The window does not reach down to b: move it closer (at b it always reaches).
       offset = offset < 1e-3 * (std::abs(b) + 1.0) ? 0.0 : 0.5 * offset;

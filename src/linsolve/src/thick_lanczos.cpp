@@ -32,6 +32,7 @@ class Basis {
   Eigen::MatrixXd& V() { return V_; }
   Eigen::MatrixXd& Z() { return Z_; }
   Eigen::MatrixXd& H() { return H_; }
+  const SpMat& M() const { return M_; }
   double beta() const { return beta_; }
   long operations() const { return operations_; }
 
@@ -80,56 +81,54 @@ class Basis {
     Z_.col(j) = zf_ / beta_;
   }
 
-  /// Lanczos steps from column `from` to the basis size m. Column `from` of V and Z is
-  /// set; H holds the arrowhead part of column `from` (the coupling with the kept Ritz
-  /// vectors) or, for from = 0, nothing. On return f_, zf_ hold the last residual and
-  /// beta() its M-norm. Returns false if the space was exhausted.
-  bool extend(Eigen::Index from) {
+  /// Lanczos step j (column j of V and Z is set). Right after a restart (j = from > 0)
+  /// H holds the arrowhead part of column j, the coupling with the kept Ritz vectors;
+  /// otherwise H(j-1, j) = beta_{j-1}. On return f_, zf_ hold the residual, beta() its
+  /// M-norm, and column j + 1 (if any) is set. Returns false if the space was exhausted.
+  bool step(Eigen::Index j, Eigen::Index from) {
     const Eigen::Index m = V_.cols();
-    for (Eigen::Index j = from; j < m; ++j) {
-      apply(Z_.col(j).data(), w_);
-      // The recurrence's known components: the arrowhead right after a restart (from > 0),
-      // else beta_{j-1} v_{j-1}; then alpha_j v_j.
-      if (j == from && from > 0)
-        w_.noalias() -= V_.leftCols(from) * H_.col(j).head(from);
-      else if (j > 0)
-        w_ -= H_(j - 1, j) * V_.col(j - 1);
-      const double alpha = Z_.col(j).dot(w_);
-      w_ -= alpha * V_.col(j);
-      H_(j, j) = alpha;
-      // Full re-orthogonalisation by classical Gram-Schmidt in the M-inner product.
-      double scale2 = alpha * alpha + H_.col(j).head(j).squaredNorm();
-      for (int pass = 0; pass < 2; ++pass) {
-        const Eigen::VectorXd c = Z_.leftCols(j + 1).transpose() * w_;
-        w_.noalias() -= V_.leftCols(j + 1) * c;
-        H_.col(j).head(j + 1) += c;
-        zf_.noalias() = M_.transpose() * w_;
-        const double b2 = std::max(w_.dot(zf_), 0.0);
-        scale2 += c.squaredNorm();
-        // Twice is enough: a pass that removed less than what is left needs no second.
-        if (c.squaredNorm() <= b2) break;
-      }
-      H_.row(j).head(j + 1) = H_.col(j).head(j + 1).transpose();
-      f_.swap(w_);
-      const double b2 = std::max(f_.dot(zf_), 0.0);
-      beta_ = std::sqrt(b2);
-      // An invariant subspace (beta at round-off level against the step's size): the
-      // recurrence restarts from a fresh direction, with a zero coupling.
-      const bool invariant = beta_ <= 1e-13 * std::sqrt(scale2 + b2);
-      if (invariant) {
-        if (j + 1 == m) {
-          beta_ = 0.0;
-          return true;
-        }
-        if (!fresh_residual(j + 1)) return false;
-        take_residual(j + 1);
-        beta_ = 0.0;
-      } else if (j + 1 < m) {
-        V_.col(j + 1) = f_ / beta_;
-        Z_.col(j + 1) = zf_ / beta_;
-      }
-      if (j + 1 < m) H_(j, j + 1) = H_(j + 1, j) = beta_;
+    apply(Z_.col(j).data(), w_);
+    // The recurrence's known components: the arrowhead right after a restart (from > 0),
+    // else beta_{j-1} v_{j-1}; then alpha_j v_j.
+    if (j == from && from > 0)
+      w_.noalias() -= V_.leftCols(from) * H_.col(j).head(from);
+    else if (j > 0)
+      w_ -= H_(j - 1, j) * V_.col(j - 1);
+    const double alpha = Z_.col(j).dot(w_);
+    w_ -= alpha * V_.col(j);
+    H_(j, j) = alpha;
+    // Full re-orthogonalisation by classical Gram-Schmidt in the M-inner product.
+    double scale2 = alpha * alpha + H_.col(j).head(j).squaredNorm();
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::VectorXd c = Z_.leftCols(j + 1).transpose() * w_;
+      w_.noalias() -= V_.leftCols(j + 1) * c;
+      H_.col(j).head(j + 1) += c;
+      zf_.noalias() = M_.transpose() * w_;
+      const double b2 = std::max(w_.dot(zf_), 0.0);
+      scale2 += c.squaredNorm();
+      // Twice is enough: a pass that removed less than what is left needs no second.
+      if (c.squaredNorm() <= b2) break;
     }
+    H_.row(j).head(j + 1) = H_.col(j).head(j + 1).transpose();
+    f_.swap(w_);
+    const double b2 = std::max(f_.dot(zf_), 0.0);
+    beta_ = std::sqrt(b2);
+    // An invariant subspace (beta at round-off level against the step's size): the
+    // recurrence restarts from a fresh direction, with a zero coupling.
+    const bool invariant = beta_ <= 1e-13 * std::sqrt(scale2 + b2);
+    if (invariant) {
+      if (j + 1 == m) {
+        beta_ = 0.0;
+        return true;
+      }
+      if (!fresh_residual(j + 1)) return false;
+      take_residual(j + 1);
+      beta_ = 0.0;
+    } else if (j + 1 < m) {
+      V_.col(j + 1) = f_ / beta_;
+      Z_.col(j + 1) = zf_ / beta_;
+    }
+    if (j + 1 < m) H_(j, j + 1) = H_(j + 1, j) = beta_;
     return true;
   }
 
@@ -172,41 +171,60 @@ LanczosResult thick_restart_lanczos(const std::function<void(const double*, doub
   if (!basis.fresh_residual(0)) return out;
   basis.take_residual(0);
   const double eps23 = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
-  Eigen::Index from = 0;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
-  std::vector<Eigen::Index> order(static_cast<size_t>(m));
-  for (int it = 0; it < max_restarts; ++it) {
-    const bool spanned = !basis.extend(from);
-    out.operations = basis.operations();
-    es.compute(basis.H());
+  std::vector<Eigen::Index> order;
+  int nconv = 0;
+  double beta = 0.0;
+  // The Ritz pairs of the first `cols` basis vectors; true when the nev wanted converged.
+  auto analyse = [&](Eigen::Index cols, bool spanned) {
+    es.compute(basis.H().topLeftCorner(cols, cols));
     const Eigen::VectorXd& theta = es.eigenvalues();
     const Eigen::MatrixXd& Y = es.eigenvectors();
+    order.resize(static_cast<size_t>(cols));
     std::iota(order.begin(), order.end(), Eigen::Index{0});
     // Largest |theta| first (nearest to the shift); ties by index, so deterministic.
     std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
       return std::abs(theta[a]) > std::abs(theta[b]);
     });
-    const double beta = spanned ? 0.0 : basis.beta();
-    auto converged = [&](Eigen::Index i) {
-      return beta * std::abs(Y(m - 1, i)) < tol * std::max(eps23, std::abs(theta[i]));
-    };
-    int nconv = 0;
-    for (int i = 0; i < nev; ++i) nconv += converged(order[static_cast<size_t>(i)]) ? 1 : 0;
-    if (nconv >= nev) {
-      out.theta.resize(nev);
-      Eigen::MatrixXd Ynev(m, nev);
-      for (int i = 0; i < nev; ++i) {
-        out.theta[i] = theta[order[static_cast<size_t>(i)]];
-        Ynev.col(i) = Y.col(order[static_cast<size_t>(i)]);
-      }
-      out.vectors.noalias() = basis.V() * Ynev;
-      out.converged = true;
-      return out;
+    beta = spanned ? 0.0 : basis.beta();
+    nconv = 0;
+    for (int i = 0; i < nev && i < cols; ++i) {
+      const Eigen::Index r = order[static_cast<size_t>(i)];
+      nconv += beta * std::abs(Y(cols - 1, r)) < tol * std::max(eps23, std::abs(theta[r])) ? 1 : 0;
     }
-    if (spanned) return out;
+    if (nconv < nev) return false;
+    out.theta.resize(nev);
+    Eigen::MatrixXd Ynev(cols, nev);
+    for (int i = 0; i < nev; ++i) {
+      out.theta[i] = theta[order[static_cast<size_t>(i)]];
+      Ynev.col(i) = Y.col(order[static_cast<size_t>(i)]);
+    }
+    out.vectors.noalias() = basis.V().leftCols(cols) * Ynev;
+    out.converged = true;
+    out.operations = basis.operations();
+    return true;
+  };
+  Eigen::Index from = 0;
+  for (int it = 0; it < max_restarts; ++it) {
+    for (Eigen::Index j = from; j < m; ++j) {
+      const bool spanned = !basis.step(j, from);
+      const Eigen::Index cols = j + 1;
+      // Convergence is looked at the end of a cycle only. (Looking every second step
+      // saved 7 % of the solves on the arch, but a window stopped that early can hold a
+      // converged set that misses a member of a close cluster nearer the shift, and the
+      // repeated-eigenvalue test's careful path then ran out of passes.)
+      if (spanned || cols == m)
+        if (analyse(cols, spanned) || spanned) {
+          out.operations = basis.operations();
+          return out;
+        }
+    }
+    const Eigen::VectorXd& theta = es.eigenvalues();
+    const Eigen::MatrixXd& Y = es.eigenvectors();
     // Kept Ritz vectors: the wanted ones plus some of the converged count, ARPACK's rule
     // (dsaup2; also Spectra's) for how far to restart, which balances the basis length
     // against the number of restarts.
+    // (Keeping only nev: 11,000 solves on the arch at 45 Hz instead of 8,248.)
     Eigen::Index k = nev + std::min<Eigen::Index>(nconv, (m - nev) / 2);
     k = std::min(k, m - 1);
     Eigen::MatrixXd Yk(m, k);
@@ -215,7 +233,10 @@ LanczosResult thick_restart_lanczos(const std::function<void(const double*, doub
     Eigen::MatrixXd& Z = basis.Z();
     Eigen::MatrixXd& H = basis.H();
     V.leftCols(k) = (V * Yk).eval();
-    Z.leftCols(k) = (Z * Yk).eval();
+    // Z = M V for the kept vectors by k mass products rather than Z Y_k: a product with
+    // the arch's M costs 0.08 ms, a column of the n x m by m x k product twice that
+    // (bench_fem BM_ArchShiftedLdlt/2).
+    for (Eigen::Index i = 0; i < k; ++i) Z.col(i).noalias() = basis.M().transpose() * V.col(i);
     H.setZero();
     for (Eigen::Index i = 0; i < k; ++i) {
       H(i, i) = theta[order[static_cast<size_t>(i)]];

@@ -1,6 +1,6 @@
 # Module linsolve: sparse Cholesky (CHOLMOD) and the shift-invert eigensolver (Spectra).
 vbi_add_module(linsolve
   SOURCES src/cholmod_factor.cpp src/cholmod_session.cpp src/eigen.cpp src/ldlt_factor.cpp
-    src/thick_lanczos.cpp
+    src/thick_lanczos.cpp src/basis_kernels.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS SuiteSparse::CHOLMOD Spectra::Spectra vbi::core TBB::tbb)

@@ -8,6 +8,8 @@
 #include <numeric>
 #include <vector>
 
+#include "basis_kernels.h"
+
 namespace vbi::linsolve::detail {
 namespace {
 
@@ -199,7 +201,9 @@ LanczosResult thick_restart_lanczos(const std::function<void(const double*, doub
       out.theta[i] = theta[order[static_cast<size_t>(i)]];
       Ynev.col(i) = Y.col(order[static_cast<size_t>(i)]);
     }
-    out.vectors.noalias() = basis.V().leftCols(cols) * Ynev;
+    out.vectors.resize(basis.V().rows(), nev);
+    kernels::multiply(basis.V().rows(), cols, nev, basis.V().data(), basis.V().rows(), Ynev.data(),
+                      cols, out.vectors.data(), out.vectors.rows());
     out.converged = true;
     out.operations = basis.operations();
     return true;
@@ -232,7 +236,9 @@ LanczosResult thick_restart_lanczos(const std::function<void(const double*, doub
     Eigen::MatrixXd& V = basis.V();
     Eigen::MatrixXd& Z = basis.Z();
     Eigen::MatrixXd& H = basis.H();
-    V.leftCols(k) = (V * Yk).eval();
+    Eigen::MatrixXd VY(V.rows(), k);
+    kernels::multiply(V.rows(), m, k, V.data(), V.rows(), Yk.data(), m, VY.data(), VY.rows());
+    V.leftCols(k) = VY;
     // Z = M V for the kept vectors by k mass products rather than Z Y_k: a product with
     // the arch's M costs 0.08 ms, a column of the n x m by m x k product twice that
     // (bench_fem BM_ArchShiftedLdlt/2).

@@ -1,0 +1,51 @@
+// The restart's basis product (src/linsolve/src/basis_kernels.h) at the process's SIMD
+// level against the plain loop in long double, for shapes that hit every branch: fewer
+// rows than one register block, exact multiples of the 8- and 16-row blocks, every row
+// remainder, and column counts below, at and off the 4-column groups. Tolerance: a few ulp
+// of the sum of the absolute values of the terms (the worst-case round-off of a reordered
+// sum; Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., eq. 4.4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "basis_kernels.h"
+#include "vbi/core/simd.h"
+
+namespace {
+
+using vbi::linsolve::kernels::multiply;
+
+TEST(BasisKernels, ProductMatchesPlainLoops) {
+  std::mt19937 g(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const long n : {1L, 5L, 8L, 15L, 16L, 17L, 31L, 33L, 100L, 20292L})
+    for (const long m : {1L, 3L, 49L})
+      for (const long k : {1L, 3L, 4L, 5L, 36L}) {
+        const long lda = n + 3, ldb = m + 1, ldc = n + 2;  // leading dimensions honoured
+        std::vector<double> A(static_cast<size_t>(lda * m)), B(static_cast<size_t>(ldb * k));
+        for (double& x : A) x = u(g);
+        for (double& x : B) x = u(g);
+        std::vector<double> C(static_cast<size_t>(ldc * k), 7.0);
+        multiply(n, m, k, A.data(), lda, B.data(), ldb, C.data(), ldc);
+        for (long c = 0; c < k; ++c)
+          for (long r = 0; r < n; ++r) {
+            long double s = 0.0L, abs_sum = 0.0L;
+            for (long i = 0; i < m; ++i) {
+              const long double t = static_cast<long double>(A[r + i * lda]) * B[i + c * ldb];
+              s += t;
+              abs_sum += std::fabs(t);
+            }
+            ASSERT_NEAR(C[r + c * ldc], static_cast<double>(s),
+                        static_cast<double>(abs_sum) * 16 * 2.2e-16)
+                << vbi::core::simd_level_name(vbi::core::simd_level()) << " n " << n << " m " << m
+                << " k " << k << " row " << r << " col " << c;
+          }
+        // Between the columns (ldc > n) nothing is written.
+        for (long c = 0; c < k; ++c)
+          for (long r = n; r < ldc; ++r) ASSERT_EQ(C[r + c * ldc], 7.0);
+      }
+}
+
+}  // namespace

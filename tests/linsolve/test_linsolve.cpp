@@ -272,5 +272,36 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
   }
 }
 
+TEST(Eigen, SlicingThroughExhaustedKrylovSpaces) {
+  // Four eigenvalues 1, 2, 3, 4, each 60-fold (K diagonal, M = I, n = 240): a Krylov space
+  // from one start vector has dimension 4, so each window's thick-restart Lanczos meets an
+  // invariant subspace every 4 steps and must continue from fresh directions M-orthogonal
+  // to the basis until its pairs are complete; windows of 120 pairs (n / 2) see two levels.
+  // Closed form: every copy of 1, 2 and 3 lies in (0.5, 3.5).
+  const int copies = 60, n = 4 * copies;
+  SparseMatrix K(n, n), M(n, n);
+  for (int i = 0; i < n; ++i) {
+    K.insert(i, i) = 1.0 + static_cast<double>(i % 4);  // levels interleaved in the numbering
+    M.insert(i, i) = 1.0;
+  }
+  SliceOptions o;
+  o.window_modes = 128;
+  o.parallel_min_modes = 0;
+  SliceStats stats;
+  o.stats = &stats;
+  const EigenPairs ep = sliced_eigenpairs(K, M, 0.5, 3.5, 1000, o);
+  ASSERT_EQ(ep.values.size(), 3 * copies);
+  EXPECT_GT(stats.fresh_starts, 0);
+  EXPECT_EQ(stats.thick_restart_runs, stats.lanczos_runs);
+  for (int k = 0; k < 3 * copies; ++k) {
+    const double ref = 1.0 + static_cast<double>(k / copies);
+    EXPECT_NEAR(ep.values[k], ref, 1e-12 * ref) << k;
+    const Eigen::VectorXd v = ep.vectors.col(k);
+    EXPECT_LT((K * v - ep.values[k] * (M * v)).norm(), 1e-10) << k;
+  }
+  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+  EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-10);
+}
+
 }  // namespace
 }  // namespace vbi::linsolve

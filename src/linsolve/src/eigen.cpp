@@ -257,6 +257,7 @@ class Slicer {
         ++stats_.lanczos_runs;
         ++stats_.thick_restart_runs;
         stats_.operator_solves += lr.operations;
+        stats_.fresh_starts += lr.fresh_starts;
         if (lr.converged) {
           EigenPairs r;
           r.values = sigma + lr.theta.array().inverse();
@@ -450,6 +451,7 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     stats.careful_windows += p.careful_windows;
     stats.thick_restart_runs += p.thick_restart_runs;
     stats.shift_probes += p.shift_probes;
+    stats.fresh_starts += p.fresh_starts;
   }
   EigenPairs out;
   const Eigen::Index n0 = parts[0].values.size(), n1 = parts[1].values.size();

@@ -37,6 +37,7 @@ class Basis {
   const SpMat& M() const { return M_; }
   double beta() const { return beta_; }
   long operations() const { return operations_; }
+  int fresh_starts() const { return fresh_starts_; }
 
   /// f = C x, then projected M-orthogonal to the deflated columns.
   void apply(const double* x, Eigen::VectorXd& y) {
@@ -46,7 +47,7 @@ class Basis {
   }
 
   /// A fresh direction M-orthogonal to the first j basis vectors (start, or after an
-  /// invariant subspace was found): a fixed pseudo-random vector passed through C once,
+  /// invariant subspace was found): a fixed pseudo-random vector r, then C r,
   /// which puts it in the range of C (ARPACK does the same for its generalised modes, so a
   /// singular M contributes nothing), then orthogonalised. Returns false when nothing of
   /// it is left (the whole space is spanned).
@@ -62,7 +63,8 @@ class Basis {
       z ^= z >> 31;
       r[i] = static_cast<double>(z >> 11) * 0x1.0p-53 - 0.5;
     }
-    apply(r.data(), f_);
+    const Eigen::VectorXd mr = M_.transpose() * r;
+    apply(mr.data(), f_);  // C r = (K - sigma M)^-1 M r
     zf_.noalias() = M_.transpose() * f_;
     const double before2 = f_.dot(zf_);
     for (int pass = 0; pass < 2 && j > 0; ++pass) {
@@ -126,6 +128,7 @@ class Basis {
       if (!fresh_residual(j + 1)) return false;
       take_residual(j + 1);
       beta_ = 0.0;
+      ++fresh_starts_;
     } else if (j + 1 < m) {
       V_.col(j + 1) = f_ / beta_;
       Z_.col(j + 1) = zf_ / beta_;
@@ -146,6 +149,7 @@ class Basis {
     if (!fresh_residual(k)) return false;
     take_residual(k);
     beta_ = 0.0;
+    ++fresh_starts_;
     return true;
   }
 
@@ -158,6 +162,7 @@ class Basis {
   Eigen::VectorXd f_, zf_, w_;
   double beta_ = 0.0;
   long operations_ = 0;
+  int fresh_starts_ = 0;
 };
 
 }  // namespace
@@ -220,6 +225,7 @@ LanczosResult thick_restart_lanczos(const std::function<void(const double*, doub
       if (spanned || cols == m)
         if (analyse(cols, spanned) || spanned) {
           out.operations = basis.operations();
+          out.fresh_starts = basis.fresh_starts();
           return out;
         }
     }

@@ -27,6 +27,7 @@ struct LanczosResult {
   Eigen::VectorXd theta;    ///< converged Ritz values of C, largest magnitude first
   Eigen::MatrixXd vectors;  ///< their Ritz vectors, M-orthonormal
   long operations = 0;      ///< applications of (K - sigma M)^-1
+  int fresh_starts = 0;     ///< invariant subspaces met, continued from a fresh direction
   bool converged = false;
 };
 

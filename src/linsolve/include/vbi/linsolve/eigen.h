@@ -24,6 +24,7 @@ struct SliceStats {
   long operator_solves = 0;    ///< applications of (K - sigma M)^-1 M inside Lanczos
   int careful_windows = 0;     ///< windows verified by a count at their own cut
   int shift_probes = 0;        ///< of factorizations, shifts moved before their window's Lanczos
+  int fresh_starts = 0;        ///< Krylov spaces exhausted, continued from a fresh direction
   int thick_restart_runs = 0;  ///< of lanczos_runs, those by the thick-restart solver
 };
 

@@ -1,6 +1,8 @@
 #pragma once
 // Generalised symmetric eigenproblem K x = lambda M x, lowest eigenpairs, by
-// Spectra's shift-invert Lanczos with CHOLMOD solving (K - sigma M).
+// shift-invert Lanczos with CHOLMOD solving (K - sigma M): Spectra's for a single shift,
+// a thick-restart Lanczos of our own (src/linsolve/src/thick_lanczos.h) in each window of
+// spectrum slicing.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 

@@ -189,12 +189,14 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
     o.parallel_min_modes = split;
     const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
     ASSERT_EQ(ep.values.size(), 150) << split;
+    EXPECT_EQ(stats.thick_restart_runs, stats.lanczos_runs);  // every window by thick restart
     if (split == 0) {
       // Simple, well separated eigenvalues: every window is verified by the next shift's
       // factorization, so there is one factorization per Lanczos run, plus the two at the
       // interval's ends (the old scheme needed a second one per window, at its cut).
       EXPECT_EQ(stats.careful_windows, 0);
-      EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2);
+      // (Plus any shift moved down before its window's Lanczos run.)
+      EXPECT_EQ(stats.factorizations, stats.lanczos_runs + 2 + stats.shift_probes);
       EXPECT_GT(stats.lanczos_runs, 5);
     }
     const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
@@ -242,14 +244,19 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
   o.window_modes = 16;  // smaller than one level's six copies times three: many windows
   SliceStats stats;
   o.stats = &stats;
-  for (const int split : {0, 100}) {  // one interval; two halves solved concurrently
-    o.parallel_min_modes = split;
+  for (const int split : {0, 100, -1}) {  // one interval; two halves solved concurrently
+    // -1: one interval with Spectra's implicitly restarted Lanczos in the windows (the
+    // solver before the thick-restart one), the same checks.
+    o.parallel_min_modes = split < 0 ? 0 : split;
+    o.spectra_windows = split < 0;
     SCOPED_TRACE(split);
     const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
     ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
     // The next shift's count exposes the copies a window missed; those stretches are redone
     // with a count at the cut and deflation.
     EXPECT_GT(stats.careful_windows, 0);
+    // Every window, the deflated reruns included, by the solver asked for.
+    EXPECT_EQ(stats.thick_restart_runs, split < 0 ? 0 : stats.lanczos_runs);
     for (int j = 1; j <= levels; ++j)
       for (int c = 0; c < copies; ++c) {
         const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one
@@ -263,6 +270,37 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
       EXPECT_LT((K * v - ep.values[m] * (M * v)).norm(), 1e-8 * (K * v).norm()) << m;
     }
   }
+}
+
+TEST(Eigen, SlicingThroughExhaustedKrylovSpaces) {
+  // Four eigenvalues 1, 2, 3, 4, each 60-fold (K diagonal, M = I, n = 240): a Krylov space
+  // from one start vector has dimension 4, so each window's thick-restart Lanczos meets an
+  // invariant subspace every 4 steps and must continue from fresh directions M-orthogonal
+  // to the basis until its pairs are complete; windows of 120 pairs (n / 2) see two levels.
+  // Closed form: every copy of 1, 2 and 3 lies in (0.5, 3.5).
+  const int copies = 60, n = 4 * copies;
+  SparseMatrix K(n, n), M(n, n);
+  for (int i = 0; i < n; ++i) {
+    K.insert(i, i) = 1.0 + static_cast<double>(i % 4);  // levels interleaved in the numbering
+    M.insert(i, i) = 1.0;
+  }
+  SliceOptions o;
+  o.window_modes = 128;
+  o.parallel_min_modes = 0;
+  SliceStats stats;
+  o.stats = &stats;
+  const EigenPairs ep = sliced_eigenpairs(K, M, 0.5, 3.5, 1000, o);
+  ASSERT_EQ(ep.values.size(), 3 * copies);
+  EXPECT_GT(stats.fresh_starts, 0);
+  EXPECT_EQ(stats.thick_restart_runs, stats.lanczos_runs);
+  for (int k = 0; k < 3 * copies; ++k) {
+    const double ref = 1.0 + static_cast<double>(k / copies);
+    EXPECT_NEAR(ep.values[k], ref, 1e-12 * ref) << k;
+    const Eigen::VectorXd v = ep.vectors.col(k);
+    EXPECT_LT((K * v - ep.values[k] * (M * v)).norm(), 1e-10) << k;
+  }
+  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+  EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 }  // namespace

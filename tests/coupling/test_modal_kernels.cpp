@@ -146,3 +146,47 @@ TEST(ModalKernels, CubicRowsAddEachTermsCoefficientsTimesItsRow) {
 }
 
 }  // namespace
+
+// The multi-row sweep goes over the modes in chunks and the rows in groups: each row's U and
+// dots must be those of the single-row kernel exactly (the same sums in the same order), for
+// lengths around the chunk (256 modes) and counts around the group (16 rows).
+TEST(ModalKernels, HornerDotsManyEqualsTheRowByRowSweepBitForBit) {
+  std::mt19937 g(7);
+  for (int n : {1, 7, 16, 255, 256, 257, 512, 600, 1387})
+    for (int count : {1, 3, 12, 16, 17, 40}) {
+      const auto d = random_vector(g, n), v = random_vector(g, n), a = random_vector(g, n);
+      std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
+      for (auto& x : c) x = random_vector(g, n);
+      std::vector<double> s(static_cast<std::size_t>(count));
+      for (int r = 0; r < count; ++r) s[r] = (r + 0.5) / count;
+      std::vector<double> u1(static_cast<std::size_t>(n) * count),
+          u2(static_cast<std::size_t>(n) * count), dots1(4 * count), dots2(4 * count);
+      std::vector<HornerRow> rows;
+      for (int r = 0; r < count; ++r) {
+        const double* k[4] = {c[4 * r].data(), c[4 * r + 1].data(), c[4 * r + 2].data(),
+                              c[4 * r + 3].data()};
+        horner_dots(n, k[0], k[1], k[2], k[3], s[r], d.data(), v.data(), a.data(),
+                    u1.data() + static_cast<std::size_t>(n) * r, dots1.data() + 4 * r);
+        rows.push_back({{k[0], k[1], k[2], k[3]},
+                        s[r],
+                        u2.data() + static_cast<std::size_t>(n) * r,
+                        dots2.data() + 4 * r});
+      }
+      horner_dots_many(n, count, rows.data(), d.data(), v.data(), a.data());
+      EXPECT_EQ(u1, u2) << "n = " << n << ", count = " << count;
+      EXPECT_EQ(dots1, dots2) << "n = " << n << ", count = " << count;
+      // And against the long-double sums, as HornerDotsMatchTheCubicAndItsSlope.
+      const int r = count - 1;
+      long double ref = 0, mag = 0;
+      for (int m = 0; m < n; ++m) {
+        const long double x =
+            c[4 * r][m] + s[r] * (c[4 * r + 1][m] +
+                                  s[r] * (c[4 * r + 2][m] + s[r] * (long double)c[4 * r + 3][m]));
+        ref += x * v[m];
+        mag += std::fabs(x * v[m]) + 4.0 * std::fabs(v[m]) *
+                                         (std::fabs(c[4 * r][m]) + std::fabs(c[4 * r + 1][m]) +
+                                          std::fabs(c[4 * r + 2][m]) + std::fabs(c[4 * r + 3][m]));
+      }
+      EXPECT_NEAR(dots2[4 * r + 1], (double)ref, kUlps * (double)mag) << n << " " << count;
+    }
+}

@@ -11,6 +11,13 @@ namespace vbi::coupling::kernels {
 
 namespace {
 
+// The multi-row sweeps go over the modes in chunks of kChunk (a multiple of every variant's
+// block, 16 modes): a chunk of d, v and a (6 KB) stays in L1 while every row's coefficients
+// stream past it, instead of being evicted by one row's 44 KB of coefficients and read again
+// from L2 for the next row. Rows are taken kGroup at a time (their running sums on the stack).
+constexpr int kChunk = 256;
+constexpr int kGroup = 16;
+
 // Portable bodies: always inlined into both the baseline and the AVX2 wrappers, so the
 // compiler vectorises each for its own instruction set.
 [[gnu::always_inline]] inline void horner_dots_body(int n, const double* c0, const double* c1,
@@ -32,6 +39,28 @@ namespace {
   dots[1] += sv;
   dots[2] += sa;
   dots[3] += sl;
+}
+
+// The same sums over [from, to), carried in acc[0..3] (U.d, U.v, U.a, slope.d).
+[[gnu::always_inline]] inline void horner_range_body(const double* c0, const double* c1,
+                                                     const double* c2, const double* c3, double s,
+                                                     const double* d, const double* v,
+                                                     const double* a, double* u, double* acc,
+                                                     int from, int to) {
+  double sd = acc[0], sv = acc[1], sa = acc[2], sl = acc[3];
+  for (int m = from; m < to; ++m) {
+    const double x = c0[m] + s * (c1[m] + s * (c2[m] + s * c3[m]));
+    const double slope = c1[m] + s * (2.0 * c2[m] + (3.0 * s) * c3[m]);
+    u[m] = x;
+    sd += x * d[m];
+    sv += x * v[m];
+    sa += x * a[m];
+    sl += slope * d[m];
+  }
+  acc[0] = sd;
+  acc[1] = sv;
+  acc[2] = sa;
+  acc[3] = sl;
 }
 
 [[gnu::always_inline]] inline void load_free_body(int n, const double* dinv, const double* c,
@@ -85,11 +114,25 @@ void cubic_rows_default(int n, int nterms, const double* const* rows, const doub
   cubic_rows_body(n, nterms, rows, c, out, ld, 0);
 }
 
-void horner_dots_default(int n, const double* c0, const double* c1, const double* c2,
-                         const double* c3, double s, const double* d, const double* v,
-                         const double* a, double* u, double* dots) {
-  dots[0] = dots[1] = dots[2] = dots[3] = 0.0;
-  horner_dots_body(n, c0, c1, c2, c3, s, d, v, a, u, dots, 0);
+// Every row's four sums carried from chunk to chunk in row order, so each row's sums are
+// the single-row loop's, term for term.
+void horner_dots_many_default(int n, int count, const HornerRow* rows, const double* d,
+                              const double* v, const double* a) {
+  for (int g = 0; g < count; g += kGroup) {
+    const int rows_here = count - g < kGroup ? count - g : kGroup;
+    double acc[kGroup][4];
+    for (int r = 0; r < rows_here; ++r) acc[r][0] = acc[r][1] = acc[r][2] = acc[r][3] = 0.0;
+    for (int m0 = 0; m0 < n; m0 += kChunk) {
+      const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
+      for (int r = 0; r < rows_here; ++r) {
+        const HornerRow& row = rows[g + r];
+        horner_range_body(row.c[0], row.c[1], row.c[2], row.c[3], row.s, d, v, a, row.u, acc[r], m0,
+                          m1);
+      }
+    }
+    for (int r = 0; r < rows_here; ++r)
+      for (int k = 0; k < 4; ++k) rows[g + r].dots[k] = 0.0 + acc[r][k];
+  }
 }
 void load_free_default(int n, const double* dinv, const double* c, const double* k, const double* d,
                        const double* v, double* a0) {
@@ -108,46 +151,71 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
 }
 
 // Four modes per lane group, two groups per iteration (independent FMA chains hide latency).
-[[gnu::target("avx2,fma")]] void horner_dots_avx2(int n, const double* c0, const double* c1,
-                                                  const double* c2, const double* c3, double s,
-                                                  const double* d, const double* v, const double* a,
-                                                  double* u, double* dots) {
-  const __m256d S = _mm256_set1_pd(s), S2 = _mm256_set1_pd(2.0), S3 = _mm256_set1_pd(3.0 * s);
-  __m256d ad0 = _mm256_setzero_pd(), av0 = ad0, aa0 = ad0, al0 = ad0, ad1 = ad0, av1 = ad0,
-          aa1 = ad0, al1 = ad0;
-  int m = 0;
-  for (; m + 8 <= n; m += 8) {
-    const __m256d k30 = _mm256_loadu_pd(c3 + m), k31 = _mm256_loadu_pd(c3 + m + 4);
-    const __m256d k20 = _mm256_loadu_pd(c2 + m), k21 = _mm256_loadu_pd(c2 + m + 4);
-    const __m256d k10 = _mm256_loadu_pd(c1 + m), k11 = _mm256_loadu_pd(c1 + m + 4);
-    __m256d x0 = _mm256_fmadd_pd(k30, S, k20);
-    __m256d x1 = _mm256_fmadd_pd(k31, S, k21);
-    // dU/ds = C1 + s (2 C2 + 3 s C3)
-    __m256d g0 = _mm256_fmadd_pd(k30, S3, _mm256_mul_pd(S2, k20));
-    __m256d g1 = _mm256_fmadd_pd(k31, S3, _mm256_mul_pd(S2, k21));
-    x0 = _mm256_fmadd_pd(x0, S, k10);
-    x1 = _mm256_fmadd_pd(x1, S, k11);
-    g0 = _mm256_fmadd_pd(g0, S, k10);
-    g1 = _mm256_fmadd_pd(g1, S, k11);
-    x0 = _mm256_fmadd_pd(x0, S, _mm256_loadu_pd(c0 + m));
-    x1 = _mm256_fmadd_pd(x1, S, _mm256_loadu_pd(c0 + m + 4));
-    _mm256_storeu_pd(u + m, x0);
-    _mm256_storeu_pd(u + m + 4, x1);
-    const __m256d d0 = _mm256_loadu_pd(d + m), d1 = _mm256_loadu_pd(d + m + 4);
-    ad0 = _mm256_fmadd_pd(x0, d0, ad0);
-    ad1 = _mm256_fmadd_pd(x1, d1, ad1);
-    al0 = _mm256_fmadd_pd(g0, d0, al0);
-    al1 = _mm256_fmadd_pd(g1, d1, al1);
-    av0 = _mm256_fmadd_pd(x0, _mm256_loadu_pd(v + m), av0);
-    av1 = _mm256_fmadd_pd(x1, _mm256_loadu_pd(v + m + 4), av1);
-    aa0 = _mm256_fmadd_pd(x0, _mm256_loadu_pd(a + m), aa0);
-    aa1 = _mm256_fmadd_pd(x1, _mm256_loadu_pd(a + m + 4), aa1);
+// Each row's eight lane sums are carried from chunk to chunk; the last chunk's remainder
+// (< 8 modes) goes through the portable body, as the single-row loop did.
+[[gnu::target("avx2,fma")]] void horner_dots_many_avx2(int n, int count, const HornerRow* rows,
+                                                       const double* d, const double* v,
+                                                       const double* a) {
+  for (int g = 0; g < count; g += kGroup) {
+    const int rows_here = count - g < kGroup ? count - g : kGroup;
+    __m256d acc[kGroup][8];
+    for (int r = 0; r < rows_here; ++r)
+      for (auto& x : acc[r]) x = _mm256_setzero_pd();
+    int tail = 0;  // first mode of the remainder
+    for (int m0 = 0; m0 < n; m0 += kChunk) {
+      const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
+      for (int r = 0; r < rows_here; ++r) {
+        const HornerRow& row = rows[g + r];
+        const double *c0 = row.c[0], *c1 = row.c[1], *c2 = row.c[2], *c3 = row.c[3];
+        double* u = row.u;
+        const __m256d S = _mm256_set1_pd(row.s), S2 = _mm256_set1_pd(2.0),
+                      S3 = _mm256_set1_pd(3.0 * row.s);
+        __m256d ad0 = acc[r][0], av0 = acc[r][1], aa0 = acc[r][2], al0 = acc[r][3], ad1 = acc[r][4],
+                av1 = acc[r][5], aa1 = acc[r][6], al1 = acc[r][7];
+        int m = m0;
+        for (; m + 8 <= m1; m += 8) {
+          const __m256d k30 = _mm256_loadu_pd(c3 + m), k31 = _mm256_loadu_pd(c3 + m + 4);
+          const __m256d k20 = _mm256_loadu_pd(c2 + m), k21 = _mm256_loadu_pd(c2 + m + 4);
+          const __m256d k10 = _mm256_loadu_pd(c1 + m), k11 = _mm256_loadu_pd(c1 + m + 4);
+          __m256d x0 = _mm256_fmadd_pd(k30, S, k20);
+          __m256d x1 = _mm256_fmadd_pd(k31, S, k21);
+          // dU/ds = C1 + s (2 C2 + 3 s C3)
+          __m256d g0 = _mm256_fmadd_pd(k30, S3, _mm256_mul_pd(S2, k20));
+          __m256d g1 = _mm256_fmadd_pd(k31, S3, _mm256_mul_pd(S2, k21));
+          x0 = _mm256_fmadd_pd(x0, S, k10);
+          x1 = _mm256_fmadd_pd(x1, S, k11);
+          g0 = _mm256_fmadd_pd(g0, S, k10);
+          g1 = _mm256_fmadd_pd(g1, S, k11);
+          x0 = _mm256_fmadd_pd(x0, S, _mm256_loadu_pd(c0 + m));
+          x1 = _mm256_fmadd_pd(x1, S, _mm256_loadu_pd(c0 + m + 4));
+          _mm256_storeu_pd(u + m, x0);
+          _mm256_storeu_pd(u + m + 4, x1);
+          const __m256d d0 = _mm256_loadu_pd(d + m), d1 = _mm256_loadu_pd(d + m + 4);
+          ad0 = _mm256_fmadd_pd(x0, d0, ad0);
+          ad1 = _mm256_fmadd_pd(x1, d1, ad1);
+          al0 = _mm256_fmadd_pd(g0, d0, al0);
+          al1 = _mm256_fmadd_pd(g1, d1, al1);
+          av0 = _mm256_fmadd_pd(x0, _mm256_loadu_pd(v + m), av0);
+          av1 = _mm256_fmadd_pd(x1, _mm256_loadu_pd(v + m + 4), av1);
+          aa0 = _mm256_fmadd_pd(x0, _mm256_loadu_pd(a + m), aa0);
+          aa1 = _mm256_fmadd_pd(x1, _mm256_loadu_pd(a + m + 4), aa1);
+        }
+        tail = m;
+        acc[r][0] = ad0, acc[r][1] = av0, acc[r][2] = aa0, acc[r][3] = al0;
+        acc[r][4] = ad1, acc[r][5] = av1, acc[r][6] = aa1, acc[r][7] = al1;
+      }
+    }
+    for (int r = 0; r < rows_here; ++r) {
+      const HornerRow& row = rows[g + r];
+      double* dots = row.dots;
+      dots[0] = hsum(_mm256_add_pd(acc[r][0], acc[r][4]));
+      dots[1] = hsum(_mm256_add_pd(acc[r][1], acc[r][5]));
+      dots[2] = hsum(_mm256_add_pd(acc[r][2], acc[r][6]));
+      dots[3] = hsum(_mm256_add_pd(acc[r][3], acc[r][7]));
+      horner_dots_body(n, row.c[0], row.c[1], row.c[2], row.c[3], row.s, d, v, a, row.u, dots,
+                       tail);
+    }
   }
-  dots[0] = hsum(_mm256_add_pd(ad0, ad1));
-  dots[1] = hsum(_mm256_add_pd(av0, av1));
-  dots[2] = hsum(_mm256_add_pd(aa0, aa1));
-  dots[3] = hsum(_mm256_add_pd(al0, al1));
-  horner_dots_body(n, c0, c1, c2, c3, s, d, v, a, u, dots, m);
 }
 [[gnu::target("avx2,fma")]] void load_free_avx2(int n, const double* dinv, const double* c,
                                                 const double* k, const double* d, const double* v,
@@ -188,63 +256,91 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
 // Nine operations per eight modes instead of ten: the four products C_p.d give both U.d =
 // sum s^p C_p.d and the slope's (dU/ds).d = sum p s^(p-1) C_p.d, so the slope row is never
 // formed; U itself (Horner) is still stored for the load pass and dotted with v and a. The
-// remainder of the modes goes through masked loads (zeros beyond n).
-[[VBI_AVX512]] void horner_dots_avx512(int n, const double* c0, const double* c1, const double* c2,
-                                       const double* c3, double s, const double* d, const double* v,
-                                       const double* a, double* u, double* dots) {
-  const __m512d S = _mm512_set1_pd(s);
-  __m512d p0 = _mm512_setzero_pd(), p1 = p0, p2 = p0, p3 = p0, pv = p0, pa = p0;
-  __m512d q0 = p0, q1 = p0, q2 = p0, q3 = p0, qv = p0, qa = p0;
-  int m = 0;
-  for (; m + 16 <= n; m += 16) {
-    const __m512d k30 = _mm512_loadu_pd(c3 + m), k31 = _mm512_loadu_pd(c3 + m + 8);
-    const __m512d k20 = _mm512_loadu_pd(c2 + m), k21 = _mm512_loadu_pd(c2 + m + 8);
-    const __m512d k10 = _mm512_loadu_pd(c1 + m), k11 = _mm512_loadu_pd(c1 + m + 8);
-    const __m512d k00 = _mm512_loadu_pd(c0 + m), k01 = _mm512_loadu_pd(c0 + m + 8);
-    const __m512d d0 = _mm512_loadu_pd(d + m), d1 = _mm512_loadu_pd(d + m + 8);
-    __m512d x0 = _mm512_fmadd_pd(k30, S, k20), x1 = _mm512_fmadd_pd(k31, S, k21);
-    x0 = _mm512_fmadd_pd(x0, S, k10);
-    x1 = _mm512_fmadd_pd(x1, S, k11);
-    x0 = _mm512_fmadd_pd(x0, S, k00);
-    x1 = _mm512_fmadd_pd(x1, S, k01);
-    _mm512_storeu_pd(u + m, x0);
-    _mm512_storeu_pd(u + m + 8, x1);
-    p0 = _mm512_fmadd_pd(k00, d0, p0);
-    q0 = _mm512_fmadd_pd(k01, d1, q0);
-    p1 = _mm512_fmadd_pd(k10, d0, p1);
-    q1 = _mm512_fmadd_pd(k11, d1, q1);
-    p2 = _mm512_fmadd_pd(k20, d0, p2);
-    q2 = _mm512_fmadd_pd(k21, d1, q2);
-    p3 = _mm512_fmadd_pd(k30, d0, p3);
-    q3 = _mm512_fmadd_pd(k31, d1, q3);
-    pv = _mm512_fmadd_pd(x0, _mm512_loadu_pd(v + m), pv);
-    qv = _mm512_fmadd_pd(x1, _mm512_loadu_pd(v + m + 8), qv);
-    pa = _mm512_fmadd_pd(x0, _mm512_loadu_pd(a + m), pa);
-    qa = _mm512_fmadd_pd(x1, _mm512_loadu_pd(a + m + 8), qa);
+// remainder of the modes (in the last chunk) goes through masked loads (zeros beyond n).
+// Each row's twelve lane sums are carried from chunk to chunk.
+[[VBI_AVX512]] void horner_dots_many_avx512(int n, int count, const HornerRow* rows,
+                                            const double* d, const double* v, const double* a) {
+  for (int g = 0; g < count; g += kGroup) {
+    const int rows_here = count - g < kGroup ? count - g : kGroup;
+    __m512d acc[kGroup][12];
+    for (int r = 0; r < rows_here; ++r)
+      for (auto& x : acc[r]) x = _mm512_setzero_pd();
+    for (int m0 = 0; m0 < n; m0 += kChunk) {
+      const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
+      for (int r = 0; r < rows_here; ++r) {
+        const HornerRow& row = rows[g + r];
+        const double *c0 = row.c[0], *c1 = row.c[1], *c2 = row.c[2], *c3 = row.c[3];
+        double* u = row.u;
+        const __m512d S = _mm512_set1_pd(row.s);
+        __m512d p0 = acc[r][0], p1 = acc[r][1], p2 = acc[r][2], p3 = acc[r][3], pv = acc[r][4],
+                pa = acc[r][5];
+        __m512d q0 = acc[r][6], q1 = acc[r][7], q2 = acc[r][8], q3 = acc[r][9], qv = acc[r][10],
+                qa = acc[r][11];
+        int m = m0;
+        for (; m + 16 <= m1; m += 16) {
+          const __m512d k30 = _mm512_loadu_pd(c3 + m), k31 = _mm512_loadu_pd(c3 + m + 8);
+          const __m512d k20 = _mm512_loadu_pd(c2 + m), k21 = _mm512_loadu_pd(c2 + m + 8);
+          const __m512d k10 = _mm512_loadu_pd(c1 + m), k11 = _mm512_loadu_pd(c1 + m + 8);
+          const __m512d k00 = _mm512_loadu_pd(c0 + m), k01 = _mm512_loadu_pd(c0 + m + 8);
+          const __m512d d0 = _mm512_loadu_pd(d + m), d1 = _mm512_loadu_pd(d + m + 8);
+          __m512d x0 = _mm512_fmadd_pd(k30, S, k20), x1 = _mm512_fmadd_pd(k31, S, k21);
+          x0 = _mm512_fmadd_pd(x0, S, k10);
+          x1 = _mm512_fmadd_pd(x1, S, k11);
+          x0 = _mm512_fmadd_pd(x0, S, k00);
+          x1 = _mm512_fmadd_pd(x1, S, k01);
+          _mm512_storeu_pd(u + m, x0);
+          _mm512_storeu_pd(u + m + 8, x1);
+          p0 = _mm512_fmadd_pd(k00, d0, p0);
+          q0 = _mm512_fmadd_pd(k01, d1, q0);
+          p1 = _mm512_fmadd_pd(k10, d0, p1);
+          q1 = _mm512_fmadd_pd(k11, d1, q1);
+          p2 = _mm512_fmadd_pd(k20, d0, p2);
+          q2 = _mm512_fmadd_pd(k21, d1, q2);
+          p3 = _mm512_fmadd_pd(k30, d0, p3);
+          q3 = _mm512_fmadd_pd(k31, d1, q3);
+          pv = _mm512_fmadd_pd(x0, _mm512_loadu_pd(v + m), pv);
+          qv = _mm512_fmadd_pd(x1, _mm512_loadu_pd(v + m + 8), qv);
+          pa = _mm512_fmadd_pd(x0, _mm512_loadu_pd(a + m), pa);
+          qa = _mm512_fmadd_pd(x1, _mm512_loadu_pd(a + m + 8), qa);
+        }
+        for (; m < m1; m += 8) {  // only in the last chunk: fewer than 16 modes left
+          const __mmask8 k = m + 8 <= n ? static_cast<__mmask8>(0xFF)
+                                        : static_cast<__mmask8>((1u << (n - m)) - 1u);
+          const __m512d k3 = _mm512_maskz_loadu_pd(k, c3 + m),
+                        k2 = _mm512_maskz_loadu_pd(k, c2 + m);
+          const __m512d k1 = _mm512_maskz_loadu_pd(k, c1 + m),
+                        k0 = _mm512_maskz_loadu_pd(k, c0 + m);
+          const __m512d d0 = _mm512_maskz_loadu_pd(k, d + m);
+          __m512d x = _mm512_fmadd_pd(k3, S, k2);
+          x = _mm512_fmadd_pd(x, S, k1);
+          x = _mm512_fmadd_pd(x, S, k0);
+          _mm512_mask_storeu_pd(u + m, k, x);
+          p0 = _mm512_fmadd_pd(k0, d0, p0);
+          p1 = _mm512_fmadd_pd(k1, d0, p1);
+          p2 = _mm512_fmadd_pd(k2, d0, p2);
+          p3 = _mm512_fmadd_pd(k3, d0, p3);
+          pv = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v + m), pv);
+          pa = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a + m), pa);
+        }
+        acc[r][0] = p0, acc[r][1] = p1, acc[r][2] = p2, acc[r][3] = p3, acc[r][4] = pv;
+        acc[r][5] = pa, acc[r][6] = q0, acc[r][7] = q1, acc[r][8] = q2, acc[r][9] = q3;
+        acc[r][10] = qv, acc[r][11] = qa;
+      }
+    }
+    for (int r = 0; r < rows_here; ++r) {
+      const HornerRow& row = rows[g + r];
+      const double s = row.s;
+      double* dots = row.dots;
+      const double e0 = hsum512(_mm512_add_pd(acc[r][0], acc[r][6]));
+      const double e1 = hsum512(_mm512_add_pd(acc[r][1], acc[r][7]));
+      const double e2 = hsum512(_mm512_add_pd(acc[r][2], acc[r][8]));
+      const double e3 = hsum512(_mm512_add_pd(acc[r][3], acc[r][9]));
+      dots[0] = e0 + s * (e1 + s * (e2 + s * e3));
+      dots[1] = hsum512(_mm512_add_pd(acc[r][4], acc[r][10]));
+      dots[2] = hsum512(_mm512_add_pd(acc[r][5], acc[r][11]));
+      dots[3] = e1 + s * (2.0 * e2 + (3.0 * s) * e3);
+    }
   }
-  for (; m < n; m += 8) {
-    const __mmask8 k =
-        m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
-    const __m512d k3 = _mm512_maskz_loadu_pd(k, c3 + m), k2 = _mm512_maskz_loadu_pd(k, c2 + m);
-    const __m512d k1 = _mm512_maskz_loadu_pd(k, c1 + m), k0 = _mm512_maskz_loadu_pd(k, c0 + m);
-    const __m512d d0 = _mm512_maskz_loadu_pd(k, d + m);
-    __m512d x = _mm512_fmadd_pd(k3, S, k2);
-    x = _mm512_fmadd_pd(x, S, k1);
-    x = _mm512_fmadd_pd(x, S, k0);
-    _mm512_mask_storeu_pd(u + m, k, x);
-    p0 = _mm512_fmadd_pd(k0, d0, p0);
-    p1 = _mm512_fmadd_pd(k1, d0, p1);
-    p2 = _mm512_fmadd_pd(k2, d0, p2);
-    p3 = _mm512_fmadd_pd(k3, d0, p3);
-    pv = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v + m), pv);
-    pa = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a + m), pa);
-  }
-  const double e0 = hsum512(_mm512_add_pd(p0, q0)), e1 = hsum512(_mm512_add_pd(p1, q1));
-  const double e2 = hsum512(_mm512_add_pd(p2, q2)), e3 = hsum512(_mm512_add_pd(p3, q3));
-  dots[0] = e0 + s * (e1 + s * (e2 + s * e3));
-  dots[1] = hsum512(_mm512_add_pd(pv, qv));
-  dots[2] = hsum512(_mm512_add_pd(pa, qa));
-  dots[3] = e1 + s * (2.0 * e2 + (3.0 * s) * e3);
 }
 [[VBI_AVX512]] void load_free_avx512(int n, const double* dinv, const double* c, const double* k,
                                      const double* d, const double* v, double* a0) {
@@ -375,14 +471,20 @@ bool avx512() { return core::simd_level() >= core::SimdLevel::avx512; }
 
 }  // namespace
 
+void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, const double* v,
+                      const double* a) {
+#ifdef VBI_X86_DISPATCH
+  if (avx512()) return horner_dots_many_avx512(n, count, rows, d, v, a);
+  if (avx2()) return horner_dots_many_avx2(n, count, rows, d, v, a);
+#endif
+  horner_dots_many_default(n, count, rows, d, v, a);
+}
+
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
                  double s, const double* d, const double* v, const double* a, double* u,
                  double* dots) {
-#ifdef VBI_X86_DISPATCH
-  if (avx512()) return horner_dots_avx512(n, c0, c1, c2, c3, s, d, v, a, u, dots);
-  if (avx2()) return horner_dots_avx2(n, c0, c1, c2, c3, s, d, v, a, u, dots);
-#endif
-  horner_dots_default(n, c0, c1, c2, c3, s, d, v, a, u, dots);
+  const HornerRow row{{c0, c1, c2, c3}, s, u, dots};
+  horner_dots_many(n, 1, &row, d, v, a);
 }
 
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,

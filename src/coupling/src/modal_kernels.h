@@ -15,6 +15,21 @@ void horner_dots(int n, const double* c0, const double* c1, const double* c2, co
                  double s, const double* d, const double* v, const double* a, double* u,
                  double* dots);
 
+/// One row for horner_dots_many: its coefficient vectors c[0..3], its s, where its U goes
+/// (n values) and its four dots.
+struct HornerRow {
+  const double* c[4];
+  double s;
+  double* u;
+  double* dots;
+};
+
+/// horner_dots for every row in one sweep over the modes, in chunks, so that each chunk of
+/// d, v and a is read from cache once for all the rows. Each row's results are those of
+/// horner_dots, bit for bit (the same sums in the same order).
+void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, const double* v,
+                      const double* a);
+
 /// a0[m] = -dinv[m] (c[m] v[m] + k[m] d[m]): the load-free modal acceleration.
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,
                             const double* d, const double* v, double* a0);

@@ -84,6 +84,9 @@ TyreChannels::TyreChannels(const fem::Model& model, const fem::Deck& deck,
   coeff_ = Matrix::Zero(nb, 4 * nc);
   powers_ = Vector::Zero(4 * nc);
   moved_.assign(channels_.size(), 1);
+  horner_channel_.reserve(channels_.size());
+  row_s_.assign(channels_.size(), 0.0);
+  row_dots_.assign(4 * channels_.size(), 0.0);
 }
 
 void TyreChannels::locate(std::size_t i) {
@@ -128,6 +131,7 @@ void TyreChannels::locate(std::size_t i) {
 
 void TyreChannels::update(double t, bool with_slope, const RowProducts* products) {
   std::fill(moved_.begin(), moved_.end(), 0);
+  horner_channel_.clear();
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     Channel& ch = channels_[i];
     const auto& v = vehicles_[ch.vehicle];
@@ -150,15 +154,10 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
         // `products`, U's dots with d, v, a in the same sweep (modal_kernels.h).
         if (products) {
           // dU/dx = (dU/ds) / h: the slope's product comes from the same sweep, so the
-          // slope row itself is never stored.
-          double dots[4];
-          kernels::horner_dots(static_cast<int>(C.rows()), C.col(0).data(), C.col(1).data(),
-                               C.col(2).data(), C.col(3).data(), s, products->d, products->v,
-                               products->a, U_.col(col).data(), dots);
-          products->ud[i] = dots[0];
-          products->uv[i] = dots[1];
-          products->ua[i] = dots[2];
-          if (with_slope && products->us) products->us[i] = dots[3] / h;
+          // slope row itself is never stored. The rows of all channels are swept together
+          // after this loop (one pass over the modes for every channel).
+          row_s_[i] = s;
+          horner_channel_.push_back(static_cast<int>(i));
         } else {
           U_.col(col) = C.col(0) + s * (C.col(1) + s * (C.col(2) + s * C.col(3)));
           if (with_slope)
@@ -197,6 +196,33 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
       ch.r_rate = road_->slope(ch.x, track) * ch.x_rate;
     } else {
       ch.r = ch.r_rate = 0.0;
+    }
+  }
+  if (!products) return;
+  // Sixteen rows per sweep (the rows' running sums live on the stack).
+  constexpr std::size_t kRows = 16;
+  kernels::HornerRow rows[kRows];
+  for (std::size_t r0 = 0; r0 < horner_channel_.size(); r0 += kRows) {
+    const std::size_t r1 = std::min(horner_channel_.size(), r0 + kRows);
+    for (std::size_t r = r0; r < r1; ++r) {
+      const int i = horner_channel_[r];
+      const auto C = coeff_.middleCols(4 * static_cast<Eigen::Index>(i), 4);
+      rows[r - r0] = {{C.col(0).data(), C.col(1).data(), C.col(2).data(), C.col(3).data()},
+                      row_s_[static_cast<std::size_t>(i)],
+                      U_.col(i).data(),
+                      row_dots_.data() + 4 * i};
+    }
+    kernels::horner_dots_many(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
+                              products->d, products->v, products->a);
+  }
+  for (const int i : horner_channel_) {
+    const double* dots = row_dots_.data() + 4 * i;
+    products->ud[i] = dots[0];
+    products->uv[i] = dots[1];
+    products->ua[i] = dots[2];
+    if (with_slope && products->us) {
+      const Interval& iv = interval_[static_cast<std::size_t>(i)];
+      products->us[i] = dots[3] / (iv.x_hi - iv.x_lo);
     }
   }
 }

@@ -140,6 +140,10 @@ class TyreChannels {
   Vector powers_;  ///< 4 count: 1, s, s^2, s^3 of each channel (zero off the deck)
   std::vector<char> moved_;
   std::vector<CubicTerm> poly_;  ///< work array of locate(): the DOFs of one interval
+  /// Work arrays of update() with products (sized once): the channels whose rows are swept
+  /// together after the positions are known, each channel's s and its four dots.
+  std::vector<int> horner_channel_;
+  std::vector<double> row_s_, row_dots_;
   Matrix U_, dU_, B_;
   std::vector<char> active_;  ///< per flat tyre
   std::vector<int> open_loss_;

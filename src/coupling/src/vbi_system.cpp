@@ -80,7 +80,6 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   wf_ = Vector::Zero(nc);
   Uwf_.resize(nb);
   tiles_.resize(16 * 16);
-  R_q_.resize(4 * nc, nc);
   G_.resize(nc, nc);
   for (Vector* w : {&Ud_, &Uv_, &Uslope_d_, &Bd_, &Bv_, &Uab0_, &Bav0_, &delta_, &rate_, &f0_, &s_,
                     &W_, &F_, &rhs_})
@@ -286,19 +285,18 @@ void VbiSystem::modal_influence(const Vector& dinv) {
     if (count > 0) flush();
   }
   q_valid_ = true;
-  // G_ij = p_i^T (Q_ij p_j): first R_(r, j) = sum_q Q_(r, 4 j + q) p_jq for every row r, as
-  // axpys down Q's contiguous columns (q in order), then the p_i-weighted sums of R's rows
-  // (p in order): the same sums in the same order as row by row, so the same G.
+  // G_ij = p_i^T Q_ij p_j for j <= i, mirrored. Q is stored exactly symmetric, so Q_ij's row
+  // p is read as Q_ji's column p: contiguous.
   const Vector& pw = channels_.powers();
-  for (int j = 0; j < nc; ++j) {
-    auto r = R_q_.col(j);
-    r = Q_.col(4 * j) * pw[4 * j];
-    for (int q = 1; q < 4; ++q) r += Q_.col(4 * j + q) * pw[4 * j + q];
-  }
   for (int i = 0; i < nc; ++i)
     for (int j = 0; j <= i; ++j) {
       double g = 0.0;
-      for (int p = 0; p < 4; ++p) g += pw[4 * i + p] * R_q_(4 * i + p, j);
+      for (int p = 0; p < 4; ++p) {
+        const double* col = Q_.col(4 * i + p).data() + 4 * j;
+        double row = 0.0;
+        for (int q = 0; q < 4; ++q) row += col[q] * pw[4 * j + q];
+        g += pw[4 * i + p] * row;
+      }
       G_(i, j) = G_(j, i) = g;
     }
 }

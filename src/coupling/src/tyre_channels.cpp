@@ -103,6 +103,22 @@ void TyreChannels::locate(std::size_t i) {
   coeff.setZero();
   moved_[i] = 1;
   if (d.x_hi > d.x_lo && ch.x >= d.x_lo && ch.x <= d.x_hi) {
+    // A tyre of another axle on the same track line (the rear tandem's two axles) may hold
+    // this interval's coefficients already: the same weights give the same numbers, so copy
+    // them instead of fitting and projecting again (the shape rows come from main memory).
+    for (std::size_t j = 0; j < channels_.size(); ++j) {
+      const Channel& other = channels_[j];
+      if (j == i || other.vertical != ch.vertical || other.y != ch.y ||
+          interval_[j].x_lo != d.x_lo || interval_[j].x_hi != d.x_hi)
+        continue;
+      const double other_sign =
+          other.vertical ? 1.0 : static_cast<double>(vehicles_[other.vehicle].direction);
+      if (other_sign != sign) continue;
+      coeff = coeff_.middleCols(4 * static_cast<Eigen::Index>(j), 4);
+      iv.x_lo = d.x_lo;
+      iv.x_hi = d.x_hi;
+      return;
+    }
     const Eigen::Matrix4d& kToMonomial = cubic_fit::to_monomial();
     const auto& kSamples = cubic_fit::kSamples;
     // Each DOF's weight is a cubic in s: fit its four coefficients first, then project

@@ -191,42 +191,6 @@ TEST(ModalKernels, HornerDotsManyEqualsTheRowByRowSweepBitForBit) {
     }
 }
 
-// With LoadFree the sweep forms a0 itself, chunk by chunk, and dots the rows with it: a0 must
-// be load_free_acceleration's and the dots those of the sweep given that a0, bit for bit,
-// also with no rows at all (a tyre-less or off-deck step still needs a0).
-TEST(ModalKernels, HornerDotsManyFormsTheLoadFreeAccelerationInItsSweep) {
-  std::mt19937 g(8);
-  for (int n : {1, 9, 256, 300, 1387})
-    for (int count : {0, 1, 12, 17}) {
-      const auto d = random_vector(g, n), v = random_vector(g, n), dinv = random_vector(g, n),
-                 c = random_vector(g, n), k = random_vector(g, n);
-      std::vector<std::vector<double>> cf(4 * static_cast<std::size_t>(count));
-      for (auto& x : cf) x = random_vector(g, n);
-      std::vector<double> a_ref(static_cast<std::size_t>(n)), a_sweep(static_cast<std::size_t>(n));
-      load_free_acceleration(n, dinv.data(), c.data(), k.data(), d.data(), v.data(), a_ref.data());
-      std::vector<double> u1(static_cast<std::size_t>(n) * count),
-          u2(static_cast<std::size_t>(n) * count), dots1(4 * count + 1), dots2(4 * count + 1);
-      std::vector<HornerRow> given, formed;
-      for (int r = 0; r < count; ++r) {
-        const double s = 0.1 + 0.8 * r / std::max(1, count);
-        given.push_back(
-            {{cf[4 * r].data(), cf[4 * r + 1].data(), cf[4 * r + 2].data(), cf[4 * r + 3].data()},
-             s,
-             u1.data() + static_cast<std::size_t>(n) * r,
-             dots1.data() + 4 * r});
-        formed.push_back(given.back());
-        formed.back().u = u2.data() + static_cast<std::size_t>(n) * r;
-        formed.back().dots = dots2.data() + 4 * r;
-      }
-      horner_dots_many(n, count, given.data(), d.data(), v.data(), a_ref.data());
-      const LoadFree lf{dinv.data(), c.data(), k.data(), a_sweep.data()};
-      horner_dots_many(n, count, formed.data(), d.data(), v.data(), nullptr, &lf);
-      EXPECT_EQ(a_ref, a_sweep) << "n = " << n << ", count = " << count;
-      EXPECT_EQ(u1, u2) << "n = " << n << ", count = " << count;
-      EXPECT_EQ(dots1, dots2) << "n = " << n << ", count = " << count;
-    }
-}
-
 // weighted_blocks weights a once per chunk for all the blocks: each block must be
 // weighted_block's, bit for bit, across chunk (256 modes) and group (16 blocks) boundaries.
 TEST(ModalKernels, WeightedBlocksEqualTheBlockByBlockProductsBitForBit) {

@@ -69,12 +69,6 @@ constexpr int kGroup = 16;
   for (int m = 0; m < n; ++m) a0[m] = -dinv[m] * (c[m] * v[m] + k[m] * d[m]);
 }
 
-// The load-free acceleration over the chunk [m0, m1), element for element as load_free_body.
-[[gnu::always_inline]] inline void load_free_chunk(const LoadFree& lf, const double* d,
-                                                   const double* v, int m0, int m1) {
-  load_free_body(m1 - m0, lf.dinv + m0, lf.c + m0, lf.k + m0, d + m0, v + m0, lf.a0 + m0);
-}
-
 [[gnu::always_inline]] inline void subtract_body(int n, int nc, const double* U, long ld,
                                                  const double* w, const double* dinv,
                                                  const double* a0, double* out, int from) {
@@ -123,15 +117,13 @@ void cubic_rows_default(int n, int nterms, const double* const* rows, const doub
 // Every row's four sums carried from chunk to chunk in row order, so each row's sums are
 // the single-row loop's, term for term.
 void horner_dots_many_default(int n, int count, const HornerRow* rows, const double* d,
-                              const double* v, const double* a, const LoadFree* lf) {
-  if (lf) a = lf->a0;
-  for (int g = 0; g == 0 || g < count; g += kGroup) {
+                              const double* v, const double* a) {
+  for (int g = 0; g < count; g += kGroup) {
     const int rows_here = count - g < kGroup ? count - g : kGroup;
     double acc[kGroup][4];
     for (int r = 0; r < rows_here; ++r) acc[r][0] = acc[r][1] = acc[r][2] = acc[r][3] = 0.0;
     for (int m0 = 0; m0 < n; m0 += kChunk) {
       const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
-      if (lf && g == 0) load_free_chunk(*lf, d, v, m0, m1);
       for (int r = 0; r < rows_here; ++r) {
         const HornerRow& row = rows[g + r];
         horner_range_body(row.c[0], row.c[1], row.c[2], row.c[3], row.s, d, v, a, row.u, acc[r], m0,
@@ -163,9 +155,8 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
 // (< 8 modes) goes through the portable body, as the single-row loop did.
 [[gnu::target("avx2,fma")]] void horner_dots_many_avx2(int n, int count, const HornerRow* rows,
                                                        const double* d, const double* v,
-                                                       const double* a, const LoadFree* lf) {
-  if (lf) a = lf->a0;
-  for (int g = 0; g == 0 || g < count; g += kGroup) {
+                                                       const double* a) {
+  for (int g = 0; g < count; g += kGroup) {
     const int rows_here = count - g < kGroup ? count - g : kGroup;
     __m256d acc[kGroup][8];
     for (int r = 0; r < rows_here; ++r)
@@ -173,7 +164,6 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
     int tail = 0;  // first mode of the remainder
     for (int m0 = 0; m0 < n; m0 += kChunk) {
       const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
-      if (lf && g == 0) load_free_chunk(*lf, d, v, m0, m1);
       for (int r = 0; r < rows_here; ++r) {
         const HornerRow& row = rows[g + r];
         const double *c0 = row.c[0], *c1 = row.c[1], *c2 = row.c[2], *c3 = row.c[3];
@@ -269,17 +259,14 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
 // remainder of the modes (in the last chunk) goes through masked loads (zeros beyond n).
 // Each row's twelve lane sums are carried from chunk to chunk.
 [[VBI_AVX512]] void horner_dots_many_avx512(int n, int count, const HornerRow* rows,
-                                            const double* d, const double* v, const double* a,
-                                            const LoadFree* lf) {
-  if (lf) a = lf->a0;
-  for (int g = 0; g == 0 || g < count; g += kGroup) {
+                                            const double* d, const double* v, const double* a) {
+  for (int g = 0; g < count; g += kGroup) {
     const int rows_here = count - g < kGroup ? count - g : kGroup;
     __m512d acc[kGroup][12];
     for (int r = 0; r < rows_here; ++r)
       for (auto& x : acc[r]) x = _mm512_setzero_pd();
     for (int m0 = 0; m0 < n; m0 += kChunk) {
       const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
-      if (lf && g == 0) load_free_chunk(*lf, d, v, m0, m1);
       for (int r = 0; r < rows_here; ++r) {
         const HornerRow& row = rows[g + r];
         const double *c0 = row.c[0], *c1 = row.c[1], *c2 = row.c[2], *c3 = row.c[3];
@@ -531,19 +518,19 @@ bool avx512() { return core::simd_level() >= core::SimdLevel::avx512; }
 }  // namespace
 
 void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, const double* v,
-                      const double* a, const LoadFree* load_free) {
+                      const double* a) {
 #ifdef VBI_X86_DISPATCH
-  if (avx512()) return horner_dots_many_avx512(n, count, rows, d, v, a, load_free);
-  if (avx2()) return horner_dots_many_avx2(n, count, rows, d, v, a, load_free);
+  if (avx512()) return horner_dots_many_avx512(n, count, rows, d, v, a);
+  if (avx2()) return horner_dots_many_avx2(n, count, rows, d, v, a);
 #endif
-  horner_dots_many_default(n, count, rows, d, v, a, load_free);
+  horner_dots_many_default(n, count, rows, d, v, a);
 }
 
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
                  double s, const double* d, const double* v, const double* a, double* u,
                  double* dots) {
   const HornerRow row{{c0, c1, c2, c3}, s, u, dots};
-  horner_dots_many(n, 1, &row, d, v, a, nullptr);
+  horner_dots_many(n, 1, &row, d, v, a);
 }
 
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,

@@ -24,20 +24,11 @@ struct HornerRow {
   double* dots;
 };
 
-/// The load-free modal acceleration to form in the sweep of horner_dots_many (as
-/// load_free_acceleration: a0 = -dinv (c v + k d)), chunk by chunk just before the rows read it.
-struct LoadFree {
-  const double *dinv, *c, *k;
-  double* a0;
-};
-
 /// horner_dots for every row in one sweep over the modes, in chunks, so that each chunk of
 /// d, v and a is read from cache once for all the rows. Each row's results are those of
-/// horner_dots, bit for bit (the same sums in the same order). With `load_free`, a0 is formed
-/// in the same sweep (equal to load_free_acceleration's, bit for bit, also for count = 0) and
-/// the rows are dotted with it instead of `a`.
+/// horner_dots, bit for bit (the same sums in the same order).
 void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, const double* v,
-                      const double* a, const LoadFree* load_free = nullptr);
+                      const double* a);
 
 /// a0[m] = -dinv[m] (c[m] v[m] + k[m] d[m]): the load-free modal acceleration.
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,

@@ -85,7 +85,6 @@ TyreChannels::TyreChannels(const fem::Model& model, const fem::Deck& deck,
   powers_ = Vector::Zero(4 * nc);
   moved_.assign(channels_.size(), 1);
   horner_channel_.reserve(channels_.size());
-  plain_channel_.reserve(channels_.size());
   row_s_.assign(channels_.size(), 0.0);
   row_dots_.assign(4 * channels_.size(), 0.0);
 }
@@ -149,7 +148,6 @@ void TyreChannels::locate(std::size_t i) {
 void TyreChannels::update(double t, bool with_slope, const RowProducts* products) {
   std::fill(moved_.begin(), moved_.end(), 0);
   horner_channel_.clear();
-  plain_channel_.clear();
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     Channel& ch = channels_[i];
     const auto& v = vehicles_[ch.vehicle];
@@ -199,8 +197,13 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
       products->ud[i] = products->uv[i] = products->ua[i] = 0.0;
       if (products->us) products->us[i] = 0.0;
     } else if (products && !(interval_[i].x_hi > interval_[i].x_lo)) {
-      // At a beam end (rare): U is constant, plain dots after the sweep (which may form a).
-      plain_channel_.push_back(static_cast<int>(i));
+      // At a beam end (rare): U is constant, plain dots.
+      const Eigen::Index nb = U_.rows();
+      const auto u = U_.col(col);
+      products->ud[i] = u.dot(Eigen::Map<const Vector>(products->d, nb));
+      products->uv[i] = u.dot(Eigen::Map<const Vector>(products->v, nb));
+      products->ua[i] = u.dot(Eigen::Map<const Vector>(products->a, nb));
+      if (products->us) products->us[i] = 0.0;  // U is constant: no slope
     }
     ch.on_deck = on;
     if (ch.vertical && road_) {
@@ -212,15 +215,10 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
     }
   }
   if (!products) return;
-  const int nb = static_cast<int>(U_.rows());
-  kernels::LoadFree free{products->free_dinv, products->free_c, products->free_k, products->free_a};
-  const kernels::LoadFree* form_a = products->free_a ? &free : nullptr;
-  const double* a = form_a ? products->free_a : products->a;
-  // Sixteen rows per sweep (the rows' running sums live on the stack); a is formed in the
-  // first sweep, even without rows.
+  // Sixteen rows per sweep (the rows' running sums live on the stack).
   constexpr std::size_t kRows = 16;
   kernels::HornerRow rows[kRows];
-  for (std::size_t r0 = 0; r0 == 0 || r0 < horner_channel_.size(); r0 += kRows) {
+  for (std::size_t r0 = 0; r0 < horner_channel_.size(); r0 += kRows) {
     const std::size_t r1 = std::min(horner_channel_.size(), r0 + kRows);
     for (std::size_t r = r0; r < r1; ++r) {
       const int i = horner_channel_[r];
@@ -230,15 +228,8 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
                       U_.col(i).data(),
                       row_dots_.data() + 4 * i};
     }
-    kernels::horner_dots_many(nb, static_cast<int>(r1 - r0), rows, products->d, products->v, a,
-                              r0 == 0 ? form_a : nullptr);
-  }
-  for (const int i : plain_channel_) {
-    const auto u = U_.col(i);
-    products->ud[i] = u.dot(Eigen::Map<const Vector>(products->d, nb));
-    products->uv[i] = u.dot(Eigen::Map<const Vector>(products->v, nb));
-    products->ua[i] = u.dot(Eigen::Map<const Vector>(a, nb));
-    if (products->us) products->us[i] = 0.0;  // U is constant: no slope
+    kernels::horner_dots_many(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
+                              products->d, products->v, products->a);
   }
   for (const int i : horner_channel_) {
     const double* dots = row_dots_.data() + 4 * i;

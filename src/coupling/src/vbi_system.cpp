@@ -312,15 +312,15 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
   // The load-free bridge acceleration a_b0 = A_b^-1 (-(C v + K d)) and the channels'
   // influence G = U^T A_b^-1 U.
   if (dinv && modal) {
-    // Modal form: A_b and C, K are diagonal, so no solve; a_b0, U^T d, U^T v, U^T a_b0 in the
-    // one sweep over the modes that evaluates every channel's row U_i.
+    // Modal form: A_b and C, K are diagonal, so no solve; a_b0 in one pass, then U^T d,
+    // U^T v, U^T a_b0 in the same sweep that evaluates each channel's row U_i.
+    kernels::load_free_acceleration(nb, dinv->data(), modal->damping_diagonal().data(),
+                                    modal->stiffness_diagonal().data(), dp.data(), vp.data(),
+                                    X_.col(2).data());
     TyreChannels::RowProducts rp;
     rp.d = dp.data();
     rp.v = vp.data();
-    rp.free_dinv = dinv->data();
-    rp.free_c = modal->damping_diagonal().data();
-    rp.free_k = modal->stiffness_diagonal().data();
-    rp.free_a = X_.col(2).data();
+    rp.a = X_.col(2).data();
     rp.ud = Ud_.data();
     rp.uv = Uv_.data();
     rp.ua = Uab0_.data();

@@ -107,10 +107,6 @@ class TyreChannels {
     const double *d = nullptr, *v = nullptr, *a = nullptr;
     double *ud = nullptr, *uv = nullptr, *ua = nullptr;
     double* us = nullptr;  ///< (dU/dx)^T d per channel (1/m times d), filled with the slope
-    /// Modal form: with `free_a` set, `a` is not read but formed in the same sweep into
-    /// free_a, the load-free acceleration a = -free_dinv (free_c v + free_k d) per mode.
-    const double *free_dinv = nullptr, *free_c = nullptr, *free_k = nullptr;
-    double* free_a = nullptr;
   };
   /// Moves every channel to time t: contact point, U, road height and rate, and dU/dx
   /// if `with_slope` (as a matrix without `products`, as its product with d with them);
@@ -145,9 +141,8 @@ class TyreChannels {
   std::vector<char> moved_;
   std::vector<CubicTerm> poly_;  ///< work array of locate(): the DOFs of one interval
   /// Work arrays of update() with products (sized once): the channels whose rows are swept
-  /// together after the positions are known, each channel's s and its four dots, and the
-  /// channels at a beam end (constant U: plain dots after the sweep).
-  std::vector<int> horner_channel_, plain_channel_;
+  /// together after the positions are known, each channel's s and its four dots.
+  std::vector<int> horner_channel_;
   std::vector<double> row_s_, row_dots_;
   Matrix U_, dU_, B_;
   std::vector<char> active_;  ///< per flat tyre

@@ -190,38 +190,3 @@ TEST(ModalKernels, HornerDotsManyEqualsTheRowByRowSweepBitForBit) {
       EXPECT_NEAR(dots2[4 * r + 1], (double)ref, kUlps * (double)mag) << n << " " << count;
     }
 }
-
-// weighted_blocks weights a once per chunk for all the blocks: each block must be
-// weighted_block's, bit for bit, across chunk (256 modes) and group (16 blocks) boundaries.
-TEST(ModalKernels, WeightedBlocksEqualTheBlockByBlockProductsBitForBit) {
-  std::mt19937 g(9);
-  for (int n : {1, 7, 8, 255, 256, 257, 600, 1387})
-    for (int count : {1, 12, 16, 17, 33}) {
-      std::vector<std::vector<double>> x(4), y(4 * static_cast<std::size_t>(count));
-      for (auto& v : x) v = random_vector(g, n);
-      for (auto& v : y) v = random_vector(g, n);
-      const auto dinv = random_vector(g, n);
-      const double* a[4] = {x[0].data(), x[1].data(), x[2].data(), x[3].data()};
-      std::vector<double> t1(16 * static_cast<std::size_t>(count)),
-          t2(16 * static_cast<std::size_t>(count));
-      std::vector<WeightedBlock> blocks(static_cast<std::size_t>(count));
-      for (int r = 0; r < count; ++r) {
-        for (int q = 0; q < 4; ++q) blocks[r].b[q] = y[4 * r + q].data();
-        blocks[r].t = t2.data() + 16 * r;
-        weighted_block(n, a, blocks[r].b, dinv.data(), t1.data() + 16 * r);
-      }
-      weighted_blocks(n, a, count, blocks.data(), dinv.data());
-      EXPECT_EQ(t1, t2) << "n = " << n << ", count = " << count;
-      // The last block against long double, as WeightedBlockIsTheDiagonallyWeightedInnerProduct.
-      const int r = count - 1;
-      for (int p = 0; p < 4; ++p)
-        for (int q = 0; q < 4; ++q) {
-          long double ref = 0, mag = 0;
-          for (int m = 0; m < n; ++m) {
-            ref += (long double)dinv[m] * x[p][m] * y[4 * r + q][m];
-            mag += std::fabs(dinv[m] * x[p][m] * y[4 * r + q][m]);
-          }
-          EXPECT_NEAR(t2[16 * r + 4 * p + q], (double)ref, kUlps * (double)mag);
-        }
-    }
-}

@@ -386,52 +386,6 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   gram_tile_body(n, a, b, dinv, t, vec_end);
 }
 
-// weighted_block for one a against many b: x_p = dinv a_p is formed once per chunk of modes
-// (in L1, on the stack) for every b, so each block streams only its four b columns; each
-// block's sixteen lane sums are carried from chunk to chunk in the same order as
-// gram_tile_avx512's, so the results are its results bit for bit.
-[[VBI_AVX512]] void gram_tiles_avx512(int n, const double* const* a, int count,
-                                      const WeightedBlock* blocks, const double* dinv) {
-  const int vec_end = n - n % 8;
-  alignas(64) double x[4][kChunk];
-  for (int g = 0; g < count; g += kGroup) {
-    const int here = count - g < kGroup ? count - g : kGroup;
-    __m512d acc[kGroup][16];
-    for (int r = 0; r < here; ++r)
-      for (auto& v : acc[r]) v = _mm512_setzero_pd();
-    for (int m0 = 0; m0 < vec_end; m0 += kChunk) {
-      const int m1 = vec_end - m0 < kChunk ? vec_end : m0 + kChunk;
-      for (int m = m0; m < m1; m += 8) {
-        const __m512d w = _mm512_loadu_pd(dinv + m);
-        for (int p = 0; p < 4; ++p)
-          _mm512_store_pd(x[p] + (m - m0), _mm512_mul_pd(w, _mm512_loadu_pd(a[p] + m)));
-      }
-      for (int r = 0; r < here; ++r) {
-        const double* const* b = blocks[g + r].b;
-        __m512d t[16];
-        for (int k = 0; k < 16; ++k) t[k] = acc[r][k];
-        for (int m = m0; m < m1; m += 8) {
-          const __m512d b0 = _mm512_loadu_pd(b[0] + m), b1 = _mm512_loadu_pd(b[1] + m);
-          const __m512d b2 = _mm512_loadu_pd(b[2] + m), b3 = _mm512_loadu_pd(b[3] + m);
-          for (int p = 0; p < 4; ++p) {
-            const __m512d xp = _mm512_load_pd(x[p] + (m - m0));
-            t[4 * p] = _mm512_fmadd_pd(xp, b0, t[4 * p]);
-            t[4 * p + 1] = _mm512_fmadd_pd(xp, b1, t[4 * p + 1]);
-            t[4 * p + 2] = _mm512_fmadd_pd(xp, b2, t[4 * p + 2]);
-            t[4 * p + 3] = _mm512_fmadd_pd(xp, b3, t[4 * p + 3]);
-          }
-        }
-        for (int k = 0; k < 16; ++k) acc[r][k] = t[k];
-      }
-    }
-    for (int r = 0; r < here; ++r) {
-      double* t = blocks[g + r].t;
-      for (int k = 0; k < 16; ++k) t[k] = hsum512(acc[r][k]);
-      gram_tile_body(n, a, blocks[g + r].b, dinv, t, vec_end);
-    }
-  }
-}
-
 // Sixteen modes per pass: eight accumulators, each coefficient broadcast once for two loads.
 [[VBI_AVX512]] void cubic_rows_avx512(int n, int nterms, const double* const* rows, const double* c,
                                       double* out, long ld) {
@@ -558,15 +512,6 @@ void weighted_block(int n, const double* const* a, const double* const* b, const
   if (avx2()) return gram_tile_avx2(n, a, b, dinv, t);
 #endif
   gram_tile_default(n, a, b, dinv, t);
-}
-
-void weighted_blocks(int n, const double* const* a, int count, const WeightedBlock* blocks,
-                     const double* dinv) {
-#ifdef VBI_X86_DISPATCH
-  if (avx512()) return gram_tiles_avx512(n, a, count, blocks, dinv);
-#endif
-  // The narrower variants block by block (their results, bit for bit, by construction).
-  for (int r = 0; r < count; ++r) weighted_block(n, a, blocks[r].b, dinv, blocks[r].t);
 }
 
 void add_cubic_rows(int n, int nterms, const double* const* rows, const double* c, double* out,

@@ -44,17 +44,6 @@ void subtract_channel_loads(int n, int nc, const double* U, long ld, const doubl
 void weighted_block(int n, const double* const* a, const double* const* b, const double* dinv,
                     double* t);
 
-/// One block of weighted_blocks: its four columns b_q and its 16 results.
-struct WeightedBlock {
-  const double* b[4];
-  double* t;
-};
-
-/// weighted_block(n, a, blocks[r].b, dinv, blocks[r].t) for every r < count, bit for bit, in
-/// one sweep: dinv a_p is formed once per chunk of modes for all the blocks.
-void weighted_blocks(int n, const double* const* a, int count, const WeightedBlock* blocks,
-                     const double* dinv);
-
 /// out[p ld + m] += sum_k c[4 k + p] rows[k][m] for p < 4, m < n: the four coefficient
 /// vectors of a cubic from the rows of the DOFs it involves (each row read once, four
 /// accumulators per mode).

@@ -79,7 +79,6 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   Q_ = Matrix::Zero(4 * nc, 4 * nc);
   wf_ = Vector::Zero(nc);
   Uwf_.resize(nb);
-  tiles_.resize(16 * 16);
   G_.resize(nc, nc);
   for (Vector* w : {&Ud_, &Uv_, &Uslope_d_, &Bd_, &Bv_, &Uab0_, &Bav0_, &delta_, &rate_, &f0_, &s_,
                     &W_, &F_, &rhs_})
@@ -248,41 +247,25 @@ void VbiSystem::modal_influence(const Vector& dinv) {
   // Q_ij = C_i^T A^-1 C_j changes only when channel i or j enters a new interval (on the
   // arch's deck every ~90 steps, the joints' short intervals included): G_ij = p_i^T Q_ij p_j
   // then costs 16 products instead of a bridge-length dot product. A renewed channel's 4 x 4
-  // blocks with every channel come from one sweep over the modes (modal_kernels.h
-  // weighted_blocks: its four vectors weighted once, each other channel's four streamed),
-  // without packing C into a GEMM's panels; a block of two renewed channels is made once.
+  // blocks come one pass over the two channels' eight vectors each (modal_kernels.h), without
+  // packing C into a GEMM's panels; a block of two renewed channels is made once.
   auto cols = [&](int i, const double** out) {
     for (int p = 0; p < 4; ++p) out[p] = C.col(4 * i + p).data();
   };
   for (int i = 0; i < nc; ++i) {
     const bool renew_i = !q_valid_ || channels_.moved(i);
     if (!renew_i) continue;
-    const double* a[4];
+    const double *a[4], *b[4];
     cols(i, a);
-    // Every block (i, j) in one sweep over the modes (sixteen at a time, the stack's share).
-    constexpr int kBlocks = 16;
-    kernels::WeightedBlock blocks[kBlocks];
-    int js[kBlocks];
-    int count = 0;
-    auto flush = [&] {
-      kernels::weighted_blocks(nb, a, count, blocks, dinv.data());
-      for (int r = 0; r < count; ++r) {
-        const int j = js[r];
-        const double* t = tiles_.data() + 16 * r;
-        for (int p = 0; p < 4; ++p)
-          for (int q = 0; q < 4; ++q)
-            Q_(4 * i + p, 4 * j + q) = Q_(4 * j + q, 4 * i + p) = t[4 * p + q];
-      }
-      count = 0;
-    };
     for (int j = 0; j < nc; ++j) {
       if (j < i && (!q_valid_ || channels_.moved(j))) continue;  // made as block (j, i)
-      cols(j, blocks[count].b);
-      blocks[count].t = tiles_.data() + 16 * count;
-      js[count++] = j;
-      if (count == kBlocks) flush();
+      cols(j, b);
+      double t[16];
+      kernels::weighted_block(nb, a, b, dinv.data(), t);
+      for (int p = 0; p < 4; ++p)
+        for (int q = 0; q < 4; ++q)
+          Q_(4 * i + p, 4 * j + q) = Q_(4 * j + q, 4 * i + p) = t[4 * p + q];
     }
-    if (count > 0) flush();
   }
   q_valid_ = true;
   // G_ij = p_i^T Q_ij p_j for j <= i, mirrored. Q is stored exactly symmetric, so Q_ij's row

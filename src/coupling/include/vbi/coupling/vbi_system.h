@@ -114,7 +114,6 @@ class VbiSystem : public integration::SecondOrderSystem {
   Matrix P_;  ///< modal form: U^T X_
   Matrix Q_;  ///< modal form: coefficients^T A^-1 coefficients (4 count square)
   bool q_valid_ = false;
-  Vector tiles_;     ///< modal form: the 4 x 4 blocks of one sweep of modal_influence (16 of them)
   Vector wf_, Uwf_;  ///< per channel W + F of active channels; bridge load U wf
   Matrix G_;         ///< U^T A_b^-1 U
   Vector Ud_, Uv_, Uslope_d_, Bd_, Bv_, Uab0_, Bav0_, delta_, rate_;

@@ -268,13 +268,16 @@ void VbiSystem::modal_influence(const Vector& dinv) {
     }
   }
   q_valid_ = true;
+  // G_ij = p_i^T Q_ij p_j for j <= i, mirrored. Q is stored exactly symmetric, so Q_ij's row
+  // p is read as Q_ji's column p: contiguous.
   const Vector& pw = channels_.powers();
   for (int i = 0; i < nc; ++i)
     for (int j = 0; j <= i; ++j) {
       double g = 0.0;
       for (int p = 0; p < 4; ++p) {
+        const double* col = Q_.col(4 * i + p).data() + 4 * j;
         double row = 0.0;
-        for (int q = 0; q < 4; ++q) row += Q_(4 * i + p, 4 * j + q) * pw[4 * j + q];
+        for (int q = 0; q < 4; ++q) row += col[q] * pw[4 * j + q];
         g += pw[4 * i + p] * row;
       }
       G_(i, j) = G_(j, i) = g;

@@ -120,7 +120,8 @@ class VbiSystem : public integration::SecondOrderSystem {
   Vector f0_, s_, W_, F_, last_force_;
   std::vector<char> act_;
   std::vector<int> active_list_;
-  Matrix S_;  ///< active-set system, top-left na x na used
+  /// Active-set system, top-left na x na used; row-major, as the elimination works on rows.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> S_;
   Vector rhs_;
   std::vector<int> pivot_;
 };

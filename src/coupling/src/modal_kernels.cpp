@@ -20,28 +20,9 @@ constexpr int kGroup = 16;
 
 // Portable bodies: always inlined into both the baseline and the AVX2 wrappers, so the
 // compiler vectorises each for its own instruction set.
-[[gnu::always_inline]] inline void horner_dots_body(int n, const double* c0, const double* c1,
-                                                    const double* c2, const double* c3, double s,
-                                                    const double* d, const double* v,
-                                                    const double* a, double* u, double* dots,
-                                                    int from) {
-  double sd = 0, sv = 0, sa = 0, sl = 0;
-  for (int m = from; m < n; ++m) {
-    const double x = c0[m] + s * (c1[m] + s * (c2[m] + s * c3[m]));
-    const double slope = c1[m] + s * (2.0 * c2[m] + (3.0 * s) * c3[m]);
-    u[m] = x;
-    sd += x * d[m];
-    sv += x * v[m];
-    sa += x * a[m];
-    sl += slope * d[m];
-  }
-  dots[0] += sd;
-  dots[1] += sv;
-  dots[2] += sa;
-  dots[3] += sl;
-}
 
-// The same sums over [from, to), carried in acc[0..3] (U.d, U.v, U.a, slope.d).
+// One row's Horner values and sums over [from, to), carried in acc[0..3] (U.d, U.v, U.a,
+// slope.d).
 [[gnu::always_inline]] inline void horner_range_body(const double* c0, const double* c1,
                                                      const double* c2, const double* c3, double s,
                                                      const double* d, const double* v,
@@ -61,6 +42,18 @@ constexpr int kGroup = 16;
   acc[1] = sv;
   acc[2] = sa;
   acc[3] = sl;
+}
+
+// The sums of [from, n) formed on their own, then added to dots[0..3]: the tail of a
+// vector sweep (the same order of sums as a separate scalar pass).
+[[gnu::always_inline]] inline void horner_dots_body(int n, const double* c0, const double* c1,
+                                                    const double* c2, const double* c3, double s,
+                                                    const double* d, const double* v,
+                                                    const double* a, double* u, double* dots,
+                                                    int from) {
+  double acc[4] = {0, 0, 0, 0};
+  horner_range_body(c0, c1, c2, c3, s, d, v, a, u, acc, from, n);
+  for (int q = 0; q < 4; ++q) dots[q] += acc[q];
 }
 
 [[gnu::always_inline]] inline void load_free_body(int n, const double* dinv, const double* c,

@@ -643,6 +643,14 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
                      {"integration", times[i].integration},
                      {"output", times[i].output}};
     log::verbose("{}: {}", outcomes[i].spec->name, format_times(times[i]));
+    // A case's scene file is shown the way the study's is (the built-in default's folder
+    // as "scenes/...", not this machine's install path) when it lies beside the study.
+    if (!options.scene_display.empty()) {
+      const fs::path rel = fs::path(j["scene_file"].get<std::string>())
+                               .lexically_relative(study.scene_file.parent_path());
+      if (!rel.empty() && *rel.begin() != "..")
+        j["scene_file"] = (fs::path(options.scene_display).parent_path() / rel).generic_string();
+    }
     total.modal += times[i].modal;
     total.integration += times[i].integration;
     total.output += times[i].output;

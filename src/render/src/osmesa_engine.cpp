@@ -276,15 +276,8 @@ class OsmesaEngine final : public Engine {
     gl_.glGenFramebuffers(1, &background_fbo_);
     gl_.glGenRenderbuffers(1, &background_colour_);
     gl_.glGenRenderbuffers(1, &background_depth_);
-    auto storage = [&](GLuint rb, GLenum format) {
-      gl_.glBindRenderbuffer(GL_RENDERBUFFER, rb);
-      if (samples_ > 1)
-        gl_.glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, format, width_, height_);
-      else
-        gl_.glRenderbufferStorage(GL_RENDERBUFFER, format, width_, height_);
-    };
-    storage(background_colour_, GL_RGBA8);
-    storage(background_depth_, GL_DEPTH_COMPONENT24);
+    allocate_at_draw_samples(background_colour_, GL_RGBA8);
+    allocate_at_draw_samples(background_depth_, GL_DEPTH_COMPONENT24);
     gl_.glBindFramebuffer(GL_FRAMEBUFFER, background_fbo_);
     gl_.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                   background_colour_);
@@ -315,18 +308,23 @@ class OsmesaEngine final : public Engine {
   }
 
  private:
+  /// Storage for a renderbuffer drawn into: multisampled at the engine's sample count (the
+  /// draw and kept-background buffers must match it to be blitted into each other).
+  void allocate_at_draw_samples(GLuint rb, GLenum format) {
+    gl_.glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    if (samples_ > 1)
+      gl_.glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, format, width_, height_);
+    else
+      gl_.glRenderbufferStorage(GL_RENDERBUFFER, format, width_, height_);
+  }
+
   void create_framebuffers() {
     gl_.glGenFramebuffers(1, &resolve_fbo_);
     gl_.glGenRenderbuffers(1, &resolve_colour_);
     gl_.glBindRenderbuffer(GL_RENDERBUFFER, resolve_colour_);
     gl_.glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width_, height_);
     gl_.glGenRenderbuffers(1, &ms_depth_);
-    gl_.glBindRenderbuffer(GL_RENDERBUFFER, ms_depth_);
-    if (samples_ > 1)
-      gl_.glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, width_,
-                                           height_);
-    else
-      gl_.glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width_, height_);
+    allocate_at_draw_samples(ms_depth_, GL_DEPTH_COMPONENT24);
     gl_.glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
     gl_.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                   resolve_colour_);
@@ -334,8 +332,7 @@ class OsmesaEngine final : public Engine {
       check_framebuffer(gl_, "resolve");
       gl_.glGenFramebuffers(1, &ms_fbo_);
       gl_.glGenRenderbuffers(1, &ms_colour_);
-      gl_.glBindRenderbuffer(GL_RENDERBUFFER, ms_colour_);
-      gl_.glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_RGBA8, width_, height_);
+      allocate_at_draw_samples(ms_colour_, GL_RGBA8);
       gl_.glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo_);
       gl_.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                     ms_colour_);

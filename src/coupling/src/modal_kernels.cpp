@@ -335,6 +335,103 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
     }
   }
 }
+// horner_dots_many_avx512's loop for several members at once: per chunk and row, U is
+// evaluated and stored once, then each member's twelve lane sums are updated from the stored
+// U and the coefficients (the products and their order are those of the single-member loop,
+// lane by lane: the 16-mode blocks' halves into p and q, the last chunk's 8-mode remainder into
+// p). Per member and 16 modes that is twelve FMAs instead of eighteen. The (row, member) sums
+// live on the stack, kSlots of them at a time.
+[[VBI_AVX512]] void horner_dots_shared_avx512(int n, int count, const HornerRow* rows, int members,
+                                              const double* const* d, const double* const* v,
+                                              const double* const* a, double* dots) {
+  constexpr int kSlots = 32;  // 24 KB of sums
+  const int group = kSlots / members;
+  for (int g = 0; g < count; g += group) {
+    const int rows_here = count - g < group ? count - g : group;
+    __m512d acc[kSlots][12];
+    for (int slot = 0; slot < rows_here * members; ++slot)
+      for (auto& x : acc[slot]) x = _mm512_setzero_pd();
+    for (int m0 = 0; m0 < n; m0 += kChunk) {
+      const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
+      for (int r = 0; r < rows_here; ++r) {
+        const HornerRow& row = rows[g + r];
+        const double *c0 = row.c[0], *c1 = row.c[1], *c2 = row.c[2], *c3 = row.c[3];
+        double* u = row.u;
+        const __m512d S = _mm512_set1_pd(row.s);
+        int m = m0;
+        for (; m + 16 <= m1; m += 16) {
+          __m512d x0 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m), S, _mm512_loadu_pd(c2 + m));
+          __m512d x1 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m + 8), S, _mm512_loadu_pd(c2 + m + 8));
+          x0 = _mm512_fmadd_pd(x0, S, _mm512_loadu_pd(c1 + m));
+          x1 = _mm512_fmadd_pd(x1, S, _mm512_loadu_pd(c1 + m + 8));
+          _mm512_storeu_pd(u + m, _mm512_fmadd_pd(x0, S, _mm512_loadu_pd(c0 + m)));
+          _mm512_storeu_pd(u + m + 8, _mm512_fmadd_pd(x1, S, _mm512_loadu_pd(c0 + m + 8)));
+        }
+        for (; m < m1; m += 8) {
+          const __mmask8 k = m + 8 <= n ? static_cast<__mmask8>(0xFF)
+                                        : static_cast<__mmask8>((1u << (n - m)) - 1u);
+          __m512d x = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c3 + m), S,
+                                      _mm512_maskz_loadu_pd(k, c2 + m));
+          x = _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, c1 + m));
+          x = _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, c0 + m));
+          _mm512_mask_storeu_pd(u + m, k, x);
+        }
+        for (int j = 0; j < members; ++j) {
+          __m512d* A = acc[r * members + j];
+          const double *dj = d[j], *vj = v[j], *aj = a[j];
+          __m512d p0 = A[0], p1 = A[1], p2 = A[2], p3 = A[3], pv = A[4], pa = A[5];
+          __m512d q0 = A[6], q1 = A[7], q2 = A[8], q3 = A[9], qv = A[10], qa = A[11];
+          m = m0;
+          for (; m + 16 <= m1; m += 16) {
+            const __m512d d0 = _mm512_loadu_pd(dj + m), d1 = _mm512_loadu_pd(dj + m + 8);
+            const __m512d x0 = _mm512_loadu_pd(u + m), x1 = _mm512_loadu_pd(u + m + 8);
+            p0 = _mm512_fmadd_pd(_mm512_loadu_pd(c0 + m), d0, p0);
+            q0 = _mm512_fmadd_pd(_mm512_loadu_pd(c0 + m + 8), d1, q0);
+            p1 = _mm512_fmadd_pd(_mm512_loadu_pd(c1 + m), d0, p1);
+            q1 = _mm512_fmadd_pd(_mm512_loadu_pd(c1 + m + 8), d1, q1);
+            p2 = _mm512_fmadd_pd(_mm512_loadu_pd(c2 + m), d0, p2);
+            q2 = _mm512_fmadd_pd(_mm512_loadu_pd(c2 + m + 8), d1, q2);
+            p3 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m), d0, p3);
+            q3 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m + 8), d1, q3);
+            pv = _mm512_fmadd_pd(x0, _mm512_loadu_pd(vj + m), pv);
+            qv = _mm512_fmadd_pd(x1, _mm512_loadu_pd(vj + m + 8), qv);
+            pa = _mm512_fmadd_pd(x0, _mm512_loadu_pd(aj + m), pa);
+            qa = _mm512_fmadd_pd(x1, _mm512_loadu_pd(aj + m + 8), qa);
+          }
+          for (; m < m1; m += 8) {
+            const __mmask8 k = m + 8 <= n ? static_cast<__mmask8>(0xFF)
+                                          : static_cast<__mmask8>((1u << (n - m)) - 1u);
+            const __m512d d0 = _mm512_maskz_loadu_pd(k, dj + m);
+            const __m512d x = _mm512_maskz_loadu_pd(k, u + m);
+            p0 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c0 + m), d0, p0);
+            p1 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c1 + m), d0, p1);
+            p2 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c2 + m), d0, p2);
+            p3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c3 + m), d0, p3);
+            pv = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, vj + m), pv);
+            pa = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, aj + m), pa);
+          }
+          A[0] = p0, A[1] = p1, A[2] = p2, A[3] = p3, A[4] = pv, A[5] = pa;
+          A[6] = q0, A[7] = q1, A[8] = q2, A[9] = q3, A[10] = qv, A[11] = qa;
+        }
+      }
+    }
+    for (int r = 0; r < rows_here; ++r) {
+      const double s = rows[g + r].s;
+      for (int j = 0; j < members; ++j) {
+        const __m512d* A = acc[r * members + j];
+        double* out = dots + 4 * ((g + r) * members + j);
+        const double e0 = hsum512(_mm512_add_pd(A[0], A[6]));
+        const double e1 = hsum512(_mm512_add_pd(A[1], A[7]));
+        const double e2 = hsum512(_mm512_add_pd(A[2], A[8]));
+        const double e3 = hsum512(_mm512_add_pd(A[3], A[9]));
+        out[0] = e0 + s * (e1 + s * (e2 + s * e3));
+        out[1] = hsum512(_mm512_add_pd(A[4], A[10]));
+        out[2] = hsum512(_mm512_add_pd(A[5], A[11]));
+        out[3] = e1 + s * (2.0 * e2 + (3.0 * s) * e3);
+      }
+    }
+  }
+}
 [[VBI_AVX512]] void load_free_avx512(int n, const double* dinv, const double* c, const double* k,
                                      const double* d, const double* v, double* a0) {
   load_free_body(n, dinv, c, k, d, v, a0);
@@ -471,6 +568,28 @@ void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, 
   if (avx2()) return horner_dots_many_avx2(n, count, rows, d, v, a);
 #endif
   horner_dots_many_default(n, count, rows, d, v, a);
+}
+
+void horner_dots_shared(int n, int count, const HornerRow* rows, int members,
+                        const double* const* d, const double* const* v, const double* const* a,
+                        double* dots) {
+  if (members <= 0) return;
+#ifdef VBI_X86_DISPATCH
+  if (avx512() && members <= 32)
+    return horner_dots_shared_avx512(n, count, rows, members, d, v, a, dots);
+#endif
+  // Elsewhere member by member: U evaluated again each time, to the same bits.
+  for (int g = 0; g < count; g += kGroup) {
+    const int rows_here = count - g < kGroup ? count - g : kGroup;
+    HornerRow own[kGroup];
+    for (int j = 0; j < members; ++j) {
+      for (int r = 0; r < rows_here; ++r) {
+        own[r] = rows[g + r];
+        own[r].dots = dots + 4 * ((g + r) * members + j);
+      }
+      horner_dots_many(n, rows_here, own, d[j], v[j], a[j]);
+    }
+  }
 }
 
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,

@@ -30,6 +30,16 @@ struct HornerRow {
 void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, const double* v,
                       const double* a);
 
+/// horner_dots_many for `members` sets of vectors (d[k], v[k], a[k]) on the same rows: the
+/// lockstep realisations of one case, whose tyres stand at the same place in all of them.
+/// Each row's U (into row.u) is evaluated once for all members; member k's four dots of row
+/// r go to dots[4 (r members + k) + 0..3] (row.dots is not used). Each member's dots are,
+/// bit for bit, those horner_dots_many gives for its own vectors (the same products summed
+/// in the same order: only U's evaluation is shared).
+void horner_dots_shared(int n, int count, const HornerRow* rows, int members,
+                        const double* const* d, const double* const* v, const double* const* a,
+                        double* dots);
+
 /// a0[m] = -dinv[m] (c[m] v[m] + k[m] d[m]): the load-free modal acceleration.
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,
                             const double* d, const double* v, double* a0);

@@ -146,6 +146,33 @@ void TyreChannels::locate(std::size_t i) {
 }
 
 void TyreChannels::update(double t, bool with_slope, const RowProducts* products) {
+  update(t, with_slope, products, products ? 1 : 0);
+}
+
+void TyreChannels::read_road(Channel& ch) const {
+  if (ch.vertical && road_) {
+    const int track = vehicles_[ch.vehicle].tyre_track(ch.tyre);
+    ch.r = road_->height(ch.x, track);
+    ch.r_rate = road_->slope(ch.x, track) * ch.x_rate;
+  } else {
+    ch.r = ch.r_rate = 0.0;
+  }
+}
+
+void TyreChannels::follow(const TyreChannels& leader) {
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    Channel& ch = channels_[i];
+    const Channel& lead = leader.channels_[i];
+    ch.x = lead.x;
+    ch.y = lead.y;
+    ch.x_rate = lead.x_rate;
+    ch.on_deck = lead.on_deck;
+    read_road(ch);
+  }
+}
+
+void TyreChannels::update(double t, bool with_slope, const RowProducts* products, int members) {
+  if (members <= 0) products = nullptr;
   std::fill(moved_.begin(), moved_.end(), 0);
   horner_channel_.clear();
   for (std::size_t i = 0; i < channels_.size(); ++i) {
@@ -192,29 +219,30 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
       interval_[i] = Interval{};
       moved_[i] = 1;
     }
-    if (products && !on) {
-      // Off the deck U is zero: so are its products (no pass over the modes).
-      products->ud[i] = products->uv[i] = products->ua[i] = 0.0;
-      if (products->us) products->us[i] = 0.0;
-    } else if (products && !(interval_[i].x_hi > interval_[i].x_lo)) {
-      // At a beam end (rare): U is constant, plain dots.
-      const Eigen::Index nb = U_.rows();
-      const auto u = U_.col(col);
-      products->ud[i] = u.dot(Eigen::Map<const Vector>(products->d, nb));
-      products->uv[i] = u.dot(Eigen::Map<const Vector>(products->v, nb));
-      products->ua[i] = u.dot(Eigen::Map<const Vector>(products->a, nb));
-      if (products->us) products->us[i] = 0.0;  // U is constant: no slope
+    for (int k = 0; k < (products ? members : 0); ++k) {
+      const RowProducts& pk = products[k];
+      if (!on) {
+        // Off the deck U is zero: so are its products (no pass over the modes).
+        pk.ud[i] = pk.uv[i] = pk.ua[i] = 0.0;
+        if (pk.us) pk.us[i] = 0.0;
+      } else if (!(interval_[i].x_hi > interval_[i].x_lo)) {
+        // At a beam end (rare): U is constant, plain dots.
+        const Eigen::Index nb = U_.rows();
+        const auto u = U_.col(col);
+        pk.ud[i] = u.dot(Eigen::Map<const Vector>(pk.d, nb));
+        pk.uv[i] = u.dot(Eigen::Map<const Vector>(pk.v, nb));
+        pk.ua[i] = u.dot(Eigen::Map<const Vector>(pk.a, nb));
+        if (pk.us) pk.us[i] = 0.0;  // U is constant: no slope
+      }
     }
     ch.on_deck = on;
-    if (ch.vertical && road_) {
-      const int track = v.tyre_track(ch.tyre);
-      ch.r = road_->height(ch.x, track);
-      ch.r_rate = road_->slope(ch.x, track) * ch.x_rate;
-    } else {
-      ch.r = ch.r_rate = 0.0;
-    }
+    read_road(ch);
   }
   if (!products) return;
+  if (members > 1) {
+    sweep_shared(with_slope, products, members);
+    return;
+  }
   // Sixteen rows per sweep (the rows' running sums live on the stack).
   constexpr std::size_t kRows = 16;
   kernels::HornerRow rows[kRows];
@@ -260,6 +288,49 @@ void TyreChannels::accept(double t, const Vector& force) {
       auto& loss = losses_[open_loss_[flat]];
       loss.duration = t - loss.t_start;
       open_loss_[flat] = -1;
+    }
+  }
+}
+
+void TyreChannels::sweep_shared(bool with_slope, const RowProducts* products, int members) {
+  const auto m = static_cast<std::size_t>(members);
+  member_d_.resize(m);
+  member_v_.resize(m);
+  member_a_.resize(m);
+  member_dots_.resize(4 * m * channels_.size());
+  for (std::size_t k = 0; k < m; ++k) {
+    member_d_[k] = products[k].d;
+    member_v_[k] = products[k].v;
+    member_a_[k] = products[k].a;
+  }
+  // Sixteen rows per call, as update() sweeps them for one run; row r's dots of member k at
+  // member_dots_[4 (r members + k)].
+  constexpr std::size_t kRows = 16;
+  kernels::HornerRow rows[kRows];
+  for (std::size_t r0 = 0; r0 < horner_channel_.size(); r0 += kRows) {
+    const std::size_t r1 = std::min(horner_channel_.size(), r0 + kRows);
+    for (std::size_t r = r0; r < r1; ++r) {
+      const int i = horner_channel_[r];
+      const auto C = coeff_.middleCols(4 * static_cast<Eigen::Index>(i), 4);
+      rows[r - r0] = {{C.col(0).data(), C.col(1).data(), C.col(2).data(), C.col(3).data()},
+                      row_s_[static_cast<std::size_t>(i)],
+                      U_.col(i).data(),
+                      nullptr};
+    }
+    kernels::horner_dots_shared(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
+                                members, member_d_.data(), member_v_.data(), member_a_.data(),
+                                member_dots_.data() + 4 * r0 * m);
+  }
+  for (std::size_t r = 0; r < horner_channel_.size(); ++r) {
+    const int i = horner_channel_[r];
+    const Interval& iv = interval_[static_cast<std::size_t>(i)];
+    for (std::size_t k = 0; k < m; ++k) {
+      const double* dots = member_dots_.data() + 4 * (r * m + k);
+      const RowProducts& pk = products[k];
+      pk.ud[i] = dots[0];
+      pk.uv[i] = dots[1];
+      pk.ua[i] = dots[2];
+      if (with_slope && pk.us) pk.us[i] = dots[3] / (iv.x_hi - iv.x_lo);
     }
   }
 }

@@ -284,59 +284,10 @@ void VbiSystem::modal_influence(const Vector& dinv) {
     }
 }
 
-void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients& c,
-                                   const Vector& dp, const Vector& vp, Vector& a) {
-  const double beta_dt2 = c.beta_dt2, gamma_dt = c.gamma_dt;
-  prepare_step(beta_dt2, gamma_dt);
-  const int nb = bridge_size_, nv = vehicle_dofs_, nc = channels_.count();
-  const Vector* dinv = factors_.bridge->inverse_diagonal();
-  const ModalBridge* modal = modal_;
-
-  // The load-free bridge acceleration a_b0 = A_b^-1 (-(C v + K d)) and the channels'
-  // influence G = U^T A_b^-1 U.
-  if (dinv && modal) {
-    // Modal form: A_b and C, K are diagonal, so no solve; a_b0 in one pass, then U^T d,
-    // U^T v, U^T a_b0 in the same sweep that evaluates each channel's row U_i.
-    kernels::load_free_acceleration(nb, dinv->data(), modal->damping_diagonal().data(),
-                                    modal->stiffness_diagonal().data(), dp.data(), vp.data(),
-                                    X_.col(2).data());
-    TyreChannels::RowProducts rp;
-    rp.d = dp.data();
-    rp.v = vp.data();
-    rp.a = X_.col(2).data();
-    rp.ud = Ud_.data();
-    rp.uv = Uv_.data();
-    rp.ua = Uab0_.data();
-    rp.us = Uslope_d_.data();
-    channels_.update(t, convective_, &rp);
-  } else {
-    channels_.update(t, convective_);
-    bridge_.internal_force(dp.head(nb), vp.head(nb), ib_);
-  }
-  const Matrix& U = channels_.U();
+void VbiSystem::contact_forces(double t, double beta_dt2, double gamma_dt, const Vector& dp,
+                               const Vector& vp, const Matrix& G) {
+  const int nv = vehicle_dofs_, nc = channels_.count();
   const Matrix& B = channels_.B();
-  if (dinv) {
-    if (!modal) {
-      // A diagonal operator of another bridge form: one product gives U^T [d | v | a_b0].
-      X_.col(0) = dp.head(nb);
-      X_.col(1) = vp.head(nb);
-      X_.col(2) = -(dinv->array() * ib_.array()).matrix();
-      P_.noalias() = U.transpose() * X_;
-      Ud_ = P_.col(0);
-      Uv_ = P_.col(1);
-      Uab0_ = P_.col(2);
-      if (convective_) Uslope_d_.noalias() = channels_.U_slope().transpose() * dp.head(nb);
-    }
-    modal_influence(*dinv);
-  } else {
-    // One multi-right-hand-side solve: [a_b0 | Y] = A_b^-1 [-(C v + K d) | U].
-    R_.col(0) = -ib_;
-    R_.rightCols(nc) = U;
-    factors_.bridge->solve_in_place(R_);
-    G_.noalias() = U.transpose() * R_.rightCols(nc);  // U_i . A_b^-1 U_j
-    Uab0_.noalias() = U.transpose() * R_.col(0);
-  }
-  channel_kinematics(dp, vp, dinv != nullptr);
   if (nv > 0) {
     av0_.noalias() = -factors_.AvC * vp.tail(nv);
     av0_.noalias() -= factors_.AvK * dp.tail(nv);
@@ -370,8 +321,8 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
         double r = f0_[i] + s_[i] * (Uab0_[i] - Bav0_[i]);
         for (int q = 0; q < na; ++q) {
           const int j = active_list_[q];
-          S_(p, q) = (p == q ? 1.0 : 0.0) + s_[i] * (G_(i, j) + H(i, j));
-          r -= s_[i] * G_(i, j) * W_[j];
+          S_(p, q) = (p == q ? 1.0 : 0.0) + s_[i] * (G(i, j) + H(i, j));
+          r -= s_[i] * G(i, j) * W_[j];
         }
         for (int j = 0; j < nc; ++j)
           if (!act_[j]) r -= s_[i] * H(i, j) * F_[j];
@@ -393,7 +344,7 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
         channels_.set_active(i, false);
         settled = false;
       } else if (!channels_.active(i)) {
-        const double Uab = Uab0_[i] - G_.row(i).dot(wf_);
+        const double Uab = Uab0_[i] - G.row(i).dot(wf_);
         const double Bav = nv > 0 ? Bav0_[i] + H.row(i).dot(F_) : 0.0;
         const double pen = ch.k * (Ud_[i] + beta_dt2 * Uab + ch.r - (Bd_[i] + beta_dt2 * Bav));
         if (W_[i] + pen > 0.0) {
@@ -405,6 +356,61 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
   }
   if (!settled) ++unsettled_steps_;
   last_force_ = F_;
+}
+
+void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients& c,
+                                   const Vector& dp, const Vector& vp, Vector& a) {
+  const double beta_dt2 = c.beta_dt2, gamma_dt = c.gamma_dt;
+  prepare_step(beta_dt2, gamma_dt);
+  const int nb = bridge_size_, nc = channels_.count();
+  const Vector* dinv = factors_.bridge->inverse_diagonal();
+  const ModalBridge* modal = modal_;
+
+  // The load-free bridge acceleration a_b0 = A_b^-1 (-(C v + K d)) and the channels'
+  // influence G = U^T A_b^-1 U.
+  if (dinv && modal) {
+    // Modal form: A_b and C, K are diagonal, so no solve; a_b0 in one pass, then U^T d,
+    // U^T v, U^T a_b0 in the same sweep that evaluates each channel's row U_i.
+    kernels::load_free_acceleration(nb, dinv->data(), modal->damping_diagonal().data(),
+                                    modal->stiffness_diagonal().data(), dp.data(), vp.data(),
+                                    X_.col(2).data());
+    TyreChannels::RowProducts rp;
+    rp.d = dp.data();
+    rp.v = vp.data();
+    rp.a = X_.col(2).data();
+    rp.ud = Ud_.data();
+    rp.uv = Uv_.data();
+    rp.ua = Uab0_.data();
+    rp.us = Uslope_d_.data();
+    channels_.update(t, convective_, &rp);
+  } else {
+    channels_.update(t, convective_);
+    bridge_.internal_force(dp.head(nb), vp.head(nb), ib_);
+  }
+  const Matrix& U = channels_.U();
+  if (dinv) {
+    if (!modal) {
+      // A diagonal operator of another bridge form: one product gives U^T [d | v | a_b0].
+      X_.col(0) = dp.head(nb);
+      X_.col(1) = vp.head(nb);
+      X_.col(2) = -(dinv->array() * ib_.array()).matrix();
+      P_.noalias() = U.transpose() * X_;
+      Ud_ = P_.col(0);
+      Uv_ = P_.col(1);
+      Uab0_ = P_.col(2);
+      if (convective_) Uslope_d_.noalias() = channels_.U_slope().transpose() * dp.head(nb);
+    }
+    modal_influence(*dinv);
+  } else {
+    // One multi-right-hand-side solve: [a_b0 | Y] = A_b^-1 [-(C v + K d) | U].
+    R_.col(0) = -ib_;
+    R_.rightCols(nc) = U;
+    factors_.bridge->solve_in_place(R_);
+    G_.noalias() = U.transpose() * R_.rightCols(nc);  // U_i . A_b^-1 U_j
+    Uab0_.noalias() = U.transpose() * R_.col(0);
+  }
+  channel_kinematics(dp, vp, dinv != nullptr);
+  contact_forces(t, beta_dt2, gamma_dt, dp, vp, G_);
 
   // a_b = a_b0 - A_b^-1 U wf, a_v = a_v0 + A_v^-1 B F.
   if (dinv) {
@@ -414,6 +420,11 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
     a.head(nb) = R_.col(0);
     a.head(nb).noalias() -= R_.rightCols(nc) * wf_;
   }
+  vehicle_acceleration(a);
+}
+
+void VbiSystem::vehicle_acceleration(Vector& a) const {
+  const int nv = vehicle_dofs_;
   if (nv > 0) {
     a.tail(nv) = av0_;
     a.tail(nv).noalias() += factors_.Z * F_;

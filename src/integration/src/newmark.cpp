@@ -17,28 +17,27 @@ double NewmarkParameters::critical_omega_dt() const {
 
 namespace {
 
+// `who` (empty for a run of its own) prefixes the quantity: which member of a lockstep group.
 void check_state(const SecondOrderSystem& system, const Vector& limits, long step, double t,
-                 const Vector& d, const Vector& v, const Vector& a) {
+                 const Vector& d, const Vector& v, const Vector& a, const std::string& who = {}) {
   // The common case, vectorised; the loop below only runs to name the culprit.
   const bool limited = limits.size() == d.size();
   if (d.allFinite() && v.allFinite() && a.allFinite() &&
       (!limited || (d.array().abs() <= limits.array()).all()))
     return;
+  auto fail = [&](const std::string& quantity) {
+    throw DivergenceError(step, t, who.empty() ? quantity : who + ": " + quantity);
+  };
   for (Eigen::Index i = 0; i < d.size(); ++i) {
     int k = static_cast<int>(i);
     if (!std::isfinite(d[i]))
-      throw DivergenceError(step, t,
-                            fmt::format("displacement of {} is {}", system.dof_name(k), d[i]));
-    if (!std::isfinite(v[i]))
-      throw DivergenceError(step, t, fmt::format("velocity of {} is {}", system.dof_name(k), v[i]));
+      fail(fmt::format("displacement of {} is {}", system.dof_name(k), d[i]));
+    if (!std::isfinite(v[i])) fail(fmt::format("velocity of {} is {}", system.dof_name(k), v[i]));
     if (!std::isfinite(a[i]))
-      throw DivergenceError(step, t,
-                            fmt::format("acceleration of {} is {}", system.dof_name(k), a[i]));
+      fail(fmt::format("acceleration of {} is {}", system.dof_name(k), a[i]));
     if (limited && std::abs(d[i]) > limits[i])
-      throw DivergenceError(
-          step, t,
-          fmt::format("displacement of {} reached {:.4g}, beyond the runaway limit {:.4g}",
-                      system.dof_name(k), d[i], limits[i]));
+      fail(fmt::format("displacement of {} reached {:.4g}, beyond the runaway limit {:.4g}",
+                       system.dof_name(k), d[i], limits[i]));
   }
 }
 
@@ -115,10 +114,7 @@ void notify(const std::vector<Subscription>& observers, const StepState& s, bool
       sub.observer->on_step(s);
 }
 
-}  // namespace
-
-void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Schedule& schedule,
-               Vector d, Vector v, const std::vector<Subscription>& observers) {
+void check_schedule(const NewmarkParameters& p, const Schedule& schedule) {
   if (!(schedule.dt > 0) || schedule.steps < 1)
     throw Error(
         fmt::format("bad time schedule: dt = {} s, steps = {}", schedule.dt, schedule.steps));
@@ -127,6 +123,13 @@ void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Sche
         fmt::format("Newmark parameters beta = {}, gamma = {} outside 0 < beta <= 1/2, "
                     "1/2 <= gamma <= 1",
                     p.beta, p.gamma));
+}
+
+}  // namespace
+
+void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Schedule& schedule,
+               Vector d, Vector v, const std::vector<Subscription>& observers) {
+  check_schedule(p, schedule);
   const int n = system.size();
   if (d.size() != n || v.size() != n) throw Error("initial state does not match the system size");
   Vector a(n);
@@ -153,6 +156,79 @@ void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Sche
     system.accept_step(t, d, v, a);
     notify(observers, StepState{step, t, d, v, a}, step == schedule.steps);
   }
+}
+
+std::vector<std::exception_ptr> integrate_lockstep(
+    LockstepSystem& group, const NewmarkParameters& p, const Schedule& schedule,
+    std::vector<Vector> d, std::vector<Vector> v,
+    const std::vector<std::vector<Subscription>>& observers) {
+  check_schedule(p, schedule);
+  const int members = group.members();
+  const auto m = static_cast<std::size_t>(members);
+  if (d.size() != m || v.size() != m || observers.size() != m)
+    throw Error("lockstep group: one initial state and observer list per member");
+  std::vector<std::exception_ptr> errors(m);
+  std::vector<Vector> a(m), limits(m), bound(m), d_pred(m), v_pred(m);
+  std::vector<int> live;
+  const double dt = schedule.dt;
+  const StepCoefficients c{dt, p.beta * dt * dt, p.gamma * dt};
+  const double c_d = dt * dt * (0.5 - p.beta), c_v = dt * (1.0 - p.gamma);
+  // Step 0, member by member, exactly as integrate() starts.
+  for (int r = 0; r < members; ++r) {
+    const auto k = static_cast<std::size_t>(r);
+    SecondOrderSystem& system = group.member(r);
+    const int n = system.size();
+    if (d[k].size() != n || v[k].size() != n)
+      throw Error("initial state does not match the system size");
+    a[k].resize(n);
+    limits[k] = system.displacement_limits();
+    try {
+      system.initial_acceleration(schedule.t0, d[k], v[k], a[k]);
+      check_state(system, limits[k], 0, schedule.t0, d[k], v[k], a[k], group.member_name(r));
+    } catch (const DivergenceError&) {
+      errors[k] = std::current_exception();
+      continue;
+    }
+    system.accept_step(schedule.t0, d[k], v[k], a[k]);
+    notify(observers[k], StepState{0, schedule.t0, d[k], v[k], a[k]}, false);
+    bound[k] = Vector::Constant(n, std::numeric_limits<double>::max());
+    if (limits[k].size() == n) bound[k] = limits[k].cwiseMin(std::numeric_limits<double>::max());
+    d_pred[k] = d[k] + dt * v[k] + c_d * a[k];
+    v_pred[k] = v[k] + c_v * a[k];
+    live.push_back(r);
+  }
+  std::vector<const Vector*> dp(m), vp(m);
+  std::vector<Vector*> ap(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    dp[k] = &d_pred[k];
+    vp[k] = &v_pred[k];
+    ap[k] = &a[k];
+  }
+  std::vector<int> still;
+  for (long step = 1; step <= schedule.steps && !live.empty(); ++step) {
+    const double t = schedule.t0 + static_cast<double>(step) * dt;
+    group.solve_accelerations(t, c, live, dp.data(), vp.data(), ap.data());
+    still.clear();
+    for (const int r : live) {
+      const auto k = static_cast<std::size_t>(r);
+      SecondOrderSystem& system = group.member(r);
+      if (!correct_and_predict(system.size(), bound[k].data(), c.beta_dt2, c.gamma_dt, dt, c_d, c_v,
+                               d[k].data(), v[k].data(), a[k].data(), d_pred[k].data(),
+                               v_pred[k].data())) {
+        try {
+          check_state(system, limits[k], step, t, d[k], v[k], a[k], group.member_name(r));
+        } catch (const DivergenceError&) {
+          errors[k] = std::current_exception();
+          continue;  // this member stops here; the others go on
+        }
+      }
+      system.accept_step(t, d[k], v[k], a[k]);
+      notify(observers[k], StepState{step, t, d[k], v[k], a[k]}, step == schedule.steps);
+      still.push_back(r);
+    }
+    live.swap(still);
+  }
+  return errors;
 }
 
 }  // namespace vbi::integration

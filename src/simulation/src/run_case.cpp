@@ -13,6 +13,7 @@
 #include "vbi/coupling/full_bridge.h"
 #include "vbi/coupling/modal_bridge.h"
 #include "vbi/coupling/quasi_static.h"
+#include "vbi/coupling/vbi_group.h"
 #include "vbi/fem/mode_cache.h"
 #include "vbi/road/sampled.h"
 #include "vbi/simulation/motion_input.h"
@@ -372,86 +373,169 @@ class FrameObserver : public integration::StepObserver {
 
 }  // namespace
 
+namespace {
+
+// One realisation's result and the observers that fill it, for a run of its own or a member
+// of a lockstep group. The observers refer to the record's members: it is never moved.
+class RunRecord {
+ public:
+  RunRecord(const PreparedCase& prep, unsigned seed, const RunOptions& options,
+            const coupling::VbiSystem& sys)
+      : prep_(prep), options_(options) {
+    const auto& spec = prep.spec();
+    const auto& bridge = *spec.bridge;
+    out_.seed = seed;
+    out_.dt_s = prep.dt_s();
+    out_.steps = prep.steps();
+    // Probe rows by index: one column of bridge weights per probe, in scene order.
+    probe_rows_.resize(prep.bridge().size(), static_cast<Eigen::Index>(bridge.probes.size()));
+    maxima_.resize(bridge.probes.size());
+    for (std::size_t p = 0; p < bridge.probes.size(); ++p) {
+      const auto& probe = bridge.probes[p];
+      auto w = fem::deck_point_weights(bridge.model, bridge.deck, probe.x, probe.y);
+      if (!w.on_deck)
+        throw InputError(fmt::format("probe \"{}\" at x = {:g} m lies off the deck [{:g}, {:g}] m",
+                                     probe.name, probe.x, bridge.deck.x_start, bridge.deck.x_end));
+      probe_rows_.col(static_cast<Eigen::Index>(p)) = prep.bridge().project(w.vertical);
+      maxima_[p].deflection_min_m = std::numeric_limits<double>::infinity();
+      maxima_[p].deflection_max_m = -std::numeric_limits<double>::infinity();
+    }
+    for (const auto& v : prep.vehicles()) out_.vehicles.push_back({v.name, 0.0, 0, {}});
+
+    auto& cols = out_.history.columns;
+    cols.push_back("t_s");
+    for (const auto& p : bridge.probes)
+      for (const char* q : {"w_m", "v_m_s", "a_m_s2"})
+        cols.push_back(fmt::format("{}.{}", p.name, q));
+    for (const auto& v : prep.vehicles()) {
+      cols.push_back(v.name + ".body_z_m");
+      cols.push_back(v.name + ".body_a_m_s2");
+      for (const auto& t : v.model.tyres)
+        cols.push_back(fmt::format("{}.{}.force_N", v.name, t.name));
+    }
+
+    maxima_obs_.emplace(sys, probe_rows_, maxima_, out_.vehicles, options_.on_step);
+    history_obs_.emplace(sys, probe_rows_, &*maxima_obs_, out_.history);
+    frame_obs_.emplace(sys, out_.frames);
+    const long history_every = std::max<long>(1, spec.analysis.output_every);
+    const bool envelope = options_.record_history && options_.record_envelope;
+    if (envelope)
+      envelope_obs_.emplace(prep.deck_line(), prep.bridge().size(), history_every, out_.envelope);
+    // History rows and frames fall on multiples of their cadence only (no extra last row).
+    subs_.push_back({&*maxima_obs_, 1, true});
+    if (options_.record_history) subs_.push_back({&*history_obs_, history_every, false});
+    if (envelope_obs_) subs_.push_back({&*envelope_obs_, history_every, false});
+    if (options_.frame_rate > 0)
+      subs_.push_back({&*frame_obs_,
+                       std::max<long>(1, std::lround(1.0 / (options_.frame_rate * prep.dt_s()))),
+                       false});
+  }
+  RunRecord(const RunRecord&) = delete;
+  RunRecord& operator=(const RunRecord&) = delete;
+
+  const std::vector<integration::Subscription>& subscriptions() const { return subs_; }
+
+  /// The result once the run has ended.
+  RealisationResult finish(const coupling::VbiSystem& sys) {
+    const auto& bridge = *prep_.spec().bridge;
+    if (envelope_obs_) envelope_obs_->finish();
+    out_.unsettled_contact_steps = sys.unsettled_steps();
+    for (std::size_t k = 0; k < out_.vehicles.size(); ++k)
+      for (const auto& loss : sys.contact_losses())
+        if (loss.vehicle == out_.vehicles[k].name) {
+          out_.vehicles[k].events.push_back(loss);
+          ++out_.vehicles[k].contact_losses;
+        }
+    for (std::size_t p = 0; p < bridge.probes.size(); ++p) {
+      ProbeMaxima& m = maxima_[p];
+      auto it = prep_.static_minima().find(bridge.probes[p].name);
+      m.deflection_static_min_m = it != prep_.static_minima().end() ? it->second : kNaN;
+      m.daf = it != prep_.static_minima().end() && it->second < 0 ? m.deflection_min_m / it->second
+                                                                  : kNaN;
+      out_.probes[bridge.probes[p].name] = m;
+    }
+    return std::move(out_);
+  }
+
+ private:
+  const PreparedCase& prep_;
+  RunOptions options_;  ///< a copy: the maxima observer refers to its on_step
+  RealisationResult out_;
+  Eigen::MatrixXd probe_rows_;
+  std::vector<ProbeMaxima> maxima_;
+  std::optional<MaximaObserver> maxima_obs_;
+  std::optional<HistoryObserver> history_obs_;
+  std::optional<FrameObserver> frame_obs_;
+  std::optional<EnvelopeObserver> envelope_obs_;
+  std::vector<integration::Subscription> subs_;
+};
+
+// The start of every run: the bridge at rest, the vehicles in equilibrium on the road at t = 0.
+Eigen::VectorXd initial_displacement(const coupling::VbiSystem& sys) {
+  Eigen::VectorXd d0 = Eigen::VectorXd::Zero(sys.size());
+  Eigen::VectorXd xv = sys.equilibrium_state(0.0);
+  if (xv.size() > 0) d0.tail(xv.size()) = xv;
+  return d0;
+}
+
+}  // namespace
+
 RealisationResult run_realisation(const PreparedCase& prep, unsigned seed,
                                   const RunOptions& options) {
   const auto& spec = prep.spec();
   const auto& bridge = *spec.bridge;
-  RealisationResult out;
-  out.seed = seed;
-  out.dt_s = prep.dt_s();
-  out.steps = prep.steps();
-  auto road = prep.road(seed);
-  coupling::VbiSystem sys(bridge.model, bridge.deck, prep.bridge(), prep.vehicles(), road);
-
-  // Probe rows by index: one column of bridge weights per probe, in scene order.
-  Eigen::MatrixXd probe_rows(prep.bridge().size(), static_cast<Eigen::Index>(bridge.probes.size()));
-  std::vector<ProbeMaxima> maxima(bridge.probes.size());
-  for (std::size_t p = 0; p < bridge.probes.size(); ++p) {
-    const auto& probe = bridge.probes[p];
-    auto w = fem::deck_point_weights(bridge.model, bridge.deck, probe.x, probe.y);
-    if (!w.on_deck)
-      throw InputError(fmt::format("probe \"{}\" at x = {:g} m lies off the deck [{:g}, {:g}] m",
-                                   probe.name, probe.x, bridge.deck.x_start, bridge.deck.x_end));
-    probe_rows.col(static_cast<Eigen::Index>(p)) = prep.bridge().project(w.vertical);
-    maxima[p].deflection_min_m = std::numeric_limits<double>::infinity();
-    maxima[p].deflection_max_m = -std::numeric_limits<double>::infinity();
-  }
-  for (const auto& v : prep.vehicles()) out.vehicles.push_back({v.name, 0.0, 0, {}});
-
-  auto& cols = out.history.columns;
-  cols.push_back("t_s");
-  for (const auto& p : bridge.probes)
-    for (const char* q : {"w_m", "v_m_s", "a_m_s2"})
-      cols.push_back(fmt::format("{}.{}", p.name, q));
-  for (const auto& v : prep.vehicles()) {
-    cols.push_back(v.name + ".body_z_m");
-    cols.push_back(v.name + ".body_a_m_s2");
-    for (const auto& t : v.model.tyres)
-      cols.push_back(fmt::format("{}.{}.force_N", v.name, t.name));
-  }
-
-  MaximaObserver maxima_obs(sys, probe_rows, maxima, out.vehicles, options.on_step);
-  HistoryObserver history_obs(sys, probe_rows, &maxima_obs, out.history);
-  FrameObserver frame_obs(sys, out.frames);
-  const long history_every = std::max<long>(1, spec.analysis.output_every);
-  const bool envelope = options.record_history && options.record_envelope;
-  std::optional<EnvelopeObserver> envelope_obs;
-  if (envelope)
-    envelope_obs.emplace(prep.deck_line(), prep.bridge().size(), history_every, out.envelope);
-  // History rows and frames fall on multiples of their cadence only (no extra last row).
-  std::vector<integration::Subscription> subs{{&maxima_obs, 1, true}};
-  if (options.record_history) subs.push_back({&history_obs, history_every, false});
-  if (envelope_obs) subs.push_back({&*envelope_obs, history_every, false});
-  if (options.frame_rate > 0)
-    subs.push_back({&frame_obs,
-                    std::max<long>(1, std::lround(1.0 / (options.frame_rate * prep.dt_s()))),
-                    false});
-
+  coupling::VbiSystem sys(bridge.model, bridge.deck, prep.bridge(), prep.vehicles(),
+                          prep.road(seed));
+  RunRecord record(prep, seed, options, sys);
   const int n = sys.size();
-  Eigen::VectorXd d0 = Eigen::VectorXd::Zero(n), v0 = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd xv = sys.equilibrium_state(0.0);
-  if (xv.size() > 0) d0.tail(xv.size()) = xv;
-  integration::integrate(sys, spec.analysis.newmark, {0.0, prep.dt_s(), prep.steps()}, d0, v0,
-                         subs);
-  if (envelope_obs) envelope_obs->finish();
+  integration::integrate(sys, spec.analysis.newmark, {0.0, prep.dt_s(), prep.steps()},
+                         initial_displacement(sys), Eigen::VectorXd::Zero(n),
+                         record.subscriptions());
+  return record.finish(sys);
+}
 
-  out.unsettled_contact_steps = sys.unsettled_steps();
-  for (std::size_t k = 0; k < out.vehicles.size(); ++k)
-    for (const auto& loss : sys.contact_losses())
-      if (loss.vehicle == out.vehicles[k].name) {
-        out.vehicles[k].events.push_back(loss);
-        ++out.vehicles[k].contact_losses;
-      }
-
-  for (std::size_t p = 0; p < bridge.probes.size(); ++p) {
-    ProbeMaxima& m = maxima[p];
-    auto it = prep.static_minima().find(bridge.probes[p].name);
-    m.deflection_static_min_m = it != prep.static_minima().end() ? it->second : kNaN;
-    m.daf =
-        it != prep.static_minima().end() && it->second < 0 ? m.deflection_min_m / it->second : kNaN;
-    out.probes[bridge.probes[p].name] = m;
+std::vector<RealisationResult> run_realisations(const PreparedCase& prep,
+                                                const std::vector<unsigned>& seeds,
+                                                const std::vector<RunOptions>& options) {
+  if (options.size() != seeds.size())
+    throw Error("run_realisations: one set of run options per seed");
+  std::vector<RealisationResult> results;
+  // Lockstep only pays where the rows are evaluated by the channels (the modal form); the
+  // full form's runs, and a single one, go on their own.
+  if (seeds.size() < 2 || dynamic_cast<const coupling::ModalBridge*>(&prep.bridge()) == nullptr) {
+    for (std::size_t k = 0; k < seeds.size(); ++k)
+      results.push_back(run_realisation(prep, seeds[k], options[k]));
+    return results;
   }
-  return out;
+  const auto& spec = prep.spec();
+  const auto& bridge = *spec.bridge;
+  std::vector<std::shared_ptr<const road::Profile>> roads;
+  std::vector<std::string> names;
+  for (const unsigned seed : seeds) {
+    roads.push_back(prep.road(seed));
+    names.push_back(fmt::format("the realisation of road seed {}", seed));
+  }
+  coupling::VbiGroup group(bridge.model, bridge.deck, prep.bridge(), prep.vehicles(), roads,
+                           std::move(names));
+  std::vector<std::unique_ptr<RunRecord>> records;
+  std::vector<std::vector<integration::Subscription>> subs;
+  std::vector<Eigen::VectorXd> d0, v0;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    const coupling::VbiSystem& sys = group.member(static_cast<int>(k));
+    records.push_back(std::make_unique<RunRecord>(prep, seeds[k], options[k], sys));
+    subs.push_back(records.back()->subscriptions());
+    d0.push_back(initial_displacement(sys));
+    v0.push_back(Eigen::VectorXd::Zero(sys.size()));
+  }
+  const std::vector<std::exception_ptr> errors = integration::integrate_lockstep(
+      group, spec.analysis.newmark, {0.0, prep.dt_s(), prep.steps()}, std::move(d0), std::move(v0),
+      subs);
+  // As runs of their own in seed order would: the first realisation that failed is reported.
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t k = 0; k < seeds.size(); ++k)
+    results.push_back(records[k]->finish(group.member(static_cast<int>(k))));
+  return results;
 }
 
 }  // namespace vbi::simulation

@@ -12,6 +12,7 @@
 #include <complex>
 #include <exception>
 #include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <unsupported/Eigen/FFT>
@@ -465,6 +466,38 @@ RealisationResult run_study_task(const PreparedCase& prepared, int realisation,
   return run_realisation(prepared, seed0 + static_cast<unsigned>(realisation), ro);
 }
 
+std::vector<std::vector<std::size_t>> lockstep_groups(const std::vector<StudyTask>& tasks) {
+  std::vector<std::vector<std::size_t>> groups;
+  std::map<std::pair<std::size_t, int>, std::size_t> group_of;  // (case, block) -> group
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const auto key = std::make_pair(tasks[t].case_index, tasks[t].realisation / kLockstepMembers);
+    auto [it, added] = group_of.try_emplace(key, groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(t);
+  }
+  return groups;
+}
+
+std::vector<RealisationResult> run_study_group(
+    const PreparedCase& prepared, const std::vector<int>& realisations, const StudyOptions& options,
+    const std::vector<std::function<void(long)>>& on_step) {
+  const auto& s = prepared.spec();
+  const unsigned seed0 = s.monte_carlo.first_seed.value_or(prepared.base_seed());
+  std::vector<unsigned> seeds;
+  std::vector<RunOptions> runs;
+  for (std::size_t k = 0; k < realisations.size(); ++k) {
+    const int realisation = realisations[k];
+    // As run_study_task, realisation by realisation.
+    RunOptions ro;
+    ro.record_history = realisation == 0;
+    ro.frame_rate = (realisation == 0 && options.render && s.render.enabled) ? s.render.fps : 0.0;
+    if (k < on_step.size()) ro.on_step = on_step[k];
+    seeds.push_back(seed0 + static_cast<unsigned>(realisation));
+    runs.push_back(std::move(ro));
+  }
+  return run_realisations(prepared, seeds, runs);
+}
+
 StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOptions& options) {
   StudyResult result;
   auto& outcomes = result.outcomes;
@@ -578,9 +611,39 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
     };
     if (options.executor && !sharded) {
       options.executor(tasks, run_task, results);
-    } else {
+    } else if (sharded) {
       for_each_task(arena, mine.size(),
                     [&](std::size_t m) { results[mine[m]] = run_task(mine[m]); });
+    } else {
+      // Lockstep groups (run_realisations): up to kLockstepMembers consecutive realisations
+      // of one case, in the order of their first task (the primaries' groups first). The
+      // grouping is fixed, not taken from --jobs, and each realisation's results are those of
+      // a run of its own, so the output does not depend on the thread count.
+      const std::vector<std::vector<std::size_t>> groups = lockstep_groups(tasks);
+      for_each_task(arena, groups.size(), [&](std::size_t g) {
+        const std::vector<std::size_t>& members = groups[g];
+        const auto& c = outcomes[tasks[members.front()].case_index];
+        std::vector<long> reported(members.size(), 0);
+        std::vector<std::function<void(long)>> on_step;
+        for (std::size_t k = 0; k < members.size(); ++k)
+          on_step.emplace_back([&, k](long step) {
+            if (step % 256 != 0 || step <= reported[k]) return;
+            const long add = step - reported[k];
+            reported[k] = step;
+            progress.update(static_cast<double>(done.fetch_add(add) + add));
+          });
+        std::vector<int> realisations;
+        for (const std::size_t t : members) realisations.push_back(tasks[t].realisation);
+        const auto t_run = Clock::now();
+        std::vector<RealisationResult> r =
+            run_study_group(*c.prepared, realisations, options, on_step);
+        const double seconds = seconds_since(t_run);
+        for (std::size_t k = 0; k < members.size(); ++k) {
+          task_seconds[members[k]] = seconds / static_cast<double>(members.size());
+          done.fetch_add(c.prepared->steps() - reported[k]);
+          results[members[k]] = std::move(r[k]);
+        }
+      });
     }
   }
   wall.integration = seconds_since(t_integration);

@@ -112,6 +112,17 @@ class TyreChannels {
   /// if `with_slope` (as a matrix without `products`, as its product with d with them);
   /// also the products of U with `products`' vectors if given.
   void update(double t, bool with_slope, const RowProducts* products = nullptr);
+  /// The same for a lockstep group of `members` runs that differ only in their roads (so
+  /// every tyre is at the same place in all of them): U is evaluated once, and products[k]
+  /// gets run k's products, each bit for bit what update(t, with_slope, &products[k]) would
+  /// give. This object's own road heights are set as by update(); the other runs' channels
+  /// take their positions with follow().
+  void update(double t, bool with_slope, const RowProducts* products, int members);
+  /// A run of a lockstep group whose geometry `leader` holds (updated to the same time):
+  /// the contact points, their rates and whether they are on the deck are copied, the road
+  /// heights and rates read from this run's road. U, its slope and the coefficients are not
+  /// kept here (they are the leader's).
+  void follow(const TyreChannels& leader);
 
   /// Active set: a tyre is on the road (both of its channels follow its vertical one).
   bool active(int channel) const { return active_[channels_[channel].flat_tyre] != 0; }
@@ -144,6 +155,13 @@ class TyreChannels {
   /// together after the positions are known, each channel's s and its four dots.
   std::vector<int> horner_channel_;
   std::vector<double> row_s_, row_dots_;
+  /// Lockstep work arrays: the members' vectors and dots (sized on first use).
+  std::vector<const double*> member_d_, member_v_, member_a_;
+  std::vector<double> member_dots_;
+  /// Road height and rate of channel i at its current contact point (vertical channels).
+  void read_road(Channel& ch) const;
+  /// update()'s sweep over the rows for several members (kernels::horner_dots_shared).
+  void sweep_shared(bool with_slope, const RowProducts* products, int members);
   Matrix U_, dU_, B_;
   std::vector<char> active_;  ///< per flat tyre
   std::vector<int> open_loss_;

@@ -87,6 +87,14 @@ class VbiSystem : public integration::SecondOrderSystem {
   /// vectors (recomputed only for channels that entered a new deck interval).
   void modal_influence(const Vector& inverse_diagonal);
   void solve_forces(int na);
+  /// The step from the channel kinematics on: the vehicles' load-free accelerations, the
+  /// contact forces and the active set (into F_, wf_, last_force_), with the channels'
+  /// influence G = U^T A_b^-1 U (this run's G_, or a lockstep group's shared one).
+  void contact_forces(double t, double beta_dt2, double gamma_dt, const Vector& dp,
+                      const Vector& vp, const Matrix& G);
+  /// a_v = a_v0 + A_v^-1 B F into the vehicle part of a.
+  void vehicle_acceleration(Vector& a) const;
+  friend class VbiGroup;  // drives the step's phases for several runs at once
 
   const BridgeRepresentation& bridge_;
   const ModalBridge* modal_;  ///< the bridge if it is modal (its diagonals are read), else null

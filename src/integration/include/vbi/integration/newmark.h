@@ -11,6 +11,7 @@
 // This is algebraically the paper's Eqs. (33)-(38), where the paper's alpha is
 // our beta and its beta our gamma.
 #include <Eigen/Core>
+#include <exception>
 #include <limits>
 #include <string>
 #include <vector>
@@ -87,5 +88,37 @@ struct Schedule {
 /// non-finite state or a displacement beyond the system's limit.
 void integrate(SecondOrderSystem& system, const NewmarkParameters& p, const Schedule& schedule,
                Vector d0, Vector v0, const std::vector<Subscription>& observers);
+
+/// Systems of the same size taken through one schedule step by step together (the road
+/// realisations of one case): the group is asked for every live member's new acceleration
+/// at once, so it can share the work that is the same for all of them (a modal bridge's
+/// rows under tyres that are at the same place in every member). Each member's arithmetic
+/// must be the one its own integrate() would do, so that its results are the same bits.
+class LockstepSystem {
+ public:
+  virtual ~LockstepSystem() = default;
+  virtual int members() const = 0;
+  /// Member r as a system of its own: size, initial acceleration, accept_step, DOF names and
+  /// limits are asked of it directly.
+  virtual SecondOrderSystem& member(int r) = 0;
+  /// The new accelerations at time t of the members listed in `live` (increasing): a[r] from
+  /// d_pred[r], v_pred[r] for r in live; the others' entries are not touched (they may be
+  /// null).
+  virtual void solve_accelerations(double t, const StepCoefficients& c,
+                                   const std::vector<int>& live, const Vector* const* d_pred,
+                                   const Vector* const* v_pred, Vector* const* a) = 0;
+  /// Who member r is in a divergence message, e.g. "realisation 3 (seed 45)".
+  virtual std::string member_name(int r) const { return "member " + std::to_string(r); }
+};
+
+/// Runs the schedule for every member of `group` in lockstep: per member the same steps,
+/// checks, accept_step calls and observer notifications, in the same order, as integrate()
+/// would do for it alone (observers[r] are member r's). A member that diverges stops there
+/// and the others go on: the result holds, per member, null or its vbi::DivergenceError
+/// (step, time and quantity, prefixed by member_name).
+std::vector<std::exception_ptr> integrate_lockstep(
+    LockstepSystem& group, const NewmarkParameters& p, const Schedule& schedule,
+    std::vector<Vector> d0, std::vector<Vector> v0,
+    const std::vector<std::vector<Subscription>>& observers);
 
 }  // namespace vbi::integration

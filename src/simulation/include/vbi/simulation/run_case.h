@@ -151,4 +151,14 @@ struct RunOptions {
 RealisationResult run_realisation(const PreparedCase& prepared, unsigned seed,
                                   const RunOptions& options);
 
+/// Integrates several realisations of one case (options[k] for seeds[k]) in lockstep
+/// (coupling::VbiGroup) where the bridge is modal: their tyres stand at the same place at
+/// every step, so the contact geometry and the bridge rows under the tyres are evaluated
+/// once per step for all of them. Each result is bit for bit run_realisation's for its seed.
+/// If a realisation diverges, the others still run to the end; then the error of the first
+/// (in seed order) that failed is thrown, naming its seed. Thread-safe as run_realisation.
+std::vector<RealisationResult> run_realisations(const PreparedCase& prepared,
+                                                const std::vector<unsigned>& seeds,
+                                                const std::vector<RunOptions>& options);
+
 }  // namespace vbi::simulation

@@ -65,6 +65,21 @@ RealisationResult run_study_task(const PreparedCase& prepared, int realisation,
                                  const StudyOptions& options,
                                  const std::function<void(long)>& on_step = {});
 
+/// Realisations of one case integrated together (run_realisations) by run_study: at most
+/// this many per group. Fixed, so that the grouping does not depend on the thread count.
+inline constexpr int kLockstepMembers = 5;
+
+/// The tasks grouped for lockstep: realisations kLockstepMembers * b .. of one case form
+/// group b of that case; groups are listed in the order of their first task.
+std::vector<std::vector<std::size_t>> lockstep_groups(const std::vector<StudyTask>& tasks);
+
+/// Solves a group of one case's realisations together, each exactly as run_study_task
+/// would (seed, history and frame recording; on_step[k], if given, is realisation k's
+/// progress).
+std::vector<RealisationResult> run_study_group(
+    const PreparedCase& prepared, const std::vector<int>& realisations, const StudyOptions& options,
+    const std::vector<std::function<void(long)>>& on_step = {});
+
 /// Solves every case and writes DIR. Returns the outcomes for callers that render or test.
 StudyResult run_study(const StudySpec& study, const std::filesystem::path& out_dir,
                       const StudyOptions& options);

@@ -1,0 +1,82 @@
+#include "vbi/coupling/vbi_group.h"
+
+#include <fmt/format.h>
+
+#include "modal_kernels.h"
+#include "vbi/core/error.h"
+#include "vbi/coupling/modal_bridge.h"
+
+namespace vbi::coupling {
+
+VbiGroup::VbiGroup(const fem::Model& model, const fem::Deck& deck,
+                   const BridgeRepresentation& bridge, const std::vector<VehicleInstance>& vehicles,
+                   const std::vector<std::shared_ptr<const road::Profile>>& roads,
+                   std::vector<std::string> names)
+    : names_(std::move(names)) {
+  if (roads.empty()) throw Error("a lockstep group needs at least one member");
+  for (const auto& road : roads)
+    members_.push_back(std::make_unique<VbiSystem>(model, deck, bridge, vehicles, road));
+  products_.reserve(roads.size());
+}
+
+std::string VbiGroup::member_name(int r) const {
+  const auto k = static_cast<std::size_t>(r);
+  return k < names_.size() ? names_[k] : fmt::format("member {}", r);
+}
+
+void VbiGroup::set_convective_damping(bool on) {
+  for (auto& m : members_) m->set_convective_damping(on);
+}
+
+void VbiGroup::solve_accelerations(double t, const integration::StepCoefficients& c,
+                                   const std::vector<int>& live, const Vector* const* d_pred,
+                                   const Vector* const* v_pred, Vector* const* a) {
+  VbiSystem& lead = *members_.front();
+  // The leader's geometry is advanced even when it has diverged itself: the others read it.
+  lead.prepare_step(c.beta_dt2, c.gamma_dt);
+  const Vector* dinv = lead.factors_.bridge->inverse_diagonal();
+  const ModalBridge* modal = lead.modal_;
+  if (!dinv || !modal) {
+    for (const int r : live) member(r).solve_acceleration(t, c, *d_pred[r], *v_pred[r], *a[r]);
+    return;
+  }
+  const int nb = lead.bridge_size_, nc = lead.channels_.count();
+  // Per member, as VbiSystem::solve_acceleration: a_b0 in one pass, then its products with
+  // the rows U, which the leader's channels evaluate once for all (TyreChannels::update).
+  products_.clear();
+  for (const int r : live) {
+    VbiSystem& m = member(r);
+    m.prepare_step(c.beta_dt2, c.gamma_dt);
+    const Vector& dp = *d_pred[r];
+    const Vector& vp = *v_pred[r];
+    kernels::load_free_acceleration(nb, dinv->data(), modal->damping_diagonal().data(),
+                                    modal->stiffness_diagonal().data(), dp.data(), vp.data(),
+                                    m.X_.col(2).data());
+    TyreChannels::RowProducts rp;
+    rp.d = dp.data();
+    rp.v = vp.data();
+    rp.a = m.X_.col(2).data();
+    rp.ud = m.Ud_.data();
+    rp.uv = m.Uv_.data();
+    rp.ua = m.Uab0_.data();
+    rp.us = m.Uslope_d_.data();
+    products_.push_back(rp);
+  }
+  lead.channels_.update(t, lead.convective_, products_.data(), static_cast<int>(products_.size()));
+  // G = U^T A^-1 U depends on the positions only: the leader's serves every member.
+  lead.modal_influence(*dinv);
+  const Matrix& U = lead.channels_.U();
+  for (const int r : live) {
+    VbiSystem& m = member(r);
+    if (&m != &lead) m.channels_.follow(lead.channels_);
+    const Vector& dp = *d_pred[r];
+    const Vector& vp = *v_pred[r];
+    m.channel_kinematics(dp, vp, true);
+    m.contact_forces(t, c.beta_dt2, c.gamma_dt, dp, vp, lead.G_);
+    kernels::subtract_channel_loads(nb, nc, U.data(), U.outerStride(), m.wf_.data(), dinv->data(),
+                                    m.X_.col(2).data(), a[r]->data());
+    m.vehicle_acceleration(*a[r]);
+  }
+}
+
+}  // namespace vbi::coupling

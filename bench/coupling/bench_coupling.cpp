@@ -12,7 +12,8 @@
 //
 // The file uses only the interface that the coupled solver has had since its start
 // (VbiSystem, integrate, ModalBridge, FullBridge), so the same source can be built
-// against an older checkout to measure before and after side by side.
+// against an older checkout to measure before and after side by side; the lockstep group's
+// benchmark (BM_StepsModalLockstep: per realisation-step) only where vbi_group.h exists.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
@@ -27,6 +28,10 @@
 #include "vbi/coupling/full_bridge.h"
 #include "vbi/coupling/modal_bridge.h"
 #include "vbi/coupling/vbi_system.h"
+#if __has_include("vbi/coupling/vbi_group.h")
+#include "vbi/coupling/vbi_group.h"
+#define VBI_BENCH_LOCKSTEP 1
+#endif
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/deck.h"
 #include "vbi/fem/modal.h"
@@ -44,6 +49,7 @@ constexpr double kDampingRatio = 0.02;  // as scenes/shenyang-arch (analysis.dam
 constexpr double kSpeed = 60.0 / 3.6;   // m/s, the paper's 60 km/h
 constexpr long kModalSteps = 2000;      // 28 m of travel: the truck stays on the main span
 constexpr long kFullSteps = 200;
+constexpr unsigned kMaxMembers = 10;  // realisations of the lockstep benchmark, at most
 
 int repetitions() {
   const char* env = std::getenv("VBI_BENCH_REPS");
@@ -62,6 +68,8 @@ struct Fixture {
   std::unique_ptr<coupling::FullBridge> full;
   coupling::VehicleInstance truck;
   std::shared_ptr<const road::Profile> road;
+  /// Further realisations of the same grade (seeds 1, 2, ...) for the lockstep benchmark.
+  std::vector<std::shared_ptr<const road::Profile>> more_roads;
   double dt = 0;
   int modes = 0;
 };
@@ -124,6 +132,15 @@ Fixture& fixture() {
   auto tabulated = std::make_shared<road::SampledProfile>(
       std::make_shared<road::HarmonicProfile>(grade_b), t.start_x - 20.0, t.start_x + 100.0, 0.02);
   f->road = std::make_shared<road::RoadSurface>(tabulated, std::vector<road::Feature>{}, 0.0);
+  for (unsigned seed = 1; seed < kMaxMembers; ++seed) {
+    road::RoughnessSpec other = grade_b;
+    other.seed = grade_b.seed + seed;
+    // Tabulated by inverse FFTs as PreparedCase::road does (the same Hermite reading).
+    auto table = road::tabulate_by_fft(std::make_shared<road::HarmonicProfile>(other),
+                                       t.start_x - 20.0, t.start_x + 100.0, 0.02);
+    f->more_roads.push_back(
+        std::make_shared<road::RoadSurface>(table, std::vector<road::Feature>{}, 0.0));
+  }
 
   // The time step rule of run_case.cpp: 20 steps per period of the highest frequency to resolve.
   coupling::VbiSystem probe(f->bridge.model, f->bridge.deck, *f->modal, {t}, f->road);
@@ -169,6 +186,53 @@ void run_steps(benchmark::State& state, coupling::BridgeRepresentation& bridge, 
   state.counters["fe_dofs"] = f.system.reduced_size();
 }
 
+#ifdef VBI_BENCH_LOCKSTEP
+// state.range(0) realisations (the fixture's road and further seeds) in lockstep
+// (coupling::VbiGroup, integrate_lockstep), as run_realisations integrates a case's group:
+// the per-realisation cost of a step, to set against BM_StepsModal's.
+void BM_StepsModalLockstep(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto members = static_cast<std::size_t>(state.range(0));
+  std::vector<std::shared_ptr<const road::Profile>> roads{f.road};
+  for (std::size_t k = 1; k < members; ++k) roads.push_back(f.more_roads[k - 1]);
+  double seconds = 0, cpu_seconds = 0;
+  auto thread_cpu = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  for (auto _ : state) {
+    state.PauseTiming();
+    coupling::VbiGroup group(f.bridge.model, f.bridge.deck, *f.modal, {f.truck}, roads);
+    std::vector<Eigen::VectorXd> d0, v0;
+    for (std::size_t k = 0; k < members; ++k) {
+      const auto& sys = group.member(static_cast<int>(k));
+      d0.push_back(Eigen::VectorXd::Zero(sys.size()));
+      v0.push_back(d0.back());
+      d0.back().tail(f.truck.assembled.size()) = sys.equilibrium_state(0.0);
+    }
+    const std::vector<std::vector<integration::Subscription>> observers(members);
+    state.ResumeTiming();
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = thread_cpu();
+    auto errors = integration::integrate_lockstep(
+        group, integration::NewmarkParameters::average_acceleration(), {0.0, f.dt, kModalSteps}, d0,
+        v0, observers);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cpu_seconds += thread_cpu() - cpu_start;
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    benchmark::DoNotOptimize(group.member(0).tyre_states());
+  }
+  const double realisation_steps =
+      static_cast<double>(kModalSteps * static_cast<long>(members) * state.iterations());
+  state.counters["us_per_step"] = 1e6 * seconds / realisation_steps;
+  state.counters["cpu_us_per_step"] = 1e6 * cpu_seconds / realisation_steps;
+  state.counters["members"] = static_cast<double>(members);
+  state.counters["bridge_coords"] = f.modal->size();
+}
+#endif
+
 void BM_StepsModal(benchmark::State& state) { run_steps(state, *fixture().modal, kModalSteps); }
 void BM_StepsFull(benchmark::State& state) { run_steps(state, *fixture().full, kFullSteps); }
 
@@ -181,6 +245,19 @@ BENCHMARK(BM_StepsModal)
     ->UseRealTime()
     ->Iterations(1)
     ->Repetitions(repetitions());
+#ifdef VBI_BENCH_LOCKSTEP
+// Per realisation-step (us_per_step, cpu_us_per_step): the group's time over members x steps.
+BENCHMARK(BM_StepsModalLockstep)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(5)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(repetitions());
+#endif
 BENCHMARK(BM_StepsFull)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()

@@ -145,6 +145,59 @@ TEST(ModalKernels, CubicRowsAddEachTermsCoefficientsTimesItsRow) {
     }
 }
 
+// The lockstep group's sweep: every member's dots are those of horner_dots_many on its own
+// vectors, bit for bit, and U is the same, at lengths with one and several chunks and a
+// remainder, row counts over one and several of the kernel's groups, and member counts that
+// divide its slots or not (and beyond them: the member-by-member fallback).
+TEST(ModalKernels, SharedHornerDotsEqualEachMembersOwnSweepBitForBit) {
+  std::mt19937 g(11);
+  for (int n : {1, 16, 21, 256, 257, 1387})
+    for (int count : {1, 7, 16})
+      for (int members : {1, 2, 3, 5, 10, 33}) {
+        std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
+        for (auto& x : c) x = random_vector(g, n);
+        std::vector<std::vector<double>> d, v, a;
+        std::vector<const double*> dp, vp, ap;
+        for (int k = 0; k < members; ++k) {
+          d.push_back(random_vector(g, n));
+          v.push_back(random_vector(g, n));
+          a.push_back(random_vector(g, n));
+        }
+        for (int k = 0; k < members; ++k) {
+          dp.push_back(d[k].data());
+          vp.push_back(v[k].data());
+          ap.push_back(a[k].data());
+        }
+        const auto un = static_cast<std::size_t>(n) * count;
+        std::vector<double> u_shared(un), u_own(un);
+        std::vector<double> shared(4 * static_cast<std::size_t>(count * members));
+        std::vector<HornerRow> rows;
+        for (int r = 0; r < count; ++r)
+          rows.push_back(
+              {{c[4 * r].data(), c[4 * r + 1].data(), c[4 * r + 2].data(), c[4 * r + 3].data()},
+               (r + 0.25) / count,
+               u_shared.data() + static_cast<std::size_t>(n) * r,
+               nullptr});
+        horner_dots_shared(n, count, rows.data(), members, dp.data(), vp.data(), ap.data(),
+                           shared.data());
+        for (int k = 0; k < members; ++k) {
+          std::vector<double> own(4 * static_cast<std::size_t>(count));
+          std::vector<HornerRow> mine = rows;
+          for (int r = 0; r < count; ++r) {
+            mine[r].u = u_own.data() + static_cast<std::size_t>(n) * r;
+            mine[r].dots = own.data() + 4 * r;
+          }
+          horner_dots_many(n, count, mine.data(), d[k].data(), v[k].data(), a[k].data());
+          for (int r = 0; r < count; ++r)
+            for (int q = 0; q < 4; ++q)
+              ASSERT_EQ(own[4 * r + q], shared[4 * (r * members + k) + q])
+                  << "n = " << n << ", rows " << count << ", members " << members << ", member "
+                  << k << ", row " << r << ", dot " << q;
+          ASSERT_EQ(u_own, u_shared) << "n = " << n << ", members " << members;
+        }
+      }
+}
+
 }  // namespace
 
 // The multi-row sweep goes over the modes in chunks and the rows in groups: each row's U and

@@ -166,5 +166,67 @@ TEST(Newmark, StateCheckNamesTheFirstStepBeyondTheLimitOrNotFinite) {
   }
 }
 
+// Oscillators stepped in lockstep, each exactly as on its own (the group only forwards).
+class OscillatorGroup : public LockstepSystem {
+ public:
+  explicit OscillatorGroup(std::vector<Oscillator> members) : members_(std::move(members)) {}
+  int members() const override { return static_cast<int>(members_.size()); }
+  SecondOrderSystem& member(int r) override { return members_[static_cast<std::size_t>(r)]; }
+  void solve_accelerations(double t, const StepCoefficients& c, const std::vector<int>& live,
+                           const Vector* const* dp, const Vector* const* vp,
+                           Vector* const* a) override {
+    calls_.push_back(live);
+    for (int r : live)
+      members_[static_cast<std::size_t>(r)].solve_acceleration(t, c, *dp[r], *vp[r], *a[r]);
+  }
+  std::string member_name(int r) const override { return "oscillator " + std::to_string(r); }
+  std::vector<std::vector<int>> calls_;  ///< the live list of every step
+
+ private:
+  std::vector<Oscillator> members_;
+};
+
+TEST(Newmark, LockstepGivesEachMembersOwnRunAndStopsOnlyTheOneThatDiverges) {
+  // Linear acceleration with dt = 0.1 s: omega dt = 1 and 2 are stable, omega dt = 10 is
+  // beyond sqrt(12) and blows up (Hughes 9.1.30) while the others run to the end.
+  const auto p = NewmarkParameters::linear_acceleration();
+  const Schedule schedule{0.0, 0.1, 200};
+  const double k[3] = {100.0, 10000.0, 400.0};
+  std::vector<Oscillator> members;
+  for (double kk : k) members.emplace_back(1.0, 0.3, kk, 2.0, 3.0);
+  OscillatorGroup group(members);
+  Recorder rec[3];
+  std::vector<std::vector<Subscription>> obs{{{&rec[0], 1}}, {{&rec[1], 1}}, {{&rec[2], 7}}};
+  std::vector<Vector> d0(3, Vector::Constant(1, 0.5)), v0(3, Vector::Zero(1));
+  const std::vector<std::exception_ptr> errors =
+      integrate_lockstep(group, p, schedule, d0, v0, obs);
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_FALSE(errors[0]);
+  EXPECT_FALSE(errors[2]);
+  ASSERT_TRUE(errors[1]);
+  try {
+    std::rethrow_exception(errors[1]);
+  } catch (const DivergenceError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("at step"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("oscillator 1: "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("DOF 0"), std::string::npos) << msg;
+  }
+  // The member that diverged left the group: later steps were asked for 0 and 2 only.
+  EXPECT_EQ(group.calls_.front(), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(group.calls_.back(), (std::vector<int>{0, 2}));
+  // Each survivor's record is its own run's, bit for bit, cadence and last step included.
+  for (int r : {0, 2}) {
+    Oscillator alone(1.0, 0.3, k[r], 2.0, 3.0);
+    Recorder ref;
+    integrate(alone, p, schedule, d0[0], v0[0], {{&ref, r == 0 ? 1L : 7L}});
+    EXPECT_EQ(rec[r].t, ref.t) << r;
+    EXPECT_EQ(rec[r].d, ref.d) << r;
+    EXPECT_EQ(rec[r].v, ref.v) << r;
+  }
+  // The diverged member's observer saw the steps before the divergence only.
+  EXPECT_LT(rec[1].t.size(), static_cast<std::size_t>(schedule.steps));
+}
+
 }  // namespace
 }  // namespace vbi::integration

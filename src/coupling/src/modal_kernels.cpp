@@ -335,6 +335,59 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
     }
   }
 }
+// One chunk [m0, m1) of T members' sums from the stored U and the coefficients, in two
+// passes: the first halves of the 16-mode blocks (and the last chunk's 8-mode remainder)
+// into the sums p (acc[t][0..5]), then the second halves into q (acc[t][6..11]): each lane
+// sum takes its products in the order of the single-member loop. One pass holds the T
+// members' six sums of its half in registers and loads the coefficients and U once for all
+// of them.
+template <int T>
+[[VBI_AVX512, gnu::always_inline]] inline void shared_tile(
+    int n, int m0, int m1, const double* const* c, const double* u, const double* const* d,
+    const double* const* v, const double* const* a, __m512d* const* acc) {
+  for (int h = 0; h < 2; ++h) {
+    __m512d sum[T][6];
+    for (int t = 0; t < T; ++t)
+      for (int q = 0; q < 6; ++q) sum[t][q] = acc[t][6 * h + q];
+    int m = m0;
+    for (; m + 16 <= m1; m += 16) {
+      const int o = m + 8 * h;
+      const __m512d k0 = _mm512_loadu_pd(c[0] + o), k1 = _mm512_loadu_pd(c[1] + o);
+      const __m512d k2 = _mm512_loadu_pd(c[2] + o), k3 = _mm512_loadu_pd(c[3] + o);
+      const __m512d x = _mm512_loadu_pd(u + o);
+      for (int t = 0; t < T; ++t) {
+        const __m512d dd = _mm512_loadu_pd(d[t] + o);
+        sum[t][0] = _mm512_fmadd_pd(k0, dd, sum[t][0]);
+        sum[t][1] = _mm512_fmadd_pd(k1, dd, sum[t][1]);
+        sum[t][2] = _mm512_fmadd_pd(k2, dd, sum[t][2]);
+        sum[t][3] = _mm512_fmadd_pd(k3, dd, sum[t][3]);
+        sum[t][4] = _mm512_fmadd_pd(x, _mm512_loadu_pd(v[t] + o), sum[t][4]);
+        sum[t][5] = _mm512_fmadd_pd(x, _mm512_loadu_pd(a[t] + o), sum[t][5]);
+      }
+    }
+    for (; h == 0 && m < m1; m += 8) {  // only in the last chunk: fewer than 16 modes left
+      const __mmask8 k =
+          m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
+      const __m512d k0 = _mm512_maskz_loadu_pd(k, c[0] + m),
+                    k1 = _mm512_maskz_loadu_pd(k, c[1] + m);
+      const __m512d k2 = _mm512_maskz_loadu_pd(k, c[2] + m),
+                    k3 = _mm512_maskz_loadu_pd(k, c[3] + m);
+      const __m512d x = _mm512_maskz_loadu_pd(k, u + m);
+      for (int t = 0; t < T; ++t) {
+        const __m512d dd = _mm512_maskz_loadu_pd(k, d[t] + m);
+        sum[t][0] = _mm512_fmadd_pd(k0, dd, sum[t][0]);
+        sum[t][1] = _mm512_fmadd_pd(k1, dd, sum[t][1]);
+        sum[t][2] = _mm512_fmadd_pd(k2, dd, sum[t][2]);
+        sum[t][3] = _mm512_fmadd_pd(k3, dd, sum[t][3]);
+        sum[t][4] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v[t] + m), sum[t][4]);
+        sum[t][5] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a[t] + m), sum[t][5]);
+      }
+    }
+    for (int t = 0; t < T; ++t)
+      for (int q = 0; q < 6; ++q) acc[t][6 * h + q] = sum[t][q];
+  }
+}
+
 // horner_dots_many_avx512's loop for several members at once: per chunk and row, U is
 // evaluated and stored once, then each member's twelve lane sums are updated from the stored
 // U and the coefficients (the products and their order are those of the single-member loop,
@@ -376,42 +429,18 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
           x = _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, c0 + m));
           _mm512_mask_storeu_pd(u + m, k, x);
         }
-        for (int j = 0; j < members; ++j) {
-          __m512d* A = acc[r * members + j];
-          const double *dj = d[j], *vj = v[j], *aj = a[j];
-          __m512d p0 = A[0], p1 = A[1], p2 = A[2], p3 = A[3], pv = A[4], pa = A[5];
-          __m512d q0 = A[6], q1 = A[7], q2 = A[8], q3 = A[9], qv = A[10], qa = A[11];
-          m = m0;
-          for (; m + 16 <= m1; m += 16) {
-            const __m512d d0 = _mm512_loadu_pd(dj + m), d1 = _mm512_loadu_pd(dj + m + 8);
-            const __m512d x0 = _mm512_loadu_pd(u + m), x1 = _mm512_loadu_pd(u + m + 8);
-            p0 = _mm512_fmadd_pd(_mm512_loadu_pd(c0 + m), d0, p0);
-            q0 = _mm512_fmadd_pd(_mm512_loadu_pd(c0 + m + 8), d1, q0);
-            p1 = _mm512_fmadd_pd(_mm512_loadu_pd(c1 + m), d0, p1);
-            q1 = _mm512_fmadd_pd(_mm512_loadu_pd(c1 + m + 8), d1, q1);
-            p2 = _mm512_fmadd_pd(_mm512_loadu_pd(c2 + m), d0, p2);
-            q2 = _mm512_fmadd_pd(_mm512_loadu_pd(c2 + m + 8), d1, q2);
-            p3 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m), d0, p3);
-            q3 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m + 8), d1, q3);
-            pv = _mm512_fmadd_pd(x0, _mm512_loadu_pd(vj + m), pv);
-            qv = _mm512_fmadd_pd(x1, _mm512_loadu_pd(vj + m + 8), qv);
-            pa = _mm512_fmadd_pd(x0, _mm512_loadu_pd(aj + m), pa);
-            qa = _mm512_fmadd_pd(x1, _mm512_loadu_pd(aj + m + 8), qa);
-          }
-          for (; m < m1; m += 8) {
-            const __mmask8 k = m + 8 <= n ? static_cast<__mmask8>(0xFF)
-                                          : static_cast<__mmask8>((1u << (n - m)) - 1u);
-            const __m512d d0 = _mm512_maskz_loadu_pd(k, dj + m);
-            const __m512d x = _mm512_maskz_loadu_pd(k, u + m);
-            p0 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c0 + m), d0, p0);
-            p1 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c1 + m), d0, p1);
-            p2 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c2 + m), d0, p2);
-            p3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c3 + m), d0, p3);
-            pv = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, vj + m), pv);
-            pa = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, aj + m), pa);
-          }
-          A[0] = p0, A[1] = p1, A[2] = p2, A[3] = p3, A[4] = pv, A[5] = pa;
-          A[6] = q0, A[7] = q1, A[8] = q2, A[9] = q3, A[10] = qv, A[11] = qa;
+        // The members three at a time (their eighteen sums of one half in registers).
+        const double* const c[4] = {c0, c1, c2, c3};
+        for (int j = 0; j < members; j += 3) {
+          __m512d* A[3] = {acc[r * members + j], nullptr, nullptr};
+          const int tile = members - j < 3 ? members - j : 3;
+          for (int t = 1; t < tile; ++t) A[t] = acc[r * members + j + t];
+          if (tile == 3)
+            shared_tile<3>(n, m0, m1, c, u, d + j, v + j, a + j, A);
+          else if (tile == 2)
+            shared_tile<2>(n, m0, m1, c, u, d + j, v + j, a + j, A);
+          else
+            shared_tile<1>(n, m0, m1, c, u, d + j, v + j, a + j, A);
         }
       }
     }

@@ -198,6 +198,41 @@ TEST(ModalKernels, SharedHornerDotsEqualEachMembersOwnSweepBitForBit) {
       }
 }
 
+// The lockstep group's load pass: each member's accelerations are subtract_channel_loads'
+// for its own weights, bit for bit, for every tile of members and remainder of modes.
+TEST(ModalKernels, SharedChannelLoadsEqualEachMembersOwnPassBitForBit) {
+  std::mt19937 g(5);
+  for (int n : {1, 15, 16, 17, 33, 1387})
+    for (int nc : {1, 6, 13})
+      for (int members : {1, 2, 5, 6, 7, 13}) {
+        const long ld = n + 3;
+        const auto U = random_vector(g, static_cast<int>(ld) * nc);
+        const auto dinv = random_vector(g, n);
+        std::vector<std::vector<double>> w, a0,
+            out(static_cast<std::size_t>(members), std::vector<double>(n));
+        std::vector<const double*> wp, ap;
+        std::vector<double*> op;
+        for (int k = 0; k < members; ++k) {
+          w.push_back(random_vector(g, nc));
+          a0.push_back(random_vector(g, n));
+        }
+        for (int k = 0; k < members; ++k) {
+          wp.push_back(w[k].data());
+          ap.push_back(a0[k].data());
+          op.push_back(out[k].data());
+        }
+        subtract_channel_loads_shared(n, nc, U.data(), ld, members, wp.data(), dinv.data(),
+                                      ap.data(), op.data());
+        for (int k = 0; k < members; ++k) {
+          std::vector<double> own(static_cast<std::size_t>(n));
+          subtract_channel_loads(n, nc, U.data(), ld, w[k].data(), dinv.data(), a0[k].data(),
+                                 own.data());
+          ASSERT_EQ(own, out[k]) << "n = " << n << ", nc = " << nc << ", members " << members
+                                 << ", member " << k;
+        }
+      }
+}
+
 }  // namespace
 
 // The multi-row sweep goes over the modes in chunks and the rows in groups: each row's U and

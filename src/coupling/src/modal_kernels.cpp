@@ -483,6 +483,62 @@ template <int T>
   }
   subtract_body(n, nc, U, ld, w, dinv, a0, out, m);
 }
+// subtract_avx512's loop for up to T members at once: each channel's 16 modes of U loaded
+// once and weighted into every member's two sums (the same sums, in channel order, as the
+// single-member loop); the remainder through the portable body, member by member.
+template <int T>
+[[VBI_AVX512, gnu::always_inline]] inline void subtract_tile(int n, int nc, const double* U,
+                                                             long ld, const double* const* w,
+                                                             const double* dinv,
+                                                             const double* const* a0,
+                                                             double* const* out) {
+  int m = 0;
+  for (; m + 16 <= n; m += 16) {
+    __m512d l0[T], l1[T];
+    for (int t = 0; t < T; ++t) l0[t] = l1[t] = _mm512_setzero_pd();
+    for (int i = 0; i < nc; ++i) {
+      const double* row = U + i * ld + m;
+      const __m512d r0 = _mm512_loadu_pd(row), r1 = _mm512_loadu_pd(row + 8);
+      for (int t = 0; t < T; ++t) {
+        const __m512d wi = _mm512_set1_pd(w[t][i]);
+        l0[t] = _mm512_fmadd_pd(wi, r0, l0[t]);
+        l1[t] = _mm512_fmadd_pd(wi, r1, l1[t]);
+      }
+    }
+    const __m512d g0 = _mm512_loadu_pd(dinv + m), g1 = _mm512_loadu_pd(dinv + m + 8);
+    for (int t = 0; t < T; ++t) {
+      _mm512_storeu_pd(out[t] + m, _mm512_fnmadd_pd(g0, l0[t], _mm512_loadu_pd(a0[t] + m)));
+      _mm512_storeu_pd(out[t] + m + 8, _mm512_fnmadd_pd(g1, l1[t], _mm512_loadu_pd(a0[t] + m + 8)));
+    }
+  }
+  for (int t = 0; t < T; ++t) subtract_body(n, nc, U, ld, w[t], dinv, a0[t], out[t], m);
+}
+[[VBI_AVX512]] void subtract_shared_avx512(int n, int nc, const double* U, long ld, int members,
+                                           const double* const* w, const double* dinv,
+                                           const double* const* a0, double* const* out) {
+  int k = 0;
+  for (; k + 6 <= members; k += 6) subtract_tile<6>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+  switch (members - k) {
+    case 5:
+      subtract_tile<5>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 4:
+      subtract_tile<4>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 3:
+      subtract_tile<3>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 2:
+      subtract_tile<2>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 1:
+      subtract_tile<1>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    default:
+      break;
+  }
+}
+
 // Sixteen accumulators, nine loads and four multiplies per sixteen FMAs.
 [[VBI_AVX512]] void gram_tile_avx512(int n, const double* const* a, const double* const* b,
                                      const double* dinv, double* t) {
@@ -644,6 +700,15 @@ void subtract_channel_loads(int n, int nc, const double* U, long ld, const doubl
   if (avx2()) return subtract_avx2(n, nc, U, ld, w, dinv, a0, out);
 #endif
   subtract_default(n, nc, U, ld, w, dinv, a0, out);
+}
+
+void subtract_channel_loads_shared(int n, int nc, const double* U, long ld, int members,
+                                   const double* const* w, const double* dinv,
+                                   const double* const* a0, double* const* out) {
+#ifdef VBI_X86_DISPATCH
+  if (avx512()) return subtract_shared_avx512(n, nc, U, ld, members, w, dinv, a0, out);
+#endif
+  for (int k = 0; k < members; ++k) subtract_channel_loads(n, nc, U, ld, w[k], dinv, a0[k], out[k]);
 }
 
 void weighted_block(int n, const double* const* a, const double* const* b, const double* dinv,

@@ -48,6 +48,14 @@ void load_free_acceleration(int n, const double* dinv, const double* c, const do
 void subtract_channel_loads(int n, int nc, const double* U, long ld, const double* w,
                             const double* dinv, const double* a0, double* out);
 
+/// subtract_channel_loads for `members` sets of weights and load-free accelerations on the
+/// same rows U (a lockstep group): out[k][m] = a0[k][m] - dinv[m] sum_i w[k][i] U[i ld + m].
+/// Each block of U is read once for all members; each member's out is, bit for bit,
+/// subtract_channel_loads' for its w[k] and a0[k].
+void subtract_channel_loads_shared(int n, int nc, const double* U, long ld, int members,
+                                   const double* const* w, const double* dinv,
+                                   const double* const* a0, double* const* out);
+
 /// t[4 p + q] = sum_m dinv[m] a_p[m] b_q[m] for p, q < 4: one 4 x 4 block of
 /// X^T diag(dinv) Y from four columns a_p of X and four b_q of Y (n values each), in one
 /// pass over the eight columns (sixteen accumulators).

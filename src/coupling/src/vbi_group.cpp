@@ -17,6 +17,9 @@ VbiGroup::VbiGroup(const fem::Model& model, const fem::Deck& deck,
   for (const auto& road : roads)
     members_.push_back(std::make_unique<VbiSystem>(model, deck, bridge, vehicles, road));
   products_.reserve(roads.size());
+  loads_.reserve(roads.size());
+  free_.reserve(roads.size());
+  out_.reserve(roads.size());
 }
 
 std::string VbiGroup::member_name(int r) const {
@@ -66,6 +69,9 @@ void VbiGroup::solve_accelerations(double t, const integration::StepCoefficients
   // G = U^T A^-1 U depends on the positions only: the leader's serves every member.
   lead.modal_influence(*dinv);
   const Matrix& U = lead.channels_.U();
+  loads_.clear();
+  free_.clear();
+  out_.clear();
   for (const int r : live) {
     VbiSystem& m = member(r);
     if (&m != &lead) m.channels_.follow(lead.channels_);
@@ -73,10 +79,15 @@ void VbiGroup::solve_accelerations(double t, const integration::StepCoefficients
     const Vector& vp = *v_pred[r];
     m.channel_kinematics(dp, vp, true);
     m.contact_forces(t, c.beta_dt2, c.gamma_dt, dp, vp, lead.G_);
-    kernels::subtract_channel_loads(nb, nc, U.data(), U.outerStride(), m.wf_.data(), dinv->data(),
-                                    m.X_.col(2).data(), a[r]->data());
     m.vehicle_acceleration(*a[r]);
+    loads_.push_back(m.wf_.data());
+    free_.push_back(m.X_.col(2).data());
+    out_.push_back(a[r]->data());
   }
+  // a_b = a_b0 - A^-1 U wf for every member in one pass over U.
+  kernels::subtract_channel_loads_shared(nb, nc, U.data(), U.outerStride(),
+                                         static_cast<int>(out_.size()), loads_.data(), dinv->data(),
+                                         free_.data(), out_.data());
 }
 
 }  // namespace vbi::coupling

@@ -45,6 +45,9 @@ class VbiGroup : public integration::LockstepSystem {
   std::vector<std::unique_ptr<VbiSystem>> members_;  ///< [0] also holds the shared geometry
   std::vector<std::string> names_;
   std::vector<TyreChannels::RowProducts> products_;  ///< per live member, sized once
+  /// Per live member: its channel loads W + F, its a_b0 and its acceleration (sized once).
+  std::vector<const double*> loads_, free_;
+  std::vector<double*> out_;
 };
 
 }  // namespace vbi::coupling

@@ -5,8 +5,12 @@
 // the contact geometry).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "case_text.h"
 #include "paper_beam.h"
+#include "vbi/core/error.h"
 #include "vbi/simulation/run_case.h"
 
 namespace vbi::simulation {
@@ -121,6 +125,31 @@ TEST(Lockstep, TheFullBridgeAndASingleRealisationRunOnTheirOwn) {
   CaseSpec modal = make_case("sprung-mass", "D");
   PreparedCase one(modal);
   expect_identical(run_realisation(one, 7, RunOptions{}), run_realisations(one, {7}, {{}})[0]);
+}
+
+TEST(Lockstep, ADivergingGroupStopsWithStepTimeQuantityAndTheRealisationsSeed) {
+  // Linear acceleration is stable only up to omega dt = sqrt(12) (Hughes 9.1.30): at
+  // dt = 5 ms the beam's 21st mode (well above 110 Hz) is far beyond it, so every member
+  // diverges; the first seed's error is the one reported, as for runs of their own.
+  CaseSpec spec = make_case("sprung-mass", "C");
+  spec.analysis.newmark = integration::NewmarkParameters::linear_acceleration();
+  spec.analysis.dt_s = 5e-3;
+  PreparedCase prep(spec);
+  ASSERT_GT(2.0 * std::numbers::pi * prep.modes().frequency_hz[prep.modes_used() - 1] * 5e-3,
+            std::sqrt(12.0));
+  try {
+    run_realisations(prep, {4, 5, 6}, std::vector<RunOptions>(3));
+    FAIL() << "expected divergence";
+  } catch (const DivergenceError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("at step "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("road seed 4: "), std::string::npos) << msg;
+    EXPECT_TRUE(msg.find("displacement of ") != std::string::npos ||
+                msg.find("velocity of ") != std::string::npos ||
+                msg.find("acceleration of ") != std::string::npos)
+        << msg;
+  }
 }
 
 }  // namespace

@@ -14,6 +14,10 @@
 // (VbiSystem, integrate, ModalBridge, FullBridge), so the same source can be built
 // against an older checkout to measure before and after side by side; the lockstep group's
 // benchmark (BM_StepsModalLockstep: per realisation-step) only where vbi_group.h exists.
+// Measured side by side with main 58c1d34's binary on the shared 2-core VM (2026-12-16, 5
+// repetitions, medians of two rounds, cpu_us_per_step): BM_StepsModal 19.6 / 20.3 (main) and
+// 19.6 / 20.1 (this); BM_StepsModalLockstep/5 15.3 / 15.7, /10 14.2 / 15.0 per
+// realisation-step.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 

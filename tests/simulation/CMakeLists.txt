@@ -16,3 +16,4 @@ vbi_add_test(test_mode_rows SOURCES test_mode_rows.cpp DEPS vbi::simulation vbi:
 vbi_add_test(test_csv_number SOURCES test_csv_number.cpp DEPS vbi::simulation LABELS unit)
 target_include_directories(test_csv_number PRIVATE ${PROJECT_SOURCE_DIR}/src/simulation/src)
 vbi_add_test(test_lockstep SOURCES test_lockstep.cpp DEPS vbi::simulation vbi::scene LABELS unit)
+vbi_add_test(test_group_order SOURCES test_group_order.cpp DEPS vbi::simulation LABELS unit)

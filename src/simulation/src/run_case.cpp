@@ -23,6 +23,10 @@ namespace vbi::simulation {
 
 namespace {
 
+// Spacing (m) of the roughness tables: the inverse FFT's grid is the power of two at or below
+// it (tabulate_by_fft), 2 cm keeping the Hermite error far below a micrometre (sampled.h).
+constexpr double kRoadSpacing = 0.02;
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Modal damping ratios and Rayleigh coefficients that give them, one definition for both forms.
@@ -231,6 +235,31 @@ unsigned PreparedCase::base_seed() const {
   return spec_.road.roughness ? spec_.road.roughness->seed : 0u;
 }
 
+std::pair<double, double> PreparedCase::road_stretch() const {
+  // Over the stretch the tyres travel (a few metres beyond).
+  double x0 = 1e300, x1 = -1e300;
+  for (const auto& v : vehicles_)
+    for (std::size_t k = 0; k < v.model.tyres.size(); ++k)
+      for (double t : {0.0, end_time_s()}) {
+        x0 = std::min(x0, v.tyre_x(k, t));
+        x1 = std::max(x1, v.tyre_x(k, t));
+      }
+  return {x0 - 5.0, x1 + 5.0};
+}
+
+void PreparedCase::share_road_tables(std::shared_ptr<road::FftProfileCache> tables,
+                                     const std::vector<unsigned>& seeds) {
+  road_tables_ = std::move(tables);
+  const auto& r = spec_.road;
+  if (!road_tables_ || !r.profile_csv.empty() || !r.roughness) return;
+  const auto [x0, x1] = road_stretch();
+  for (const unsigned seed : seeds) {
+    road::RoughnessSpec rs = *r.roughness;
+    rs.seed = seed;
+    road_tables_->reserve(rs, x0, x1, kRoadSpacing);
+  }
+}
+
 std::shared_ptr<const road::Profile> PreparedCase::road(unsigned seed) const {
   const auto& r = spec_.road;
   std::shared_ptr<const road::Profile> rough;
@@ -239,18 +268,15 @@ std::shared_ptr<const road::Profile> PreparedCase::road(unsigned seed) const {
   } else if (r.roughness) {
     road::RoughnessSpec rs = *r.roughness;
     rs.seed = seed;
-    // Over the stretch the tyres travel (a few metres beyond).
-    double x0 = 1e300, x1 = -1e300;
-    for (const auto& v : vehicles_)
-      for (std::size_t k = 0; k < v.model.tyres.size(); ++k)
-        for (double t : {0.0, end_time_s()}) {
-          x0 = std::min(x0, v.tyre_x(k, t));
-          x1 = std::max(x1, v.tyre_x(k, t));
-        }
+    const auto [x0, x1] = road_stretch();
     // Tabulated once per realisation by inverse FFTs (exact samples at <= 2 cm), then
-    // read by Hermite interpolation: no harmonic sums in the time loop.
-    rough = road::tabulate_by_fft(std::make_shared<road::HarmonicProfile>(rs), x0 - 5.0, x1 + 5.0,
-                                  0.02);
+    // read by Hermite interpolation: no harmonic sums in the time loop. A study's cases
+    // share the tables of equal seeds (share_road_tables).
+    if (road_tables_)
+      rough = road_tables_->get(rs, x0, x1, kRoadSpacing);
+    else
+      rough =
+          road::tabulate_by_fft(std::make_shared<road::HarmonicProfile>(rs), x0, x1, kRoadSpacing);
   }
   if (!rough && r.features.empty()) return nullptr;
   return std::make_shared<road::RoadSurface>(rough, r.features, r.patch_length_m);

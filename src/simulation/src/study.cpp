@@ -385,6 +385,44 @@ void for_each_task(tbb::task_arena& arena, std::size_t n, Body&& body) {
     if (e) std::rethrow_exception(e);
 }
 
+// Runs body(order[0]), body(order[1]), ... on the arena's workers, each worker taking the
+// next one in `order` when it is free (a greedy list schedule: with the longest tasks first it
+// leaves at most one short task running alone at the end). Errors as for_each_task: the
+// first one in `order` is rethrown, and tasks after a failed one are skipped.
+template <class Body>
+void for_each_in_order(tbb::task_arena& arena, const std::vector<std::size_t>& order, Body&& body) {
+  const std::size_t n = order.size();
+  if (n == 1) {
+    body(order.front());
+    return;
+  }
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> first_failed{n};
+  const auto runners = static_cast<std::size_t>(std::max(1, arena.max_concurrency()));
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, std::min(runners, n), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t r = range.begin(); r != range.end(); ++r)
+            for (std::size_t i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
+              if (i > first_failed.load()) continue;
+              try {
+                body(order[i]);
+              } catch (...) {
+                errors[i] = std::current_exception();
+                std::size_t seen = first_failed.load();
+                while (i < seen && !first_failed.compare_exchange_weak(seen, i)) {
+                }
+              }
+            }
+        },
+        tbb::simple_partitioner());
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
 // The case's files and its summary.json entry (everything but the study-wide parts).
 json case_output(const fs::path& out, const CaseOutcome& c, const CaseOutcome* base,
                  const StudySpec& study) {
@@ -478,6 +516,14 @@ std::vector<std::vector<std::size_t>> lockstep_groups(const std::vector<StudyTas
   return groups;
 }
 
+std::vector<std::size_t> longest_first(const std::vector<double>& work) {
+  std::vector<std::size_t> order(work.size());
+  for (std::size_t g = 0; g < order.size(); ++g) order[g] = g;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return work[a] > work[b]; });
+  return order;
+}
+
 std::vector<RealisationResult> run_study_group(
     const PreparedCase& prepared, const std::vector<int>& realisations, const StudyOptions& options,
     const std::vector<std::function<void(long)>>& on_step) {
@@ -564,6 +610,19 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
     });
   }
   wall.modal = seconds_since(t_modal);
+  // One road table per distinct seed and stretch for the whole study (the cases repeat the
+  // same seeds): shared read-only, the same numbers as each case's own.
+  {
+    auto road_tables = std::make_shared<road::FftProfileCache>();
+    for (auto& c : outcomes) {
+      const CaseSpec& s = *c.spec;
+      const unsigned seed0 = s.monte_carlo.first_seed.value_or(c.prepared->base_seed());
+      std::vector<unsigned> seeds;
+      for (int k = 0; k < std::max(1, s.monte_carlo.realisations); ++k)
+        seeds.push_back(seed0 + static_cast<unsigned>(k));
+      c.prepared->share_road_tables(road_tables, seeds);
+    }
+  }
 
   long total_steps = 0;
   for (std::size_t i = 0; i < n_cases; ++i) {
@@ -620,7 +679,22 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
       // grouping is fixed, not taken from --jobs, and each realisation's results are those of
       // a run of its own, so the output does not depend on the thread count.
       const std::vector<std::vector<std::size_t>> groups = lockstep_groups(tasks);
-      for_each_task(arena, groups.size(), [&](std::size_t g) {
+      // Started longest first: a group's time goes as retained modes x steps per member, and
+      // the first realisation (deck envelope, histories) costs about half a member more (the
+      // envelope kernel and history rows were 10 % of the built-in study's integration CPU
+      // with 7 primaries among 70 realisations, perf, issue 11). Without it the two-core
+      // built-in study left one of its largest groups running alone for about 2 s.
+      std::vector<double> work;
+      for (const auto& members : groups) {
+        const auto& p = *outcomes[tasks[members.front()].case_index].prepared;
+        double per_member =
+            static_cast<double>(std::max(1, p.modes_used())) * static_cast<double>(p.steps());
+        double n = static_cast<double>(members.size());
+        for (const std::size_t t : members)
+          if (tasks[t].realisation == 0) n += 0.5;
+        work.push_back(per_member * n);
+      }
+      for_each_in_order(arena, longest_first(work), [&](std::size_t g) {
         const std::vector<std::size_t>& members = groups[g];
         const auto& c = outcomes[tasks[members.front()].case_index];
         std::vector<long> reported(members.size(), 0);

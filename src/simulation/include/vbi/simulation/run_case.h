@@ -12,6 +12,7 @@
 #include "vbi/coupling/vbi_system.h"
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/modal.h"
+#include "vbi/road/profile_cache.h"
 #include "vbi/simulation/case_spec.h"
 #include "vbi/simulation/envelope.h"
 
@@ -121,6 +122,13 @@ class PreparedCase {
   double end_time_s() const { return dt_ * static_cast<double>(steps_); }
   /// The road of realisation `seed` (null for a smooth road).
   std::shared_ptr<const road::Profile> road(unsigned seed) const;
+  /// road() then takes its roughness tables from `tables`, shared with the other cases of a
+  /// study (road::FftProfileCache: one per seed, as long as the longest case's stretch, the
+  /// same numbers at every station the case reads). `seeds`: those the case will run, reserved
+  /// in `tables`; call for every case before any run starts. Null: each road() tabulates its
+  /// own.
+  void share_road_tables(std::shared_ptr<road::FftProfileCache> tables,
+                         const std::vector<unsigned>& seeds);
   unsigned base_seed() const;
   /// Quasi-static (no inertia, smooth road) minimum deflection per probe (m); empty if not asked
   /// for.
@@ -136,6 +144,9 @@ class PreparedCase {
   long steps_ = 0;
   std::map<std::string, double> static_min_;
   DeckLine deck_line_;
+  std::shared_ptr<road::FftProfileCache> road_tables_;
+  /// The stretch (m) road() tabulates the roughness on.
+  std::pair<double, double> road_stretch() const;
 };
 
 struct RunOptions {

@@ -73,6 +73,11 @@ inline constexpr int kLockstepMembers = 5;
 /// group b of that case; groups are listed in the order of their first task.
 std::vector<std::vector<std::size_t>> lockstep_groups(const std::vector<StudyTask>& tasks);
 
+/// The order run_study starts the lockstep groups in: the largest estimated work first
+/// (ties in list order), so that no large group is left to run alone at the end. Depends on
+/// `work` only, never on the thread count.
+std::vector<std::size_t> longest_first(const std::vector<double>& work);
+
 /// Solves a group of one case's realisations together, each exactly as run_study_task
 /// would (seed, history and frame recording; on_step[k], if given, is realisation k's
 /// progress).

@@ -3,7 +3,8 @@
 // synthesized pictures", SIGGRAPH 1977) with one directional sun, hemisphere
 // ambient light and exponential distance haze towards the horizon colour.
 // Lighting is done in linear light (sRGB decoded with gamma 2.2, re-encoded at the end).
-// Inputs:   v_world_position (vec3, m), v_normal (vec3), v_colour (vec4: sRGB albedo, a = specular weight)
+// Inputs:   v_world_position (vec3, m), v_normal (vec3),
+//           v_albedo (vec4: linear albedo, decoded per vertex in mesh.vert; a = specular weight)
 // Uniforms: u_camera_position (vec3, m), u_sun_direction (vec3, unit, towards the sun),
 //           u_sun_colour, u_sky_ambient, u_ground_ambient (vec3, linear),
 //           u_haze_colour (vec3, linear: the sky's horizon colour decoded on the CPU, once
@@ -21,7 +22,7 @@ uniform float u_fog_distance;
 
 in vec3 v_world_position;
 in vec3 v_normal;
-in vec4 v_colour;
+in vec4 v_albedo;
 
 out vec4 o_colour;
 
@@ -33,12 +34,12 @@ void main() {
   // Open surfaces are seen from both sides: light the side facing the camera.
   if (dot(n, v) < 0.0) n = -n;
 
-  vec3 albedo = pow(v_colour.rgb, vec3(2.2));
+  vec3 albedo = v_albedo.rgb;
   vec3 ambient = mix(u_ground_ambient, u_sky_ambient, 0.5 + 0.5 * n.z);
   float diffuse = max(dot(n, u_sun_direction), 0.0);
   vec3 h = normalize(u_sun_direction + v);
-  float shininess = 16.0 + 240.0 * v_colour.a;
-  float specular = diffuse > 0.0 ? v_colour.a * pow(max(dot(n, h), 0.0), shininess) : 0.0;
+  float shininess = 16.0 + 240.0 * v_albedo.a;
+  float specular = diffuse > 0.0 ? v_albedo.a * pow(max(dot(n, h), 0.0), shininess) : 0.0;
   vec3 lit = albedo * (ambient + u_sun_colour * diffuse) + u_sun_colour * specular;
 
   if (u_fog_distance > 0.0) {

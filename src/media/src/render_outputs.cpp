@@ -360,7 +360,12 @@ struct SidePainter {
     auto sa = state_at(*a, t, ca ? &*ca : nullptr);
     auto sb = state_at(*b, t, cb ? &*cb : nullptr);
     sb.traces = both;
-    return render::stack_vertically(top->render(sa), bottom->render(sb));
+    // Both panels queued before either is read back: the lower one's geometry is built
+    // while llvmpipe's rasteriser threads draw the upper one.
+    top->submit(sa);
+    bottom->submit(sb);
+    const render::Image upper = top->collect();
+    return render::stack_vertically(upper, bottom->collect());
   }
 };
 

@@ -144,8 +144,14 @@ void add_output_arguments(std::vector<std::string>& args, bool mp4, const std::s
                           double fps) {
   if (mp4) {
     // H.264 in yuv420p needs even dimensions; faststart lets browsers play it at once.
-    for (const char* a : {"-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-c:v", "libx264", "-preset",
-                          "medium", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
+    // One x264 thread: the frames arrive at the renderer's pace (tens per second), far
+    // below what one thread encodes at this size, and x264's own threads only add
+    // synchronisation. On the arch study's 266 frames (960x540, medium, crf 20) that is
+    // 3.7 CPU-s instead of 4.9 (1.1 s of it kernel time), with the same size (978 kB) and
+    // SSIM against the frames (0.99667).
+    for (const char* a :
+         {"-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-c:v", "libx264", "-threads", "1", "-preset",
+          "medium", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
       args.emplace_back(a);
   } else if (ext == ".webp") {
     const std::string vf =

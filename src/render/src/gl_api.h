@@ -50,6 +50,7 @@ namespace vbi::render {
   X(glEnable)                         \
   X(glEnableVertexAttribArray)        \
   X(glFinish)                         \
+  X(glFlush)                          \
   X(glFramebufferRenderbuffer)        \
   X(glFrontFace)                      \
   X(glGenBuffers)                     \

@@ -34,6 +34,8 @@ Profile circle_profile(double radius, int sides, const Eigen::Vector2d& centre) 
     const Eigen::Vector2d n0(std::cos(a0), std::sin(a0)), n1(std::cos(a1), std::sin(a1));
     p.segments.push_back({centre + radius * n0, centre + radius * n1, n0, n1});
   }
+  p.round = true;
+  p.centre = centre;
   return p;
 }
 
@@ -51,18 +53,32 @@ Profile rectangle_profile(double width, double height, const Eigen::Vector2d& c)
 
 void add_sweep(Mesh& mesh, const std::vector<Eigen::Vector3d>& centres,
                const std::vector<Eigen::Vector3d>& ys, const std::vector<Eigen::Vector3d>& zs,
-               const Profile& profile, const Colour& colour, bool cap_start, bool cap_end) {
+               const Profile& profile, const Colour& colour, bool cap_start, bool cap_end,
+               const std::vector<double>* turns) {
   const std::size_t rings = centres.size();
   if (rings < 2 || profile.segments.empty()) return;
   const auto segs = profile.segments.size();
   const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+  const bool turning = turns != nullptr && profile.round && turns->size() == rings;
+  // A profile point (or, with `normal`, direction) at ring r, turned there if asked.
+  auto local = [&](std::size_t r, const Eigen::Vector2d& q, bool normal) -> Eigen::Vector2d {
+    if (!turning) return q;
+    const Eigen::Rotation2Dd turn((*turns)[r]);
+    return normal ? Eigen::Vector2d(turn * q)
+                  : Eigen::Vector2d(profile.centre + turn * (q - profile.centre));
+  };
   auto at = [&](std::size_t r, const Eigen::Vector2d& q) {
-    return centres[r] + q.x() * ys[r] + q.y() * zs[r];
+    const Eigen::Vector2d p = local(r, q, false);
+    return Eigen::Vector3d(centres[r] + p.x() * ys[r] + p.y() * zs[r]);
+  };
+  auto direction = [&](std::size_t r, const Eigen::Vector2d& n) {
+    const Eigen::Vector2d d = local(r, n, true);
+    return Eigen::Vector3d(d.x() * ys[r] + d.y() * zs[r]);
   };
   for (std::size_t r = 0; r < rings; ++r) {
     for (const auto& s : profile.segments) {
-      push(mesh, at(r, s.a), s.normal_a.x() * ys[r] + s.normal_a.y() * zs[r], colour);
-      push(mesh, at(r, s.b), s.normal_b.x() * ys[r] + s.normal_b.y() * zs[r], colour);
+      push(mesh, at(r, s.a), direction(r, s.normal_a), colour);
+      push(mesh, at(r, s.b), direction(r, s.normal_b), colour);
     }
   }
   // Triangles run counter-clockwise seen from outside (the engine culls back faces of

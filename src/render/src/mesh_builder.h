@@ -19,6 +19,10 @@ struct Profile {
     Eigen::Vector2d normal_a, normal_b;
   };
   std::vector<Segment> segments;
+  /// A polygon around a circle (circle_profile): its centre, about which add_sweep may
+  /// turn it ring by ring.
+  bool round = false;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
 };
 Profile circle_profile(double radius, int sides,
                        const Eigen::Vector2d& centre = Eigen::Vector2d::Zero());
@@ -26,10 +30,12 @@ Profile rectangle_profile(double width, double height,
                           const Eigen::Vector2d& centre = Eigen::Vector2d::Zero());
 
 /// Sweeps `profile` along a polyline with a section frame (y, z unit vectors) at
-/// each point; optional flat caps at the first and last point.
+/// each point; optional flat caps at the first and last point. With `turns` (rad, one
+/// per point), a round profile is turned about its centre by that angle at each point.
 void add_sweep(Mesh& mesh, const std::vector<Eigen::Vector3d>& centres,
                const std::vector<Eigen::Vector3d>& ys, const std::vector<Eigen::Vector3d>& zs,
-               const Profile& profile, const Colour& colour, bool cap_start, bool cap_end);
+               const Profile& profile, const Colour& colour, bool cap_start, bool cap_end,
+               const std::vector<double>* turns = nullptr);
 inline void add_sweep(Mesh& mesh, const std::vector<Eigen::Vector3d>& centres,
                       const std::vector<Eigen::Vector3d>& ys,
                       const std::vector<Eigen::Vector3d>& zs, const Profile& profile,

@@ -82,7 +82,13 @@ class OsmesaEngine final : public Engine {
     context_.release();
   }
 
-  void draw(const DrawList& list) override {
+  void draw(const DrawList& list) override { record(list, true); }
+  void submit(const DrawList& list) override { record(list, false); }
+
+  /// The frame's commands; with `wait`, until llvmpipe has drawn them, else only until
+  /// they are queued (glFlush) for its rasteriser threads, so the caller can prepare the
+  /// next picture meanwhile (read_back() waits, in glReadPixels).
+  void record(const DrawList& list, bool wait) {
     context_.make_current();
     const GLuint target = samples_ > 1 ? ms_fbo_ : resolve_fbo_;
     const Eigen::Matrix4f view_projection = list.projection * list.view;
@@ -161,7 +167,10 @@ class OsmesaEngine final : public Engine {
       gl_.glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
                             GL_NEAREST);
     }
-    gl_.glFinish();
+    if (wait)
+      gl_.glFinish();
+    else
+      gl_.glFlush();
     const GLenum error = gl_.glGetError();
     context_.release();
     if (error != GL_NO_ERROR) throw Error(fmt::format("OpenGL error 0x{:x} while drawing", error));

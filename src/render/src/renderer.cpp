@@ -179,18 +179,27 @@ struct MemberDraw {
   std::vector<int> lod_sides;
   double tube_radius = 0;  // m, radius of the drawn circles (0 = not round)
   Colour colour{};
+  /// A deck member drawn under the slab (its top below the slab's underside, within 90 %
+  /// of the deck width): hidden from a view that sees the slab from above and beside.
+  bool under_slab = false;
 };
 
 /// Sides of a polygon that stays within `error_px` of a circle of radius `radius_px`:
 /// its sagitta r (1 - cos(pi / n)) <= error, i.e. n >= pi / acos(1 - error / r).
 int sides_for(double radius_px, double error_px) {
+  // A view inside the member's bounding sphere sees it at no finite scale: the finest.
+  if (!std::isfinite(radius_px)) return std::numeric_limits<int>::max();
   if (radius_px <= error_px) return 3;
   return static_cast<int>(std::ceil(std::numbers::pi / std::acos(1 - error_px / radius_px)));
 }
 
-/// Fills d.lods with the outline at fewer sides than `sides` (every even count from 6).
+/// Fills d.lods with the outline at fewer sides than `sides` (every even count from 4).
+/// The square is the wide shot's level: its rib tubes, bracings and hangers are about a
+/// pixel and a half across (radius under 0.85 px, where four sides stay within the
+/// quarter pixel), and drawn with six they cost a third more triangles, the frame's
+/// costliest part in llvmpipe at 4x MSAA (bench/render BM_ArchDraw).
 void add_lods(MemberDraw& d, const fem::Section& section, double min_size, int sides) {
-  for (int n : {6, 8, 10})
+  for (int n : {4, 6, 8, 10})
     if (n < sides) {
       d.lods.push_back(section_profiles(section, min_size, n));
       d.lod_sides.push_back(n);
@@ -279,6 +288,16 @@ struct Renderer::Impl {
   void deform_deck(const Eigen::VectorXd& u);
   /// The members the frustum can see, with the sides and pieces `views` need.
   void add_members(Mesh& mesh, const std::vector<ViewScale>& views, const Frustum& frustum) const;
+  /// The lateral band (m) inside this frame's drawn slab top at every station.
+  std::pair<double, double> slab_band() const;
+  /// Whether every view sees the box [lo, hi] (m) only through this frame's slab top
+  /// (`band` from slab_band()).
+  bool hidden_under_slab(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                         const std::pair<double, double>& band,
+                         const std::vector<ViewScale>& views) const;
+  /// m, the lowest and highest point of this frame's drawn slab top over [x0, x1] (m) and
+  /// the lateral columns [c0, c1].
+  std::pair<double, double> top_z_range(double x0, double x1, int c0, int c1) const;
   void add_deck(Mesh& mesh, const std::vector<ViewScale>& views) const;
   /// The water plane (an open surface) and the approach roads with their embankments
   /// (closed solids).
@@ -314,8 +333,15 @@ struct Renderer::Impl {
   std::vector<std::vector<Eigen::Vector3d>> member_centres, member_twists;
   std::vector<Eigen::Vector3d> deck_top_now, deck_bottom_now;
   std::vector<Colour> deck_colours_now;
-  /// The inset's draw list for the frame last built (made by build() when an inset is drawn).
-  std::optional<DrawList> inset_list;
+  /// The inset's draw list for the frame last built (made by build() when an inset is
+  /// drawn: has_inset), and the main view's for render() and draw(). Both are refilled
+  /// in place frame after frame: fresh lists of this size (a few MB) would come from the
+  /// worker thread's heap, which glibc gives back to the kernel and faults in zeroed again
+  /// each frame.
+  DrawList inset_list, frame_list;
+  bool has_inset = false;
+  /// Where submit() put the inset, for collect().
+  int inset_x = 0, inset_y = 0;
 };
 
 Renderer::Renderer(const fem::Model& model, const fem::Deck& deck, RenderSettings settings,
@@ -543,6 +569,7 @@ void Renderer::Impl::prepare_members() {
       d.profiles = {rectangle_profile(std::min(s.width, std::max(0.9 * deck.width, 0.01)),
                                       t - bottom, {0, 0.5 * (t + bottom)})};
       d.colour = is_tube(s.kind) ? d.colour : kConcreteColour;
+      d.under_slab = true;
     } else {
       d.profiles = section_profiles(section, min_size, is_tube(section.shape.kind) ? 14 : 4);
       if (is_tube(section.shape.kind)) add_lods(d, section, min_size, 14);
@@ -691,6 +718,8 @@ void Renderer::Impl::add_members(Mesh& mesh, const std::vector<ViewScale>& views
   }
   // Pass 2: section frames (joint rings take the mean direction of both members) and sweeps.
   std::vector<Eigen::Vector3d> ys, zs;
+  std::optional<std::pair<double, double>> band;  // slab_band(), when first needed
+  std::vector<double> turns;                      // rad, per ring, for square tubes
   for (std::size_t m = 0; m < members.size(); ++m) {
     const auto& d = members[m];
     const auto& c = centres[m];
@@ -751,6 +780,19 @@ void Renderer::Impl::add_members(Mesh& mesh, const std::vector<ViewScale>& views
         cs = &c_sub, yp = &y_sub, zp = &z_sub;
       }
     }
+    // Nor a deck member that the slab hides from every view: at 4x MSAA llvmpipe shades
+    // every fragment a triangle covers, hidden or not (its early depth test per sample
+    // does not skip the shader), so hidden triangles cost as much as seen ones. The box is
+    // that of the drawn rings' corners.
+    if (d.under_slab && !views.empty()) {
+      if (!band) band = slab_band();
+      Eigen::AlignedBox3d box;
+      for (std::size_t k = 0; k < cs->size(); ++k)
+        for (const auto& p : d.profiles)
+          for (const auto& seg : p.segments)
+            box.extend((*cs)[k] + seg.a.x() * (*yp)[k] + seg.a.y() * (*zp)[k]);
+      if (hidden_under_slab(box.min(), box.max(), *band, views)) continue;
+    }
     // A joint ring is shared only with a partner drawn with as many sides; else both
     // ends are capped (the step between the two outlines is under a quarter pixel).
     bool cap[2];
@@ -761,8 +803,109 @@ void Renderer::Impl::add_members(Mesh& mesh, const std::vector<ViewScale>& views
     const auto& profiles = d.lod_sides.empty() || static_cast<std::size_t>(level) >= d.lods.size()
                                ? d.profiles
                                : d.lods[static_cast<std::size_t>(level)];
+    if (sides[m] == 4 && !views.empty()) {
+      // A square stays within a quarter pixel of the circle, but seen face-on it is
+      // narrower by up to 2 (1 - cos 45 deg) r: turned at each ring so that a corner points
+      // at the closest view, its outline spans the circle's whole 2 r and its two visible
+      // faces shade like the tube's near half. The angle depends only on the ring's centre
+      // and frame, which a partner sharing the ring has too: no crack at the joint.
+      turns.clear();
+      for (std::size_t k = 0; k < cs->size(); ++k) {
+        const Eigen::Vector3d to_eye = views.front().eye - (*cs)[k];
+        turns.push_back(std::atan2(to_eye.dot((*zp)[k]), to_eye.dot((*yp)[k])));
+      }
+      for (const auto& p : profiles)
+        add_sweep(mesh, *cs, *yp, *zp, p, d.colour, cap[0], cap[1], &turns);
+      continue;
+    }
     for (const auto& p : profiles) add_sweep(mesh, *cs, *yp, *zp, p, d.colour, cap[0], cap[1]);
   }
+}
+
+std::pair<double, double> Renderer::Impl::top_z_range(double x0, double x1, int c0, int c1) const {
+  // The drawn top is a triangulated height field whose rows are a subset of the stations
+  // that always keeps the element ends (level 0, see add_deck): over [x0, x1] its height
+  // lies between the extremes of the full rows from the element end before x0 to the one
+  // after x1.
+  const int rows = static_cast<int>(stations.size()), cols = static_cast<int>(laterals.size());
+  int r0 =
+      static_cast<int>(std::upper_bound(stations.begin(), stations.end(), x0) - stations.begin()) -
+      1;
+  r0 = std::clamp(r0, 0, rows - 1);
+  while (r0 > 0 && station_level[static_cast<std::size_t>(r0)] != 0) --r0;
+  int r1 =
+      static_cast<int>(std::lower_bound(stations.begin(), stations.end(), x1) - stations.begin());
+  r1 = std::clamp(r1, 0, rows - 1);
+  while (r1 + 1 < rows && station_level[static_cast<std::size_t>(r1)] != 0) ++r1;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int r = r0; r <= r1; ++r)
+    for (int c = std::max(c0, 0); c <= std::min(c1, cols - 1); ++c) {
+      const double z = deck_top_now[static_cast<std::size_t>(r * cols + c)].z();
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+  return {lo, hi};
+}
+
+std::pair<double, double> Renderer::Impl::slab_band() const {
+  const int rows = static_cast<int>(stations.size()), cols = static_cast<int>(laterals.size());
+  double y_lo = -std::numeric_limits<double>::infinity(), y_hi = -y_lo;
+  if (deck_top_now.size() != static_cast<std::size_t>(rows * cols) || cols < 2) return {0, 0};
+  for (int r = 0; r < rows; ++r) {
+    y_lo = std::max(y_lo, deck_top_now[static_cast<std::size_t>(r * cols)].y());
+    y_hi = std::min(y_hi, deck_top_now[static_cast<std::size_t>(r * cols + cols - 1)].y());
+  }
+  return {y_lo, y_hi};
+}
+
+bool Renderer::Impl::hidden_under_slab(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                       const std::pair<double, double>& band,
+                                       const std::vector<ViewScale>& views) const {
+  // A sufficient test. The slab's drawn top is a continuous, opaque height field over the
+  // deck. Take the lateral band [y_lo, y_hi] that lies inside it at every station. A point
+  // P of the box inside the band and below the top, seen from an eye E beside the band,
+  // is hidden when the segment E-P crosses the band's near edge (y = y_lo or y_hi) at a
+  // point Q of the deck's length that is above the top: from Q to P the segment stays over
+  // the slab and goes from above its top to below it, so it meets the top first. Each
+  // condition is a half-space in P (Q's coordinates are linear over a common positive
+  // denominator), so the box passes when its eight corners do. A margin of 5 cm covers
+  // depth-buffer rounding at a few hundred metres; the hidden triangles then fail every
+  // sample's depth test, and the picture keeps its bytes.
+  constexpr double kMargin = 0.05;
+  const int cols = static_cast<int>(laterals.size());
+  const auto [y_lo, y_hi] = band;
+  if (views.empty() || !(y_lo < y_hi)) return false;
+  const double x_start = stations.front(), x_end = stations.back();
+  if (lo.y() <= y_lo || hi.y() >= y_hi || lo.x() <= x_start || hi.x() >= x_end) return false;
+  const auto [top_min, top_max] = top_z_range(lo.x(), hi.x(), 0, cols - 1);
+  (void)top_max;
+  if (hi.z() >= top_min - kMargin) return false;
+  for (const auto& view : views) {
+    const Eigen::Vector3d& e = view.eye;
+    double y_edge = 0;
+    int c0 = 0, c1 = 0;  // the columns on either side of the near edge
+    if (e.y() < y_lo) {
+      y_edge = y_lo, c0 = 0, c1 = 1;
+    } else if (e.y() > y_hi) {
+      y_edge = y_hi, c0 = cols - 2, c1 = cols - 1;
+    } else {
+      return false;  // over the deck: not tested
+    }
+    double qx_min = std::numeric_limits<double>::infinity(), qx_max = -qx_min;
+    double qz_min = qx_min;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                              (k & 4) ? hi.z() : lo.z());
+      const double t = (y_edge - e.y()) / (p.y() - e.y());
+      const Eigen::Vector3d q = e + t * (p - e);
+      qx_min = std::min(qx_min, q.x());
+      qx_max = std::max(qx_max, q.x());
+      qz_min = std::min(qz_min, q.z());
+    }
+    if (qx_min <= x_start || qx_max >= x_end) return false;
+    if (qz_min <= top_z_range(qx_min, qx_max, c0, c1).second + kMargin) return false;
+  }
+  return true;
 }
 
 void Renderer::Impl::deform_deck(const Eigen::VectorXd& u) {
@@ -1485,10 +1628,32 @@ void cull_triangles(Mesh& mesh, const Eigen::Matrix4d& view_projection) {
 
 }  // namespace
 
+namespace {
+
+/// An empty list keeping the storage of `list`'s vectors.
+void recycle(DrawList& list) {
+  DrawList fresh;
+  fresh.mesh.vertices.swap(list.mesh.vertices);
+  fresh.mesh.indices.swap(list.mesh.indices);
+  fresh.overlay.swap(list.overlay);
+  fresh.mesh.vertices.clear();
+  fresh.mesh.indices.clear();
+  fresh.overlay.clear();
+  list = std::move(fresh);
+}
+
+}  // namespace
+
 DrawList Renderer::build(const FrameState& frame) {
+  DrawList list;
+  build_into(frame, list);
+  return list;
+}
+
+void Renderer::build_into(const FrameState& frame, DrawList& list) {
   auto& m = *impl_;
   m.check(frame);
-  DrawList list;
+  recycle(list);
   list.mesh.vertices.reserve(150000);
   list.mesh.indices.reserve(300000);
   const Impl::Layout layout = m.layout(frame);
@@ -1513,14 +1678,16 @@ DrawList Renderer::build(const FrameState& frame) {
       m.settings.camera_path.empty() &&
       (m.settings.camera == "three-quarter" || m.settings.camera == "elevation");
   m.add_scene(list.mesh, frame, {view_scale(camera, W, view_h)}, unsqueezed, fixed_camera);
-  m.inset_list.reset();
+  m.has_inset = false;
   if (m.inset_engine && !frame.vehicles.empty()) {
     // The picture-in-picture: the same deformed geometry from the truck close-up, without
     // the probe marker and the overlays.
     const double ia = static_cast<double>(m.inset_engine->width()) / m.inset_engine->height();
     const Camera c = m.camera_for("truck-close-up", frame, ia);
     const Eigen::Matrix4d vp = c.projection(ia) * c.view();
-    DrawList& in = m.inset_list.emplace();
+    DrawList& in = m.inset_list;
+    recycle(in);
+    m.has_inset = true;
     m.add_scene(in.mesh, frame, {view_scale(c, m.inset_engine->width(), m.inset_engine->height())},
                 vp, false);
     cull_triangles(in.mesh, vp);
@@ -1552,26 +1719,40 @@ DrawList Renderer::build(const FrameState& frame) {
   m.add_overlay(list, frame, layout, list.projection * list.view);
   if (layout.strip_h > 0 && m.settings.colour_bar != "none")
     list.scene_rows = static_cast<int>(std::lround(H - layout.strip_h));
-  return list;
 }
 
 void Renderer::draw(const FrameState& frame) {
   auto& m = *impl_;
-  DrawList list = build(frame);
-  m.engine->draw(list);
-  if (m.inset_list) m.inset_engine->draw(*m.inset_list);
+  build_into(frame, m.frame_list);
+  m.engine->draw(m.frame_list);
+  if (m.has_inset) m.inset_engine->draw(m.inset_list);
 }
 Image Renderer::read_back() { return impl_->engine->read_back(); }
 Image Renderer::render(const FrameState& frame) {
+  submit(frame);
+  return collect();
+}
+
+void Renderer::submit(const FrameState& frame) {
   auto& m = *impl_;
-  DrawList list = build(frame);
-  m.engine->draw(list);
-  Image image = m.engine->read_back();
-  if (m.inset_list) {
+  build_into(frame, m.frame_list);
+  m.engine->submit(m.frame_list);
+  if (m.has_inset) {
+    // Queued behind the main view: its vertices are processed and binned here while the
+    // rasteriser threads draw the main view.
     const auto layout = m.layout(frame);
-    m.inset_engine->draw(*m.inset_list);
+    m.inset_x = static_cast<int>(layout.inset_x);
+    m.inset_y = static_cast<int>(layout.inset_y);
+    m.inset_engine->submit(m.inset_list);
+  }
+}
+
+Image Renderer::collect() {
+  auto& m = *impl_;
+  Image image = m.engine->read_back();
+  if (m.has_inset) {
     const Image inset = m.inset_engine->read_back();
-    const int x0 = static_cast<int>(layout.inset_x), y0 = static_cast<int>(layout.inset_y);
+    const int x0 = m.inset_x, y0 = m.inset_y;
     for (int y = 0; y < inset.height && y0 + y < image.height; ++y)
       std::copy_n(inset.pixel(0, y), 4 * std::min(inset.width, image.width - x0),
                   image.pixel(x0, y0 + y));

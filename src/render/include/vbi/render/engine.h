@@ -90,6 +90,9 @@ class Engine {
   virtual void set_glyph_texture(const GlyphTexture& texture) = 0;
   /// Draws into the framebuffer and returns when drawing has finished.
   virtual void draw(const DrawList& list) = 0;
+  /// Starts drawing and returns while the driver may still be drawing (its rasteriser
+  /// threads); read_back() waits for it. The engine copies what it needs from `list`.
+  virtual void submit(const DrawList& list) { draw(list); }
   /// Copies the (resolved) framebuffer out, rows top to bottom.
   virtual Image read_back() = 0;
 };

@@ -55,6 +55,13 @@ class Renderer {
   Image render(const FrameState& frame);
   /// Builds the frame's geometry and draws it (no read-back), for timing.
   void draw(const FrameState& frame);
+  /// render() in two halves: submit() builds the frame and starts drawing it, collect()
+  /// waits for the picture and returns it. Between them the caller may build and submit
+  /// another renderer's frame, which llvmpipe's rasteriser threads then draw while this
+  /// one's is read back (the side-by-side panels, the inset). Each submit() is followed
+  /// by one collect() before the next submit().
+  void submit(const FrameState& frame);
+  Image collect();
   Image read_back();
   /// The geometry and overlays render() would draw, without drawing them.
   DrawList build(const FrameState& frame);
@@ -71,6 +78,8 @@ class Renderer {
   const Engine& engine() const;
 
  private:
+  /// build() into `list`, reusing its storage.
+  void build_into(const FrameState& frame, DrawList& list);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

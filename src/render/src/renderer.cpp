@@ -333,6 +333,9 @@ struct Renderer::Impl {
   std::vector<std::vector<Eigen::Vector3d>> member_centres, member_twists;
   std::vector<Eigen::Vector3d> deck_top_now, deck_bottom_now;
   std::vector<Colour> deck_colours_now;
+  /// The station rows add_deck drew of the slab top in the view it was last called for
+  /// (read by hidden_under_slab for the same view).
+  mutable std::vector<int> drawn_rows;
   /// The inset's draw list for the frame last built (made by build() when an inset is
   /// drawn: has_inset), and the main view's for render() and draw(). Both are refilled
   /// in place frame after frame: fresh lists of this size (a few MB) would come from the
@@ -823,20 +826,18 @@ void Renderer::Impl::add_members(Mesh& mesh, const std::vector<ViewScale>& views
 }
 
 std::pair<double, double> Renderer::Impl::top_z_range(double x0, double x1, int c0, int c1) const {
-  // The drawn top is a triangulated height field whose rows are a subset of the stations
-  // that always keeps the element ends (level 0, see add_deck): over [x0, x1] its height
-  // lies between the extremes of the full rows from the element end before x0 to the one
-  // after x1.
+  // The drawn top is a triangulated height field over the rows add_deck kept (drawn_rows,
+  // always the first and last): over [x0, x1] its height lies between the extremes of
+  // the full rows from the kept row at or before x0 to the one at or after x1.
   const int rows = static_cast<int>(stations.size()), cols = static_cast<int>(laterals.size());
-  int r0 =
-      static_cast<int>(std::upper_bound(stations.begin(), stations.end(), x0) - stations.begin()) -
-      1;
-  r0 = std::clamp(r0, 0, rows - 1);
-  while (r0 > 0 && station_level[static_cast<std::size_t>(r0)] != 0) --r0;
-  int r1 =
-      static_cast<int>(std::lower_bound(stations.begin(), stations.end(), x1) - stations.begin());
-  r1 = std::clamp(r1, 0, rows - 1);
-  while (r1 + 1 < rows && station_level[static_cast<std::size_t>(r1)] != 0) ++r1;
+  int r0 = 0, r1 = rows - 1;
+  for (int r : drawn_rows) {
+    if (stations[static_cast<std::size_t>(r)] <= x0) r0 = r;
+    if (stations[static_cast<std::size_t>(r)] >= x1) {
+      r1 = r;
+      break;
+    }
+  }
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int r = r0; r <= r1; ++r)
     for (int c = std::max(c0, 0); c <= std::min(c1, cols - 1); ++c) {
@@ -863,8 +864,9 @@ bool Renderer::Impl::hidden_under_slab(const Eigen::Vector3d& lo, const Eigen::V
                                        const std::vector<ViewScale>& views) const {
   // A sufficient test. The slab's drawn top is a continuous, opaque height field over the
   // deck. Take the lateral band [y_lo, y_hi] that lies inside it at every station. A point
-  // P of the box inside the band and below the top, seen from an eye E beside the band,
-  // is hidden when the segment E-P crosses the band's near edge (y = y_lo or y_hi) at a
+  // P of the box inside the band and below the top, seen from an eye E over the band and
+  // above the top, is hidden (the segment E-P stays over the slab). Seen from beside the
+  // band, it is hidden when the segment E-P crosses the band's near edge (y = y_lo or y_hi) at a
   // point Q of the deck's length that is above the top: from Q to P the segment stays over
   // the slab and goes from above its top to below it, so it meets the top first. Each
   // condition is a half-space in P (Q's coordinates are linear over a common positive
@@ -889,7 +891,11 @@ bool Renderer::Impl::hidden_under_slab(const Eigen::Vector3d& lo, const Eigen::V
     } else if (e.y() > y_hi) {
       y_edge = y_hi, c0 = cols - 2, c1 = cols - 1;
     } else {
-      return false;  // over the deck: not tested
+      // An eye over the band sees the box through the top when it is above the top where
+      // it stands: the segment then runs over the slab from above its top to below it.
+      if (e.x() <= x_start || e.x() >= x_end) return false;
+      if (e.z() <= top_z_range(e.x(), e.x(), 0, cols - 1).second + kMargin) return false;
+      continue;
     }
     double qx_min = std::numeric_limits<double>::infinity(), qx_max = -qx_min;
     double qz_min = qx_min;
@@ -960,12 +966,25 @@ void Renderer::Impl::add_deck(Mesh& mesh, const std::vector<ViewScale>& views) c
     const double dy = (ca.y() / ca.w() - cb.y() / cb.w()) * view.half_height_px;
     return std::hypot(dx, dy);
   };
-  std::vector<int> drawn;
+  // Element ends too are left out where they come closer than kDeckRowPixels to the row
+  // kept before them (the wide shot's 1 m elements are about 2 px apart; the close-up sees
+  // the far deck's element ends a fraction of a pixel apart): over a few metres the
+  // amplified deflection departs from its chord by millimetres (a 3.4 m sag over the
+  // 148 m span: L^2 A (pi / S)^2 / 8 = 5 mm over L = 5 m), and its colour as little.
+  // The deck's ends are always kept.
+  std::vector<int>& drawn = drawn_rows;
+  drawn.clear();
   drawn.reserve(stations.size());
   for (int r = 0; r < rows; ++r) {
     const auto sr = static_cast<std::size_t>(r);
     bool keep = station_level[sr] == 0 || views.empty() || station_coarser[sr] < 0;
-    if (!keep) {
+    if (keep && !views.empty() && !drawn.empty() && r + 1 < rows) {
+      const Eigen::Vector3d& p = top[static_cast<std::size_t>(r * cols + cols / 2)];
+      const Eigen::Vector3d& q = top[static_cast<std::size_t>(drawn.back() * cols + cols / 2)];
+      double px = 0;
+      for (const auto& view : views) px = std::max(px, screen_px(view, p, q));
+      keep = px >= kDeckRowPixels;
+    } else if (!keep) {
       const Eigen::Vector3d& p = top[static_cast<std::size_t>(r * cols + cols / 2)];
       const Eigen::Vector3d& q =
           top[static_cast<std::size_t>(station_coarser[sr] * cols + cols / 2)];

@@ -298,5 +298,37 @@ TEST(Golden, KeptBackgroundDrawsTheSameBytesAsAFreshEngine) {
   EXPECT_EQ(other.render(f1).rgba, fresh_close.rgba);
 }
 
+// The strip's axes and curves are kept with the background (DrawList::overlay_kept_*):
+// a frame drawn after another one, at a different time (the cursor moves) and truck
+// position, has the bytes of the same frame drawn first by a fresh renderer; a different
+// history (a new curve) is not taken from the kept picture.
+TEST(Golden, KeptStripDrawsTheSameBytesAsAFreshEngine) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  auto s = settings(320, 180, "three-quarter");
+  s.strip = true;
+  auto f1 = annotated_frame(scene, car, 12);
+  auto f2 = annotated_frame(scene, car, 28);
+  f1.time_s = 0.6;
+  f2.time_s = 1.4;
+  auto f3 = f2;
+  f3.traces = midspan_trace("test arch 40 m", 0.01);
+  Image fresh2, fresh3;
+  {
+    Renderer r(scene.model, scene.deck, s, amplification(scene));
+    fresh2 = r.render(f2);
+  }
+  {
+    Renderer r(scene.model, scene.deck, s, amplification(scene));
+    fresh3 = r.render(f3);
+  }
+  Renderer kept(scene.model, scene.deck, s, amplification(scene));
+  const Image first = kept.render(f1);
+  EXPECT_EQ(kept.render(f2).rgba, fresh2.rgba);
+  EXPECT_NE(first.rgba, fresh2.rgba);
+  EXPECT_EQ(kept.render(f3).rgba, fresh3.rgba);
+  EXPECT_NE(fresh2.rgba, fresh3.rgba);
+}
+
 }  // namespace
 }  // namespace vbi::render

@@ -104,11 +104,20 @@ class OsmesaEngine final : public Engine {
     gl_.glDisable(GL_CULL_FACE);  // open surfaces (slab edges, water): light both sides
     gl_.glViewport(0, 0, width_, height_);
     if (n > 0) upload_mesh(list, view_projection);
+    const std::size_t overlays = list.overlay.size();
+    const std::size_t kept_end = std::min(list.overlay_kept_end, overlays);
+    const std::size_t kept_begin = std::min(list.overlay_kept_begin, kept_end);
+    // The strip's unchanging overlay goes into the kept background too (see DrawList):
+    // its thousand blended rectangles cost about as much per frame as the rest of it.
+    const bool keep_overlay = background > 0 && scissor && kept_end > kept_begin;
+    if (overlays > 0) upload_overlay(list);
     if (background > 0) {
       // The static background (water, roads) and the sky, drawn once for this camera and
       // light and copied in since: the copy of the multisample colour and depth costs less
       // than clearing them and shading half the frame's water again.
-      const std::uint64_t key = background_key(list, view_projection, background);
+      const std::uint64_t key =
+          background_key(list, view_projection, background, keep_overlay ? kept_begin : 0,
+                         keep_overlay ? kept_end : 0);
       if (background_fbo_ == 0 || key != background_key_) {
         if (background_fbo_ == 0) create_background_framebuffer();
         gl_.glBindFramebuffer(GL_FRAMEBUFFER, background_fbo_);
@@ -116,6 +125,7 @@ class OsmesaEngine final : public Engine {
         draw_range(0, background, false);
         draw_sky(list, view_projection);
         if (scissor) gl_.glDisable(GL_SCISSOR_TEST);
+        if (keep_overlay) draw_overlay(kept_begin, kept_end);
         background_key_ = key;
       }
       gl_.glBindFramebuffer(GL_READ_FRAMEBUFFER, background_fbo_);
@@ -129,6 +139,18 @@ class OsmesaEngine final : public Engine {
       }
       draw_range(background, solid, false);
       draw_range(solid, n, true);
+      if (keep_overlay) {
+        // The strip's rows again, over what the scene put there: llvmpipe's scissor lets
+        // samples of the row just below it through at 4x MSAA, which the strip, drawn
+        // after the scene, used to cover.
+        const int strip = height_ - list.scene_rows;
+        gl_.glDisable(GL_SCISSOR_TEST);
+        gl_.glBindFramebuffer(GL_READ_FRAMEBUFFER, background_fbo_);
+        gl_.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+        gl_.glBlitFramebuffer(0, 0, width_, strip, 0, 0, width_, strip, GL_COLOR_BUFFER_BIT,
+                              GL_NEAREST);
+        gl_.glBindFramebuffer(GL_FRAMEBUFFER, target);
+      }
     } else {
       gl_.glBindFramebuffer(GL_FRAMEBUFFER, target);
       clear_and_scissor(scissor, list.scene_rows);
@@ -140,25 +162,12 @@ class OsmesaEngine final : public Engine {
 
     if (scissor) gl_.glDisable(GL_SCISSOR_TEST);
 
-    // Overlays: text and colour bar, blended over the frame.
-    if (!list.overlay.empty()) {
-      gl_.glDisable(GL_DEPTH_TEST);
-      gl_.glDepthMask(GL_FALSE);
-      gl_.glEnable(GL_BLEND);
-      gl_.glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-      gl_.glUseProgram(overlay_program_);
-      gl_.glUniform2f(uniform(gl_, overlay_program_, "u_viewport_size"), static_cast<float>(width_),
-                      static_cast<float>(height_));
-      gl_.glActiveTexture(GL_TEXTURE0);
-      gl_.glBindTexture(GL_TEXTURE_2D, glyph_texture_);
-      gl_.glUniform1i(uniform(gl_, overlay_program_, "u_glyphs"), 0);
-      gl_.glBindVertexArray(overlay_vao_);
-      gl_.glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo_);
-      gl_.glBufferData(GL_ARRAY_BUFFER,
-                       static_cast<GLsizeiptr>(list.overlay.size() * sizeof(OverlayVertex)),
-                       list.overlay.data(), GL_STREAM_DRAW);
-      gl_.glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(list.overlay.size()));
-      gl_.glDisable(GL_BLEND);
+    // Overlays: text and colour bar, blended over the frame (the kept part is in it).
+    if (keep_overlay) {
+      draw_overlay(0, kept_begin);
+      draw_overlay(kept_end, overlays);
+    } else {
+      draw_overlay(0, overlays);
     }
 
     if (samples_ > 1) {
@@ -174,6 +183,32 @@ class OsmesaEngine final : public Engine {
     const GLenum error = gl_.glGetError();
     context_.release();
     if (error != GL_NO_ERROR) throw Error(fmt::format("OpenGL error 0x{:x} while drawing", error));
+  }
+
+  void upload_overlay(const DrawList& list) {
+    gl_.glBindVertexArray(overlay_vao_);
+    gl_.glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo_);
+    gl_.glBufferData(GL_ARRAY_BUFFER,
+                     static_cast<GLsizeiptr>(list.overlay.size() * sizeof(OverlayVertex)),
+                     list.overlay.data(), GL_STREAM_DRAW);
+  }
+
+  /// Overlay vertices [begin, end) of the uploaded list, blended, in order.
+  void draw_overlay(std::size_t begin, std::size_t end) {
+    if (end <= begin) return;
+    gl_.glDisable(GL_DEPTH_TEST);
+    gl_.glDepthMask(GL_FALSE);
+    gl_.glEnable(GL_BLEND);
+    gl_.glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl_.glUseProgram(overlay_program_);
+    gl_.glUniform2f(uniform(gl_, overlay_program_, "u_viewport_size"), static_cast<float>(width_),
+                    static_cast<float>(height_));
+    gl_.glActiveTexture(GL_TEXTURE0);
+    gl_.glBindTexture(GL_TEXTURE_2D, glyph_texture_);
+    gl_.glUniform1i(uniform(gl_, overlay_program_, "u_glyphs"), 0);
+    gl_.glBindVertexArray(overlay_vao_);
+    gl_.glDrawArrays(GL_TRIANGLES, static_cast<GLint>(begin), static_cast<GLsizei>(end - begin));
+    gl_.glDisable(GL_BLEND);
   }
 
   void clear_and_scissor(bool scissor, int scene_rows) {
@@ -255,10 +290,12 @@ class OsmesaEngine final : public Engine {
     gl_.glDrawArrays(GL_TRIANGLES, 0, 3);
   }
 
-  /// Everything the background picture depends on: the camera, the light, the scissor and
-  /// the background's own triangles and vertices (FNV-1a, 64 bits, over their bytes).
+  /// Everything the background picture depends on: the camera, the light, the scissor,
+  /// the background's own triangles and vertices, and the kept overlay vertices
+  /// [kept_begin, kept_end) (FNV-1a, 64 bits, over their bytes).
   static std::uint64_t background_key(const DrawList& list, const Eigen::Matrix4f& vp,
-                                      std::size_t background) {
+                                      std::size_t background, std::size_t kept_begin,
+                                      std::size_t kept_end) {
     std::uint64_t h = 14695981039346656037ull;
     auto add = [&h](const void* data, std::size_t bytes) {
       const auto* p = static_cast<const unsigned char*>(data);
@@ -278,6 +315,9 @@ class OsmesaEngine final : public Engine {
     add(list.mesh.indices.data(), background * sizeof(std::uint32_t));
     add(list.mesh.vertices.data(),
         std::min<std::size_t>(last + 1, list.mesh.vertices.size()) * sizeof(MeshVertex));
+    const std::uint64_t kept = kept_end - kept_begin;
+    add(&kept, sizeof kept);
+    add(list.overlay.data() + kept_begin, kept * sizeof(OverlayVertex));
     return h;
   }
 

@@ -321,7 +321,9 @@ struct Renderer::Impl {
   Camera camera_for(const std::string& preset, const FrameState& frame, double aspect) const;
   void add_colour_bar(std::vector<OverlayVertex>& out, float x0, float y0, float x1, float y1,
                       bool vertical) const;
-  void add_strip(std::vector<OverlayVertex>& out, const FrameState& frame, const Layout& l) const;
+  /// The strip; returns where in `out` its per-frame part (the cursor) begins.
+  std::size_t add_strip(std::vector<OverlayVertex>& out, const FrameState& frame,
+                        const Layout& l) const;
   void add_overlay(DrawList& list, const FrameState& frame, const Layout& l,
                    const Eigen::Matrix4f& view_projection) const;
   void check(const FrameState& frame) const;
@@ -1293,8 +1295,8 @@ void Renderer::Impl::add_colour_bar(std::vector<OverlayVertex>& out, float x0, f
   }
 }
 
-void Renderer::Impl::add_strip(std::vector<OverlayVertex>& out, const FrameState& frame,
-                               const Layout& l) const {
+std::size_t Renderer::Impl::add_strip(std::vector<OverlayVertex>& out, const FrameState& frame,
+                                      const Layout& l) const {
   const float W = static_cast<float>(settings.width), H = static_cast<float>(settings.height);
   const float line = static_cast<float>(font->line_height());
   const float asc = static_cast<float>(font->ascender());
@@ -1335,7 +1337,7 @@ void Renderer::Impl::add_strip(std::vector<OverlayVertex>& out, const FrameState
   const float grid[4] = {1, 1, 1, 0.18f};
   for (double v : values) add_rectangle(out, px0, y_of(v) - 0.5f, px1, y_of(v) + 0.5f, grid);
   const auto& first = traces.front();
-  if (first.time_s.size() < 2 || px1 - px0 < 8) return;
+  if (first.time_s.size() < 2 || px1 - px0 < 8) return out.size();
   const double t0 = first.time_s.front(), t1 = first.time_s.back();
   auto x_of = [&](double t) {
     return static_cast<float>(px0 + (px1 - px0) * std::clamp((t - t0) / (t1 - t0), 0.0, 1.0));
@@ -1395,6 +1397,7 @@ void Renderer::Impl::add_strip(std::vector<OverlayVertex>& out, const FrameState
     }
   }
   // The cursor, with the value of each curve now.
+  const std::size_t per_frame = out.size();
   const float xc = x_of(frame.time_s);
   add_rectangle(out, xc - 1, plot_y0, xc + 1, plot_y1, kCursor);
   for (const auto& tr : traces) {
@@ -1404,6 +1407,7 @@ void Renderer::Impl::add_strip(std::vector<OverlayVertex>& out, const FrameState
     const float y = y_of(tr.deflection_m[k]);
     add_rectangle(out, xc - 3, y - 3, xc + 3, y + 3, kCursor);
   }
+  return per_frame;
 }
 
 void Renderer::Impl::add_overlay(DrawList& list, const FrameState& frame, const Layout& l,
@@ -1506,7 +1510,17 @@ void Renderer::Impl::add_overlay(DrawList& list, const FrameState& frame, const 
   }
 
   if (l.strip_h > 0) {
-    if (settings.colour_bar != "none") add_strip(out, frame, l);
+    if (settings.colour_bar != "none") {
+      // Everything drawn so far lies above the strip (by a row); the strip's panel, axes
+      // and curves are the same in every frame, only its cursor moves: the engine may keep
+      // them with the background (DrawList::overlay_kept_begin).
+      const float strip_top = H - l.strip_h;
+      bool above = true;
+      for (const auto& v : out) above = above && v.y <= strip_top - 1;
+      const std::size_t begin = out.size();
+      const std::size_t end = add_strip(out, frame, l);
+      if (above) list.overlay_kept_begin = begin, list.overlay_kept_end = end;
+    }
     return;
   }
   if (settings.colour_bar == "vertical") {

@@ -77,6 +77,11 @@ struct DrawList {
   /// Rows from the top that the sky and the mesh may cover (0 = all): the frame's strip
   /// below them is covered by an opaque overlay, and llvmpipe drops what it cannot see.
   int scene_rows = 0;
+  /// Overlay vertices [overlay_kept_begin, overlay_kept_end) lie in rows at or below
+  /// scene_rows (the strip) and do not change from frame to frame; none of the overlay
+  /// before them reaches those rows. An engine that keeps a background picture may keep
+  /// them in it, drawn after the sky, and draw only the rest of the overlay per frame.
+  std::size_t overlay_kept_begin = 0, overlay_kept_end = 0;
 };
 
 /// A framebuffer of fixed size and the means to draw a DrawList into it.

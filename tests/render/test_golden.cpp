@@ -330,5 +330,30 @@ TEST(Golden, KeptStripDrawsTheSameBytesAsAFreshEngine) {
   EXPECT_NE(fresh2.rgba, fresh3.rgba);
 }
 
+// Two renderers' frames queued together (submit, submit, collect, collect: how the
+// side-by-side panels are drawn) have the bytes of each drawn on its own, inset included.
+TEST(Golden, SubmittedFramesCollectTheSameBytesAsRender) {
+  const auto scene = make_arch_scene();
+  const auto car = make_box_vehicle();
+  auto a = settings(320, 180, "three-quarter");
+  a.strip = true;
+  a.inset = true;
+  auto b = settings(320, 180, "elevation");
+  const auto fa = annotated_frame(scene, car, 12);
+  const auto fb = annotated_frame(scene, car, 28);
+  Renderer ra(scene.model, scene.deck, a, amplification(scene));
+  Renderer rb(scene.model, scene.deck, b, amplification(scene));
+  const Image alone_a = ra.render(fa), alone_b = rb.render(fb);
+  ra.submit(fb);
+  rb.submit(fa);
+  const Image queued_a = ra.collect(), queued_b = rb.collect();
+  ra.submit(fa);
+  rb.submit(fb);
+  EXPECT_EQ(ra.collect().rgba, alone_a.rgba);
+  EXPECT_EQ(rb.collect().rgba, alone_b.rgba);
+  EXPECT_NE(queued_a.rgba, alone_a.rgba);  // the frames in between were other ones
+  EXPECT_NE(queued_b.rgba, alone_b.rgba);
+}
+
 }  // namespace
 }  // namespace vbi::render

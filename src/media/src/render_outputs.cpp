@@ -560,7 +560,10 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     const auto& rs = baseline->c->spec->render;
     auto base = settings_for(rs, rs.camera, colour_range);
     base.camera_path = camera_keys(rs);
-    const auto [top_settings, bottom_settings] = render::stacked_panel_settings(base);
+    // Named members, not a structured binding: clang 14 cannot capture one in `make`.
+    const auto panels = render::stacked_panel_settings(base);
+    const render::RenderSettings& top_settings = panels.first;
+    const render::RenderSettings& bottom_settings = panels.second;
     auto both = std::make_shared<std::vector<render::ProbeTrace>>();
     if (!partner->traces->empty()) both->push_back(partner->traces->front());
     if (!baseline->traces->empty()) both->push_back(baseline->traces->front());

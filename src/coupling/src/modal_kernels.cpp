@@ -335,6 +335,132 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
     }
   }
 }
+// One chunk [m0, m1) of T members' sums from the stored U and the coefficients, in two
+// passes: the first halves of the 16-mode blocks (and the last chunk's 8-mode remainder)
+// into the sums p (acc[t][0..5]), then the second halves into q (acc[t][6..11]): each lane
+// sum takes its products in the order of the single-member loop. One pass holds the T
+// members' six sums of its half in registers and loads the coefficients and U once for all
+// of them.
+template <int T>
+[[VBI_AVX512, gnu::always_inline]] inline void shared_tile(
+    int n, int m0, int m1, const double* const* c, const double* u, const double* const* d,
+    const double* const* v, const double* const* a, __m512d* const* acc) {
+  for (int h = 0; h < 2; ++h) {
+    __m512d sum[T][6];
+    for (int t = 0; t < T; ++t)
+      for (int q = 0; q < 6; ++q) sum[t][q] = acc[t][6 * h + q];
+    int m = m0;
+    for (; m + 16 <= m1; m += 16) {
+      const int o = m + 8 * h;
+      const __m512d k0 = _mm512_loadu_pd(c[0] + o), k1 = _mm512_loadu_pd(c[1] + o);
+      const __m512d k2 = _mm512_loadu_pd(c[2] + o), k3 = _mm512_loadu_pd(c[3] + o);
+      const __m512d x = _mm512_loadu_pd(u + o);
+      for (int t = 0; t < T; ++t) {
+        const __m512d dd = _mm512_loadu_pd(d[t] + o);
+        sum[t][0] = _mm512_fmadd_pd(k0, dd, sum[t][0]);
+        sum[t][1] = _mm512_fmadd_pd(k1, dd, sum[t][1]);
+        sum[t][2] = _mm512_fmadd_pd(k2, dd, sum[t][2]);
+        sum[t][3] = _mm512_fmadd_pd(k3, dd, sum[t][3]);
+        sum[t][4] = _mm512_fmadd_pd(x, _mm512_loadu_pd(v[t] + o), sum[t][4]);
+        sum[t][5] = _mm512_fmadd_pd(x, _mm512_loadu_pd(a[t] + o), sum[t][5]);
+      }
+    }
+    for (; h == 0 && m < m1; m += 8) {  // only in the last chunk: fewer than 16 modes left
+      const __mmask8 k =
+          m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
+      const __m512d k0 = _mm512_maskz_loadu_pd(k, c[0] + m),
+                    k1 = _mm512_maskz_loadu_pd(k, c[1] + m);
+      const __m512d k2 = _mm512_maskz_loadu_pd(k, c[2] + m),
+                    k3 = _mm512_maskz_loadu_pd(k, c[3] + m);
+      const __m512d x = _mm512_maskz_loadu_pd(k, u + m);
+      for (int t = 0; t < T; ++t) {
+        const __m512d dd = _mm512_maskz_loadu_pd(k, d[t] + m);
+        sum[t][0] = _mm512_fmadd_pd(k0, dd, sum[t][0]);
+        sum[t][1] = _mm512_fmadd_pd(k1, dd, sum[t][1]);
+        sum[t][2] = _mm512_fmadd_pd(k2, dd, sum[t][2]);
+        sum[t][3] = _mm512_fmadd_pd(k3, dd, sum[t][3]);
+        sum[t][4] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v[t] + m), sum[t][4]);
+        sum[t][5] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a[t] + m), sum[t][5]);
+      }
+    }
+    for (int t = 0; t < T; ++t)
+      for (int q = 0; q < 6; ++q) acc[t][6 * h + q] = sum[t][q];
+  }
+}
+
+// horner_dots_many_avx512's loop for several members at once: per chunk and row, U is
+// evaluated and stored once, then each member's twelve lane sums are updated from the stored
+// U and the coefficients (the products and their order are those of the single-member loop,
+// lane by lane: the 16-mode blocks' halves into p and q, the last chunk's 8-mode remainder into
+// p). Per member and 16 modes that is twelve FMAs instead of eighteen. The (row, member) sums
+// live on the stack, kSlots of them at a time.
+[[VBI_AVX512]] void horner_dots_shared_avx512(int n, int count, const HornerRow* rows, int members,
+                                              const double* const* d, const double* const* v,
+                                              const double* const* a, double* dots) {
+  constexpr int kSlots = 32;  // 24 KB of sums
+  const int group = kSlots / members;
+  for (int g = 0; g < count; g += group) {
+    const int rows_here = count - g < group ? count - g : group;
+    __m512d acc[kSlots][12];
+    for (int slot = 0; slot < rows_here * members; ++slot)
+      for (auto& x : acc[slot]) x = _mm512_setzero_pd();
+    for (int m0 = 0; m0 < n; m0 += kChunk) {
+      const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
+      for (int r = 0; r < rows_here; ++r) {
+        const HornerRow& row = rows[g + r];
+        const double *c0 = row.c[0], *c1 = row.c[1], *c2 = row.c[2], *c3 = row.c[3];
+        double* u = row.u;
+        const __m512d S = _mm512_set1_pd(row.s);
+        int m = m0;
+        for (; m + 16 <= m1; m += 16) {
+          __m512d x0 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m), S, _mm512_loadu_pd(c2 + m));
+          __m512d x1 = _mm512_fmadd_pd(_mm512_loadu_pd(c3 + m + 8), S, _mm512_loadu_pd(c2 + m + 8));
+          x0 = _mm512_fmadd_pd(x0, S, _mm512_loadu_pd(c1 + m));
+          x1 = _mm512_fmadd_pd(x1, S, _mm512_loadu_pd(c1 + m + 8));
+          _mm512_storeu_pd(u + m, _mm512_fmadd_pd(x0, S, _mm512_loadu_pd(c0 + m)));
+          _mm512_storeu_pd(u + m + 8, _mm512_fmadd_pd(x1, S, _mm512_loadu_pd(c0 + m + 8)));
+        }
+        for (; m < m1; m += 8) {
+          const __mmask8 k = m + 8 <= n ? static_cast<__mmask8>(0xFF)
+                                        : static_cast<__mmask8>((1u << (n - m)) - 1u);
+          __m512d x = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(k, c3 + m), S,
+                                      _mm512_maskz_loadu_pd(k, c2 + m));
+          x = _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, c1 + m));
+          x = _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, c0 + m));
+          _mm512_mask_storeu_pd(u + m, k, x);
+        }
+        // The members three at a time (their eighteen sums of one half in registers).
+        const double* const c[4] = {c0, c1, c2, c3};
+        for (int j = 0; j < members; j += 3) {
+          __m512d* A[3] = {acc[r * members + j], nullptr, nullptr};
+          const int tile = members - j < 3 ? members - j : 3;
+          for (int t = 1; t < tile; ++t) A[t] = acc[r * members + j + t];
+          if (tile == 3)
+            shared_tile<3>(n, m0, m1, c, u, d + j, v + j, a + j, A);
+          else if (tile == 2)
+            shared_tile<2>(n, m0, m1, c, u, d + j, v + j, a + j, A);
+          else
+            shared_tile<1>(n, m0, m1, c, u, d + j, v + j, a + j, A);
+        }
+      }
+    }
+    for (int r = 0; r < rows_here; ++r) {
+      const double s = rows[g + r].s;
+      for (int j = 0; j < members; ++j) {
+        const __m512d* A = acc[r * members + j];
+        double* out = dots + 4 * ((g + r) * members + j);
+        const double e0 = hsum512(_mm512_add_pd(A[0], A[6]));
+        const double e1 = hsum512(_mm512_add_pd(A[1], A[7]));
+        const double e2 = hsum512(_mm512_add_pd(A[2], A[8]));
+        const double e3 = hsum512(_mm512_add_pd(A[3], A[9]));
+        out[0] = e0 + s * (e1 + s * (e2 + s * e3));
+        out[1] = hsum512(_mm512_add_pd(A[4], A[10]));
+        out[2] = hsum512(_mm512_add_pd(A[5], A[11]));
+        out[3] = e1 + s * (2.0 * e2 + (3.0 * s) * e3);
+      }
+    }
+  }
+}
 [[VBI_AVX512]] void load_free_avx512(int n, const double* dinv, const double* c, const double* k,
                                      const double* d, const double* v, double* a0) {
   load_free_body(n, dinv, c, k, d, v, a0);
@@ -357,6 +483,62 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   }
   subtract_body(n, nc, U, ld, w, dinv, a0, out, m);
 }
+// subtract_avx512's loop for up to T members at once: each channel's 16 modes of U loaded
+// once and weighted into every member's two sums (the same sums, in channel order, as the
+// single-member loop); the remainder through the portable body, member by member.
+template <int T>
+[[VBI_AVX512, gnu::always_inline]] inline void subtract_tile(int n, int nc, const double* U,
+                                                             long ld, const double* const* w,
+                                                             const double* dinv,
+                                                             const double* const* a0,
+                                                             double* const* out) {
+  int m = 0;
+  for (; m + 16 <= n; m += 16) {
+    __m512d l0[T], l1[T];
+    for (int t = 0; t < T; ++t) l0[t] = l1[t] = _mm512_setzero_pd();
+    for (int i = 0; i < nc; ++i) {
+      const double* row = U + i * ld + m;
+      const __m512d r0 = _mm512_loadu_pd(row), r1 = _mm512_loadu_pd(row + 8);
+      for (int t = 0; t < T; ++t) {
+        const __m512d wi = _mm512_set1_pd(w[t][i]);
+        l0[t] = _mm512_fmadd_pd(wi, r0, l0[t]);
+        l1[t] = _mm512_fmadd_pd(wi, r1, l1[t]);
+      }
+    }
+    const __m512d g0 = _mm512_loadu_pd(dinv + m), g1 = _mm512_loadu_pd(dinv + m + 8);
+    for (int t = 0; t < T; ++t) {
+      _mm512_storeu_pd(out[t] + m, _mm512_fnmadd_pd(g0, l0[t], _mm512_loadu_pd(a0[t] + m)));
+      _mm512_storeu_pd(out[t] + m + 8, _mm512_fnmadd_pd(g1, l1[t], _mm512_loadu_pd(a0[t] + m + 8)));
+    }
+  }
+  for (int t = 0; t < T; ++t) subtract_body(n, nc, U, ld, w[t], dinv, a0[t], out[t], m);
+}
+[[VBI_AVX512]] void subtract_shared_avx512(int n, int nc, const double* U, long ld, int members,
+                                           const double* const* w, const double* dinv,
+                                           const double* const* a0, double* const* out) {
+  int k = 0;
+  for (; k + 6 <= members; k += 6) subtract_tile<6>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+  switch (members - k) {
+    case 5:
+      subtract_tile<5>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 4:
+      subtract_tile<4>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 3:
+      subtract_tile<3>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 2:
+      subtract_tile<2>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    case 1:
+      subtract_tile<1>(n, nc, U, ld, w + k, dinv, a0 + k, out + k);
+      break;
+    default:
+      break;
+  }
+}
+
 // Sixteen accumulators, nine loads and four multiplies per sixteen FMAs.
 [[VBI_AVX512]] void gram_tile_avx512(int n, const double* const* a, const double* const* b,
                                      const double* dinv, double* t) {
@@ -473,6 +655,28 @@ void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, 
   horner_dots_many_default(n, count, rows, d, v, a);
 }
 
+void horner_dots_shared(int n, int count, const HornerRow* rows, int members,
+                        const double* const* d, const double* const* v, const double* const* a,
+                        double* dots) {
+  if (members <= 0) return;
+#ifdef VBI_X86_DISPATCH
+  if (avx512() && members <= 32)
+    return horner_dots_shared_avx512(n, count, rows, members, d, v, a, dots);
+#endif
+  // Elsewhere member by member: U evaluated again each time, to the same bits.
+  for (int g = 0; g < count; g += kGroup) {
+    const int rows_here = count - g < kGroup ? count - g : kGroup;
+    HornerRow own[kGroup];
+    for (int j = 0; j < members; ++j) {
+      for (int r = 0; r < rows_here; ++r) {
+        own[r] = rows[g + r];
+        own[r].dots = dots + 4 * ((g + r) * members + j);
+      }
+      horner_dots_many(n, rows_here, own, d[j], v[j], a[j]);
+    }
+  }
+}
+
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
                  double s, const double* d, const double* v, const double* a, double* u,
                  double* dots) {
@@ -496,6 +700,15 @@ void subtract_channel_loads(int n, int nc, const double* U, long ld, const doubl
   if (avx2()) return subtract_avx2(n, nc, U, ld, w, dinv, a0, out);
 #endif
   subtract_default(n, nc, U, ld, w, dinv, a0, out);
+}
+
+void subtract_channel_loads_shared(int n, int nc, const double* U, long ld, int members,
+                                   const double* const* w, const double* dinv,
+                                   const double* const* a0, double* const* out) {
+#ifdef VBI_X86_DISPATCH
+  if (avx512()) return subtract_shared_avx512(n, nc, U, ld, members, w, dinv, a0, out);
+#endif
+  for (int k = 0; k < members; ++k) subtract_channel_loads(n, nc, U, ld, w[k], dinv, a0[k], out[k]);
 }
 
 void weighted_block(int n, const double* const* a, const double* const* b, const double* dinv,

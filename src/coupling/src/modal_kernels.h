@@ -30,6 +30,16 @@ struct HornerRow {
 void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, const double* v,
                       const double* a);
 
+/// horner_dots_many for `members` sets of vectors (d[k], v[k], a[k]) on the same rows: the
+/// lockstep realisations of one case, whose tyres stand at the same place in all of them.
+/// Each row's U (into row.u) is evaluated once for all members; member k's four dots of row
+/// r go to dots[4 (r members + k) + 0..3] (row.dots is not used). Each member's dots are,
+/// bit for bit, those horner_dots_many gives for its own vectors (the same products summed
+/// in the same order: only U's evaluation is shared).
+void horner_dots_shared(int n, int count, const HornerRow* rows, int members,
+                        const double* const* d, const double* const* v, const double* const* a,
+                        double* dots);
+
 /// a0[m] = -dinv[m] (c[m] v[m] + k[m] d[m]): the load-free modal acceleration.
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,
                             const double* d, const double* v, double* a0);
@@ -37,6 +47,14 @@ void load_free_acceleration(int n, const double* dinv, const double* c, const do
 /// out[m] = a0[m] - dinv[m] sum_i w[i] U[i ld + m] (U column-major, nc columns).
 void subtract_channel_loads(int n, int nc, const double* U, long ld, const double* w,
                             const double* dinv, const double* a0, double* out);
+
+/// subtract_channel_loads for `members` sets of weights and load-free accelerations on the
+/// same rows U (a lockstep group): out[k][m] = a0[k][m] - dinv[m] sum_i w[k][i] U[i ld + m].
+/// Each block of U is read once for all members; each member's out is, bit for bit,
+/// subtract_channel_loads' for its w[k] and a0[k].
+void subtract_channel_loads_shared(int n, int nc, const double* U, long ld, int members,
+                                   const double* const* w, const double* dinv,
+                                   const double* const* a0, double* const* out);
 
 /// t[4 p + q] = sum_m dinv[m] a_p[m] b_q[m] for p, q < 4: one 4 x 4 block of
 /// X^T diag(dinv) Y from four columns a_p of X and four b_q of Y (n values each), in one

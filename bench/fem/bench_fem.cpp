@@ -136,6 +136,32 @@ void BM_ArchModesBelow(benchmark::State& state) {
   }
 }
 
+// Spectrum slicing of the arch below f_max (arg 0) with the window solver's block of arg 1
+// vectors (1: the single-vector thick restart of sliced-lanczos-3): the solves count
+// right-hand sides, so solves / lanczos is the work per window in vectors.
+void BM_ArchLanczosBlock(benchmark::State& state) {
+  const AssembledModel& sys = arch_system();
+  const double lambda_max =
+      std::pow(2.0 * std::numbers::pi * static_cast<double>(state.range(0)), 2);
+  vbi::linsolve::SliceStats stats;
+  vbi::linsolve::SliceOptions options;
+  options.stats = &stats;
+  options.lanczos_block = static_cast<int>(state.range(1));
+  Eigen::Index modes = 0;
+  for (auto _ : state) {
+    vbi::linsolve::EigenPairs ep = vbi::linsolve::sliced_eigenpairs(sys.K, sys.M, -1.0, lambda_max,
+                                                                    sys.reduced_size(), options);
+    modes = ep.values.size();
+    benchmark::DoNotOptimize(ep);
+  }
+  state.counters["modes"] = static_cast<double>(modes);
+  state.counters["factors"] = stats.factorizations;
+  state.counters["lanczos"] = stats.lanczos_runs;
+  state.counters["block_runs"] = stats.block_runs;
+  state.counters["solves"] = static_cast<double>(stats.operator_solves);
+  state.counters["careful"] = stats.careful_windows;
+}
+
 // The thick-restart window solver against Spectra's (the solver before sliced-lanczos-3)
 // on the arch below f_max: counters max_rel_dlambda (largest relative eigenvalue
 // difference) and min_mac (smallest modal assurance criterion |phi_a^T M phi_b| of
@@ -174,7 +200,8 @@ void BM_ArchWindowSolversAgree(benchmark::State& state) {
 
 // The two costs a slicing window trades against each other on the arch: one L D L^T
 // factorization of K - sigma M at a 30 Hz shift (arg 0), one solve with it (arg 1), one
-// mass product (arg 2).
+// mass product (arg 2); args 3.. a solve of arg - 1 right-hand sides at once (the block
+// Lanczos's solve).
 void BM_ArchShiftedLdlt(benchmark::State& state) {
   const AssembledModel& sys = arch_system();
   const double sigma = std::pow(2.0 * std::numbers::pi * 30.0, 2);
@@ -184,8 +211,13 @@ void BM_ArchShiftedLdlt(benchmark::State& state) {
   f.factor(A);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 1.0);
   Eigen::VectorXd x(A.rows());
+  const int cols = state.range(0) >= 3 ? static_cast<int>(state.range(0)) - 1 : 1;
+  const Eigen::MatrixXd B = b.replicate(1, cols);
+  Eigen::MatrixXd X(A.rows(), cols);
   for (auto _ : state) {
-    if (state.range(0) == 0) {
+    if (state.range(0) >= 3) {
+      f.solve(B.data(), cols, X.data());
+    } else if (state.range(0) == 0) {
       f.factor(A);
     } else if (state.range(0) == 1) {
       f.solve(b.data(), x.data());
@@ -260,10 +292,17 @@ BENCHMARK(BM_ArchModesBelow)
     ->Args({45, 1})
     ->Args({45, 2})
     ->Iterations(1);
+BENCHMARK(BM_ArchLanczosBlock)
+    ->Unit(benchmark::kSecond)
+    ->ArgNames({"f_max_hz", "block"})
+    ->ArgsProduct({{45}, {1, 2, 3, 4}})
+    ->MeasureProcessCPUTime()
+    ->Iterations(1);
 BENCHMARK(BM_ArchWindowSolversAgree)->Unit(benchmark::kSecond)->Arg(45)->Iterations(1);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(0)->Iterations(10);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(1)->Iterations(200);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(2)->Iterations(500);
+BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->DenseRange(3, 9)->Iterations(100);
 BENCHMARK(BM_ArchSliceWindow)
     ->Unit(benchmark::kSecond)
     ->ArgNames({"f_max_hz", "window"})

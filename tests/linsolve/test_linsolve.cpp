@@ -244,19 +244,30 @@ TEST(Eigen, SlicingFindsEveryCopyOfRepeatedAndClusteredEigenvalues) {
   o.window_modes = 16;  // smaller than one level's six copies times three: many windows
   SliceStats stats;
   o.stats = &stats;
-  for (const int split : {0, 100, -1}) {  // one interval; two halves solved concurrently
-    // -1: one interval with Spectra's implicitly restarted Lanczos in the windows (the
-    // solver before the thick-restart one), the same checks.
+  // {split, block}: one interval (0) or two halves solved concurrently (100); -1: one
+  // interval with Spectra's implicitly restarted Lanczos in the windows (the solver before
+  // the thick-restart one). Block 1 is the single-vector thick restart; block Lanczos with
+  // 4 (fewer than the five exact copies and the cluster: Krylov blocks alone cannot see
+  // them all either) and 8 vectors (more than the six, so a block can hold every copy).
+  const int configs[][2] = {{0, 1}, {100, 1}, {-1, 1}, {0, 4}, {100, 4}, {0, 8}};
+  for (const auto& config : configs) {
+    const int split = config[0];
+    o.lanczos_block = config[1];
     o.parallel_min_modes = split < 0 ? 0 : split;
     o.spectra_windows = split < 0;
-    SCOPED_TRACE(split);
+    SCOPED_TRACE(testing::Message() << "split " << split << " block " << config[1]);
     const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 10000, o);
     ASSERT_EQ(ep.values.size(), copies * levels);  // none missed, none twice
-    // The next shift's count exposes the copies a window missed; those stretches are redone
-    // with a count at the cut and deflation.
-    EXPECT_GT(stats.careful_windows, 0);
+    // Single-vector Lanczos: the next shift's count exposes the copies a window missed;
+    // those stretches are redone with a count at the cut and deflation. (Blocks of 4 and 8
+    // found every copy in their windows here, round-off feeding the fifth and sixth into
+    // the block of 4, so their windows are not asserted either way.)
+    if (config[1] == 1) {
+      EXPECT_GT(stats.careful_windows, 0);
+    }
     // Every window, the deflated reruns included, by the solver asked for.
     EXPECT_EQ(stats.thick_restart_runs, split < 0 ? 0 : stats.lanczos_runs);
+    EXPECT_EQ(stats.block_runs, config[1] > 1 ? stats.lanczos_runs : 0);
     for (int j = 1; j <= levels; ++j)
       for (int c = 0; c < copies; ++c) {
         const int idx = (j - 1) * copies + c;  // five exact copies, then the stiffer one
@@ -289,18 +300,28 @@ TEST(Eigen, SlicingThroughExhaustedKrylovSpaces) {
   o.parallel_min_modes = 0;
   SliceStats stats;
   o.stats = &stats;
-  const EigenPairs ep = sliced_eigenpairs(K, M, 0.5, 3.5, 1000, o);
-  ASSERT_EQ(ep.values.size(), 3 * copies);
-  EXPECT_GT(stats.fresh_starts, 0);
-  EXPECT_EQ(stats.thick_restart_runs, stats.lanczos_runs);
-  for (int k = 0; k < 3 * copies; ++k) {
-    const double ref = 1.0 + static_cast<double>(k / copies);
-    EXPECT_NEAR(ep.values[k], ref, 1e-12 * ref) << k;
-    const Eigen::VectorXd v = ep.vectors.col(k);
-    EXPECT_LT((K * v - ep.values[k] * (M * v)).norm(), 1e-10) << k;
+  // Block 3: a block of three vectors meets the invariant subspace in its second step,
+  // partway through a block, and every block of the dimension-4 Krylov space is
+  // rank-deficient. (Window 128: the windows' 257-vector basis would not fit n = 240 with a
+  // block, so they take the single-vector solver; window 100 fits blocks of 3.)
+  for (const int block : {1, 3}) {
+    SCOPED_TRACE(block);
+    o.lanczos_block = block;
+    o.window_modes = block == 1 ? 128 : 100;
+    const EigenPairs ep = sliced_eigenpairs(K, M, 0.5, 3.5, 1000, o);
+    ASSERT_EQ(ep.values.size(), 3 * copies);
+    EXPECT_GT(stats.fresh_starts, 0);
+    EXPECT_EQ(stats.thick_restart_runs, stats.lanczos_runs);
+    EXPECT_EQ(stats.block_runs, block > 1 ? stats.lanczos_runs : 0);
+    for (int k = 0; k < 3 * copies; ++k) {
+      const double ref = 1.0 + static_cast<double>(k / copies);
+      EXPECT_NEAR(ep.values[k], ref, 1e-12 * ref) << k;
+      const Eigen::VectorXd v = ep.vectors.col(k);
+      EXPECT_LT((K * v - ep.values[k] * (M * v)).norm(), 1e-10) << k;
+    }
+    const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
+    EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-10);
   }
-  const Eigen::MatrixXd G = ep.vectors.transpose() * (M * ep.vectors);
-  EXPECT_LT((G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 }  // namespace

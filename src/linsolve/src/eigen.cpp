@@ -15,6 +15,7 @@
 #include <numeric>
 #include <vector>
 
+#include "block_lanczos.h"
 #include "thick_lanczos.h"
 #include "vbi/core/error.h"
 #include "vbi/linsolve/cholmod_factor.h"
@@ -184,8 +185,8 @@ struct Window {
 
 class Slicer {
  public:
-  Slicer(const SpMat& K, const SpMat& M, SliceStats& stats, bool spectra = false)
-      : K_(K), M_(M), stats_(stats), spectra_(spectra) {
+  Slicer(const SpMat& K, const SpMat& M, SliceStats& stats, bool spectra = false, int block = 1)
+      : K_(K), M_(M), stats_(stats), spectra_(spectra), block_(block) {
     A_ = K - M;  // the pattern of K - sigma M for every sigma (Eigen keeps cancellations)
     A_.makeCompressed();
   }
@@ -251,11 +252,22 @@ class Slicer {
       const std::function<void(const double*, double*)> solve = [this](const double* x, double* y) {
         f_.solve(x, y);
       };
+      const detail::BlockSolve block_solve = [this](const double* x, int ncol, double* y) {
+        f_.solve(x, ncol, y);
+      };
       for (int attempt = 0; attempt < 3; ++attempt) {
-        detail::LanczosResult lr = detail::thick_restart_lanczos(
-            solve, M_, deflate, nev, static_cast<int>(ncv), 1e-10, 1000);
+        // The block solver when its basis fits (not converged otherwise, without work).
+        detail::LanczosResult lr;
+        const bool block = block_ > 1 && nev + 2 * block_ <= ncv && ncv + 2 * block_ <= n;
+        if (block)
+          lr = detail::block_thick_restart_lanczos(block_solve, M_, deflate, nev,
+                                                   static_cast<int>(ncv), block_, 1e-10, 1000);
+        else
+          lr = detail::thick_restart_lanczos(solve, M_, deflate, nev, static_cast<int>(ncv), 1e-10,
+                                             1000);
         ++stats_.lanczos_runs;
         ++stats_.thick_restart_runs;
+        stats_.block_runs += block ? 1 : 0;
         stats_.operator_solves += lr.operations;
         stats_.fresh_starts += lr.fresh_starts;
         if (lr.converged) {
@@ -300,6 +312,7 @@ class Slicer {
   const SpMat& M_;
   SliceStats& stats_;
   bool spectra_;
+  int block_;
   SpMat A_;
   CholmodLdlt f_;
 };
@@ -452,6 +465,7 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     stats.thick_restart_runs += p.thick_restart_runs;
     stats.shift_probes += p.shift_probes;
     stats.fresh_starts += p.fresh_starts;
+    stats.block_runs += p.block_runs;
   }
   EigenPairs out;
   const Eigen::Index n0 = parts[0].values.size(), n1 = parts[1].values.size();
@@ -468,7 +482,7 @@ namespace {
 EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double upper, int max_count,
                           const SliceOptions& options, SliceStats& stats) {
   const Eigen::Index n = K.rows();
-  Slicer slicer(K, M, stats, options.spectra_windows);
+  Slicer slicer(K, M, stats, options.spectra_windows, std::max(options.lanczos_block, 1));
   const int below_lower = slicer.factor_at(lower);
   const bool bounded = std::isfinite(upper);
   const int below_upper =

@@ -76,6 +76,14 @@ void CholmodLdlt::solve(const double* b, double* x) const {
   m.session.solve(b, static_cast<std::size_t>(m.n), 1, x);
 }
 
+void CholmodLdlt::solve(const double* B, int ncol, double* X) const {
+  const Impl& m = *impl_;
+  if (!m.session.L || m.nnz < 0)
+    throw SolverError("solve called before a successful factorization");
+  if (ncol <= 0) return;
+  m.session.solve(B, static_cast<std::size_t>(m.n), static_cast<std::size_t>(ncol), X);
+}
+
 int CholmodLdlt::rows() const { return impl_->n; }
 
 }  // namespace vbi::linsolve

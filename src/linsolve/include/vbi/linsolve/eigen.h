@@ -1,8 +1,9 @@
 #pragma once
 // Generalised symmetric eigenproblem K x = lambda M x, lowest eigenpairs, by
 // shift-invert Lanczos with CHOLMOD solving (K - sigma M): Spectra's for a single shift,
-// a thick-restart Lanczos of our own (src/linsolve/src/thick_lanczos.h) in each window of
-// spectrum slicing.
+// a block thick-restart Lanczos of our own (src/linsolve/src/block_lanczos.h; the
+// single-vector one, thick_lanczos.h, when the block is 1 or does not fit) in each window
+// of spectrum slicing.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
@@ -28,6 +29,7 @@ struct SliceStats {
   int shift_probes = 0;        ///< of factorizations, shifts moved before their window's Lanczos
   int fresh_starts = 0;        ///< Krylov spaces exhausted, continued from a fresh direction
   int thick_restart_runs = 0;  ///< of lanczos_runs, those by the thick-restart solver
+  int block_runs = 0;          ///< of thick_restart_runs, those by the block solver
 };
 
 struct SliceOptions {
@@ -40,6 +42,15 @@ struct SliceOptions {
   /// Each window by Spectra's implicitly restarted Lanczos (the solver before
   /// sliced-lanczos-3) instead of the thick-restart one: for benchmarks and tests.
   bool spectra_windows = false;
+  /// Vectors per block of the thick-restart window solver (block Lanczos: one solve with
+  /// several right-hand sides, src/linsolve/src/block_lanczos.h); 1 (the default) is the
+  /// single-vector solver. Ignored with spectra_windows. Not the default because on the
+  /// arch below 45 Hz a block of b vectors needs more right-hand sides in all (6,300
+  /// solves at b = 1, 8,196 at 2, 10,389 at 3, 12,640 at 4: a block Krylov space of the
+  /// same size has a lower polynomial degree), which ate the cheaper multi-column solves
+  /// and the matrix-matrix re-orthogonalisation (bench_fem BM_ArchLanczosBlock: 12.7, 15.4
+  /// and 21.5 CPU-s for b = 1, 2, 4).
+  int lanczos_block = 1;
 };
 
 /// Spectrum slicing: the lowest `max_count` (>= 1) eigenpairs with lower < lambda < upper

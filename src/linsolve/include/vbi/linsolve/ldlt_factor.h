@@ -23,6 +23,10 @@ class CholmodLdlt {
   /// Solves A x = b for raw arrays of rows() values (b and x may not alias). Not
   /// thread-safe: the solve workspace lives in the object.
   void solve(const double* b, double* x) const;
+  /// Solves A X = B for the column-major rows() x ncol blocks B and X (no aliasing). The
+  /// simplicial triangular solves of CHOLMOD take up to four columns per sweep through L
+  /// (t_cholmod_lsolve.c), so a block of columns costs little more than one column.
+  void solve(const double* B, int ncol, double* X) const;
   int rows() const;
 
  private:

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <numbers>
 #include <optional>
+#include <vector>
 
 #include "dof_map.h"
 #include "vbi/core/error.h"
@@ -57,6 +58,30 @@ Eigen::MatrixXd influence(const Model& model, const detail::DofMap& map) {
   return r;
 }
 
+/// T * shapes (full DOFs x modes), row by row of T: each full DOF is a short combination
+/// of reduced ones (one entry 1 for a free or master DOF), so a column of the result is a
+/// gather written once, in order. Eigen's product of the column-major T zeroes the 225 MB
+/// result first and then scatters into it (0.6 s for the arch's 1,387 modes). The sums are
+/// the same as Eigen's, term by term in ascending reduced index, from zero.
+Eigen::MatrixXd full_shapes(const SparseMatrix& T, const Eigen::MatrixXd& shapes) {
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = T;
+  const Eigen::Index nf = rows.rows(), nm = shapes.cols();
+  Eigen::MatrixXd out(nf, nm);
+  const int* outer = rows.outerIndexPtr();
+  const int* inner = rows.innerIndexPtr();
+  const double* value = rows.valuePtr();
+  for (Eigen::Index m = 0; m < nm; ++m) {
+    const double* x = shapes.col(m).data();
+    double* y = out.col(m).data();
+    for (Eigen::Index i = 0; i < nf; ++i) {
+      double s = 0.0;
+      for (int p = outer[i]; p < outer[i + 1]; ++p) s += value[p] * x[inner[p]];
+      y[i] = s;
+    }
+  }
+  return out;
+}
+
 constexpr const char* kDirectionNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
 
 /// Everything after the eigensolver: sign convention, full-DOF shapes, effective masses,
@@ -69,18 +94,26 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
   r.omega = ep.values.cwiseMax(0.0).cwiseSqrt();
   r.frequency_hz = r.omega / (2.0 * std::numbers::pi);
   r.shapes = std::move(ep.vectors);
-  // Deterministic sign: the largest component of each mode is positive.
+  // Deterministic sign: the largest component of each mode is positive (the first of equal
+  // largest, as Eigen's maxCoeff picks; a plain loop, as Eigen's index visitor is not
+  // vectorised: 144 ms for the arch's 1,387 modes before).
   for (Eigen::Index m = 0; m < nm; ++m) {
+    const double* col = r.shapes.col(m).data();
     Eigen::Index i = 0;
-    r.shapes.col(m).cwiseAbs().maxCoeff(&i);
-    if (r.shapes(i, m) < 0.0) r.shapes.col(m) *= -1.0;
+    double best = -1.0;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (std::abs(col[j]) > best) best = std::abs(col[j]), i = j;
+    if (n > 0 && col[i] < 0.0) r.shapes.col(m) *= -1.0;
   }
-  r.shapes_full = sys.T * r.shapes;
+  r.shapes_full = full_shapes(sys.T, r.shapes);
   r.max_translation = Eigen::VectorXd::Zero(nm);
-  for (Eigen::Index m = 0; m < nm; ++m)
-    for (Eigen::Index dof = 0; dof < r.shapes_full.rows(); ++dof)
-      if (dof % kDofsPerNode < 3)
-        r.max_translation[m] = std::max(r.max_translation[m], std::abs(r.shapes_full(dof, m)));
+  for (Eigen::Index m = 0; m < nm; ++m) {
+    const double* col = r.shapes_full.col(m).data();
+    double mx = 0.0;
+    for (Eigen::Index node = 0; node + kDofsPerNode <= r.shapes_full.rows(); node += kDofsPerNode)
+      for (int k = 0; k < 3; ++k) mx = std::max(mx, std::abs(col[node + k]));
+    r.max_translation[m] = mx;
+  }
 
   // Effective modal mass M*_n = Gamma_n^2 with Gamma_n = phi_n^T M r for unit
   // rigid-body motion r and mass-normalised phi (Chopra, Dynamics of Structures,
@@ -99,17 +132,21 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
   constexpr Eigen::Index kBlock = 64;
   Eigen::MatrixXd Mphi;
   dominant.clear();
+  // Each reduced DOF's direction type, once (not a lookup and a division per mode and DOF).
+  static constexpr int kType[6] = {0, 1, 2, 3, 2, 1};
+  std::vector<std::uint8_t> type(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j)
+    type[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(
+        kType[map.full_of_reduced[static_cast<std::size_t>(j)] % kDofsPerNode]);
   for (Eigen::Index m0 = 0; m0 < nm; m0 += kBlock) {
     const Eigen::Index width = std::min(kBlock, nm - m0);
     Mphi.noalias() = sys.M * r.shapes.middleCols(m0, width);
     for (Eigen::Index b = 0; b < width; ++b) {
       const Eigen::Index m = m0 + b;
       double e[4] = {0, 0, 0, 0};  // longitudinal, lateral, vertical, torsional
-      for (int j = 0; j < n; ++j) {
-        const int k = map.full_of_reduced[static_cast<size_t>(j)] % kDofsPerNode;
-        static constexpr int kType[6] = {0, 1, 2, 3, 2, 1};
-        e[kType[k]] += r.shapes(j, m) * Mphi(j, b);
-      }
+      const double* phi = r.shapes.col(m).data();
+      const double* mphi = Mphi.col(b).data();
+      for (int j = 0; j < n; ++j) e[type[static_cast<std::size_t>(j)]] += phi[j] * mphi[j];
       const auto code = static_cast<std::int32_t>(std::max_element(e, e + 4) - e);
       dominant.push_back(code);
       r.dominant_direction.emplace_back(kDirectionNames[code]);

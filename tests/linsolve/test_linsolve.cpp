@@ -185,11 +185,16 @@ TEST(Eigen, SlicedMatchesDenseSolverInAnInterval) {
   o.window_modes = 16;  // many windows
   SliceStats stats;
   o.stats = &stats;
-  for (const int split : {0, 100}) {  // one interval; two halves solved concurrently
+  // One interval or two halves solved concurrently; single-vector or block (2) Lanczos.
+  for (const int config : {0, 100, 1000}) {
+    const int split = config % 1000;
     o.parallel_min_modes = split;
+    o.lanczos_block = config >= 1000 ? 2 : 1;
+    SCOPED_TRACE(config);
     const EigenPairs ep = sliced_eigenpairs(K, M, -0.1, upper, 1000, o);
     ASSERT_EQ(ep.values.size(), 150) << split;
     EXPECT_EQ(stats.thick_restart_runs, stats.lanczos_runs);  // every window by thick restart
+    EXPECT_EQ(stats.block_runs, config >= 1000 ? stats.lanczos_runs : 0);
     if (split == 0) {
       // Simple, well separated eigenvalues: every window is verified by the next shift's
       // factorization, so there is one factorization per Lanczos run, plus the two at the

@@ -360,7 +360,12 @@ struct SidePainter {
     auto sa = state_at(*a, t, ca ? &*ca : nullptr);
     auto sb = state_at(*b, t, cb ? &*cb : nullptr);
     sb.traces = both;
-    return render::stack_vertically(top->render(sa), bottom->render(sb));
+    // Both panels queued before either is read back: the lower one's geometry is built
+    // while llvmpipe's rasteriser threads draw the upper one.
+    top->submit(sa);
+    bottom->submit(sb);
+    const render::Image upper = top->collect();
+    return render::stack_vertically(upper, bottom->collect());
   }
 };
 
@@ -555,7 +560,10 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     const auto& rs = baseline->c->spec->render;
     auto base = settings_for(rs, rs.camera, colour_range);
     base.camera_path = camera_keys(rs);
-    const auto [top_settings, bottom_settings] = render::stacked_panel_settings(base);
+    // Named members, not a structured binding: clang 14 cannot capture one in `make`.
+    const auto panels = render::stacked_panel_settings(base);
+    const render::RenderSettings& top_settings = panels.first;
+    const render::RenderSettings& bottom_settings = panels.second;
     auto both = std::make_shared<std::vector<render::ProbeTrace>>();
     if (!partner->traces->empty()) both->push_back(partner->traces->front());
     if (!baseline->traces->empty()) both->push_back(baseline->traces->front());

@@ -347,6 +347,16 @@ std::string format_times(const PhaseTimes& t) {
                      t.integration, t.output);
 }
 
+// In a catch block of task i: keeps its exception and lowers first_failed to i when no
+// earlier task has failed, so that the tasks after it are skipped.
+void keep_failure(std::vector<std::exception_ptr>& errors, std::atomic<std::size_t>& first_failed,
+                  std::size_t i) {
+  errors[i] = std::current_exception();
+  std::size_t seen = first_failed.load();
+  while (i < seen && !first_failed.compare_exchange_weak(seen, i)) {
+  }
+}
+
 // Runs body(i) for every i in [0, n) on the arena's workers. Each task writes only its own
 // slots, so the results do not depend on the order tasks finish in. A failure is rethrown
 // after the others have stopped: the one with the lowest index, so that which error is
@@ -372,10 +382,7 @@ void for_each_task(tbb::task_arena& arena, std::size_t n, Body&& body) {
             try {
               body(i);
             } catch (...) {
-              errors[i] = std::current_exception();
-              std::size_t seen = first_failed.load();
-              while (i < seen && !first_failed.compare_exchange_weak(seen, i)) {
-              }
+              keep_failure(errors, first_failed, i);
             }
           }
         },
@@ -410,10 +417,7 @@ void for_each_in_order(tbb::task_arena& arena, const std::vector<std::size_t>& o
               try {
                 body(order[i]);
               } catch (...) {
-                errors[i] = std::current_exception();
-                std::size_t seen = first_failed.load();
-                while (i < seen && !first_failed.compare_exchange_weak(seen, i)) {
-                }
+                keep_failure(errors, first_failed, i);
               }
             }
         },

@@ -9,6 +9,31 @@
 
 namespace vbi::coupling {
 
+namespace {
+
+// Channel i's row for a Horner sweep: its interval's four coefficient columns, its local
+// coordinate s, the column of U it fills and where its four dots go (nullptr when the sweep
+// keeps them itself, as the lockstep one does).
+kernels::HornerRow horner_row(const Matrix& coeff, Matrix& U, int i, double s, double* dots) {
+  const auto C = coeff.middleCols(4 * static_cast<Eigen::Index>(i), 4);
+  return {{C.col(0).data(), C.col(1).data(), C.col(2).data(), C.col(3).data()},
+          s,
+          U.col(i).data(),
+          dots};
+}
+
+// A sweep's four dots of channel i into one run's products; the slope's is per unit of the
+// local coordinate, so it is divided by the interval's length.
+void store_dots(const double* dots, double interval_length, bool with_slope,
+                const TyreChannels::RowProducts& p, int i) {
+  p.ud[i] = dots[0];
+  p.uv[i] = dots[1];
+  p.ua[i] = dots[2];
+  if (with_slope && p.us) p.us[i] = dots[3] / interval_length;
+}
+
+}  // namespace
+
 double VehicleInstance::speed_at(double t) const {
   return motion.empty() ? speed : motion.speed(t);
 }
@@ -250,24 +275,15 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
     const std::size_t r1 = std::min(horner_channel_.size(), r0 + kRows);
     for (std::size_t r = r0; r < r1; ++r) {
       const int i = horner_channel_[r];
-      const auto C = coeff_.middleCols(4 * static_cast<Eigen::Index>(i), 4);
-      rows[r - r0] = {{C.col(0).data(), C.col(1).data(), C.col(2).data(), C.col(3).data()},
-                      row_s_[static_cast<std::size_t>(i)],
-                      U_.col(i).data(),
-                      row_dots_.data() + 4 * i};
+      rows[r - r0] =
+          horner_row(coeff_, U_, i, row_s_[static_cast<std::size_t>(i)], row_dots_.data() + 4 * i);
     }
     kernels::horner_dots_many(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
                               products->d, products->v, products->a);
   }
   for (const int i : horner_channel_) {
-    const double* dots = row_dots_.data() + 4 * i;
-    products->ud[i] = dots[0];
-    products->uv[i] = dots[1];
-    products->ua[i] = dots[2];
-    if (with_slope && products->us) {
-      const Interval& iv = interval_[static_cast<std::size_t>(i)];
-      products->us[i] = dots[3] / (iv.x_hi - iv.x_lo);
-    }
+    const Interval& iv = interval_[static_cast<std::size_t>(i)];
+    store_dots(row_dots_.data() + 4 * i, iv.x_hi - iv.x_lo, with_slope, *products, i);
   }
 }
 
@@ -311,11 +327,7 @@ void TyreChannels::sweep_shared(bool with_slope, const RowProducts* products, in
     const std::size_t r1 = std::min(horner_channel_.size(), r0 + kRows);
     for (std::size_t r = r0; r < r1; ++r) {
       const int i = horner_channel_[r];
-      const auto C = coeff_.middleCols(4 * static_cast<Eigen::Index>(i), 4);
-      rows[r - r0] = {{C.col(0).data(), C.col(1).data(), C.col(2).data(), C.col(3).data()},
-                      row_s_[static_cast<std::size_t>(i)],
-                      U_.col(i).data(),
-                      nullptr};
+      rows[r - r0] = horner_row(coeff_, U_, i, row_s_[static_cast<std::size_t>(i)], nullptr);
     }
     kernels::horner_dots_shared(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
                                 members, member_d_.data(), member_v_.data(), member_a_.data(),
@@ -324,14 +336,9 @@ void TyreChannels::sweep_shared(bool with_slope, const RowProducts* products, in
   for (std::size_t r = 0; r < horner_channel_.size(); ++r) {
     const int i = horner_channel_[r];
     const Interval& iv = interval_[static_cast<std::size_t>(i)];
-    for (std::size_t k = 0; k < m; ++k) {
-      const double* dots = member_dots_.data() + 4 * (r * m + k);
-      const RowProducts& pk = products[k];
-      pk.ud[i] = dots[0];
-      pk.uv[i] = dots[1];
-      pk.ua[i] = dots[2];
-      if (with_slope && pk.us) pk.us[i] = dots[3] / (iv.x_hi - iv.x_lo);
-    }
+    for (std::size_t k = 0; k < m; ++k)
+      store_dots(member_dots_.data() + 4 * (r * m + k), iv.x_hi - iv.x_lo, with_slope, products[k],
+                 i);
   }
 }
 

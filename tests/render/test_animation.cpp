@@ -1,8 +1,12 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
 
 #include "vbi/core/error.h"
 #include "vbi/render/animation.h"
@@ -135,6 +139,55 @@ TEST(AnimationEncoder, FramesFromMemoryMakeMp4AndPreview) {
   AnimationEncoder none(10, 16, 16, dir / "b.mp4", {});
   EXPECT_FALSE(none.finish().made);
   EXPECT_FALSE(fs::exists(dir / "b.mp4"));
+}
+
+/// The frames of an animated WebP (RIFF "ANMF" chunks): their durations in ms.
+std::vector<int> webp_frame_durations(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string d((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<int> out;
+  auto le = [&](std::size_t at, int bytes) {
+    unsigned v = 0;
+    for (int b = bytes - 1; b >= 0; --b) v = (v << 8) | static_cast<unsigned char>(d[at + b]);
+    return v;
+  };
+  if (d.size() < 12 || d.compare(0, 4, "RIFF") != 0 || d.compare(8, 4, "WEBP") != 0) return out;
+  for (std::size_t i = 12; i + 8 <= d.size();) {
+    const unsigned size = le(i + 4, 4);
+    if (d.compare(i, 4, "ANMF") == 0 && i + 8 + 15 <= d.size())
+      out.push_back(static_cast<int>(le(i + 8 + 12, 3)));
+    i += 8 + size + (size & 1u);
+  }
+  return out;
+}
+
+// At 30 fps the preview is given every third frame at 10 fps (not all of them for ffmpeg to
+// drop two in three); at 25 fps, no whole multiple of 10, ffmpeg's fps filter still picks.
+// Either way the preview runs at 10 fps over the animation's length.
+TEST(AnimationEncoder, ThePreviewRunsAt10FpsOverTheWholeAnimation) {
+  if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not installed";
+  const auto dir = fs::path(VBI_TEST_BINARY_DIR) / "test-render-scratch" / "encoder-stride";
+  fs::remove_all(dir);
+  for (const int fps : {30, 25}) {
+    const fs::path preview = dir / fmt::format("p{}.webp", fps);
+    {
+      AnimationEncoder e(fps, 32, 18, dir / fmt::format("p{}.mp4", fps), preview);
+      ASSERT_TRUE(e.active());
+      // Two seconds of frames, each far from the others in colour: libwebp's lossy
+      // animation merges frames that differ by less than a quality-dependent step.
+      for (int k = 0; k < 2 * fps; ++k)
+        e.add(Image(32, 18, static_cast<std::uint8_t>((97 * k) % 256),
+                    static_cast<std::uint8_t>((151 * k) % 256),
+                    static_cast<std::uint8_t>((59 * k) % 256)));
+      const auto r = e.finish();
+      ASSERT_TRUE(r.made) << r.notice;
+    }
+    const std::vector<int> durations = webp_frame_durations(preview);
+    int total = 0;
+    for (int ms : durations) total += ms;
+    EXPECT_EQ(durations.size(), 20u) << fps << " fps";
+    EXPECT_EQ(total, 2000) << fps << " fps";
+  }
 }
 
 TEST(AnimationEncoder, WithoutFfmpegItIsInactiveWithANotice) {

@@ -174,7 +174,18 @@ Vector ModalBridge::full_displacement(const Vector& q) const {
 
 Matrix ModalBridge::full_displacements(const Matrix& qs) const {
   require_every_row();
-  return shapes_by_dof_.transpose() * qs;
+  // In blocks of DOF rows: the whole DOFs x modes product at once makes Eigen pack the
+  // transposed shapes into a fresh buffer of about 110 MB per call on the arch (27,600
+  // page faults; 128 ms against 77 ms for 32 states, measured). Each output entry sums
+  // over the modes in the same order either way, so the bits are the same.
+  constexpr Eigen::Index kRows = 512;
+  const Eigen::Index n = shapes_by_dof_.cols();
+  Matrix out(n, qs.cols());
+  for (Eigen::Index r0 = 0; r0 < n; r0 += kRows) {
+    const Eigen::Index rows = std::min(kRows, n - r0);
+    out.middleRows(r0, rows).noalias() = shapes_by_dof_.middleCols(r0, rows).transpose() * qs;
+  }
+  return out;
 }
 
 std::string ModalBridge::dof_name(int i) const {

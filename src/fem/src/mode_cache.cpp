@@ -478,14 +478,15 @@ void ModeCache::store(const std::string& key, const ModeTable& table,
     sum.end_words();
     const std::uint64_t digest = sum.digest()[0];
 
-    AtomicFile file(path_of(key), true);
-    file.stream().write(reinterpret_cast<const char*>(&h), sizeof h);
-    file.stream().write(t.data(), static_cast<std::streamsize>(t.size()));
-    file.stream().write(reinterpret_cast<const char*>(&digest), sizeof digest);
+    // Past the page cache: the entry is read by later runs, and on this machine copying
+    // 220 MB into fresh page-cache pages cost up to 2.8 s of kernel time per bridge.
+    UncachedAtomicFile file(path_of(key));
+    file.write(&h, sizeof h);
+    file.write(t.data(), t.size());
+    file.write(&digest, sizeof digest);
     for (std::int64_t b = 0; b < h.blocks; ++b) {
       const std::size_t bytes = gather(b);
-      file.stream().write(reinterpret_cast<const char*>(block.data()),
-                          static_cast<std::streamsize>(bytes));
+      file.write(block.data(), bytes);
     }
     file.commit();
   } catch (const std::exception& e) {

@@ -335,9 +335,17 @@ bool real_gap(double a, double b) {
   return b - a > 1e-8 * std::max({std::abs(a), std::abs(b), 1e-300});
 }
 
+/// Columns reserved for an interval's eigenvectors in a matrix shared with other intervals.
+struct VectorSlot {
+  Eigen::MatrixXd* matrix = nullptr;
+  Eigen::Index first = 0, count = 0;
+};
+
 /// One interval's slicing (the body of sliced_eigenpairs, which may split the interval).
+/// With a slot of exactly as many columns as the interval yields, the eigenvectors are
+/// written there and the result holds the values only; otherwise into the result.
 EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double upper, int max_count,
-                          const SliceOptions& options, SliceStats& stats);
+                          const SliceOptions& options, SliceStats& stats, VectorSlot slot = {});
 
 }  // namespace
 
@@ -452,11 +460,21 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
   }
   if (below_mid <= 0 || below_mid >= total)
     return slice_interval(K, M, lower, upper, max_count, options, stats);
+  // The halves write their vectors straight into the result: on the arch a copy of them
+  // was another 225 MB of fresh pages per bridge (a third of the modal phase's page faults).
+  EigenPairs out;
+  out.vectors.resize(n, total);
   EigenPairs parts[2];
   SliceStats part_stats[2];
+  const VectorSlot slots[2] = {{&out.vectors, 0, below_mid},
+                               {&out.vectors, below_mid, total - below_mid}};
   tbb::parallel_invoke(
-      [&] { parts[0] = slice_interval(K, M, lower, mid, max_count, options, part_stats[0]); },
-      [&] { parts[1] = slice_interval(K, M, mid, upper, max_count, options, part_stats[1]); });
+      [&] {
+        parts[0] = slice_interval(K, M, lower, mid, max_count, options, part_stats[0], slots[0]);
+      },
+      [&] {
+        parts[1] = slice_interval(K, M, mid, upper, max_count, options, part_stats[1], slots[1]);
+      });
   for (const SliceStats& p : part_stats) {
     stats.factorizations += p.factorizations;
     stats.lanczos_runs += p.lanczos_runs;
@@ -467,20 +485,25 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
     stats.fresh_starts += p.fresh_starts;
     stats.block_runs += p.block_runs;
   }
-  EigenPairs out;
   const Eigen::Index n0 = parts[0].values.size(), n1 = parts[1].values.size();
   out.values.resize(n0 + n1);
   out.values << parts[0].values, parts[1].values;
-  out.vectors.resize(n, n0 + n1);
-  out.vectors.leftCols(n0) = parts[0].vectors;
-  out.vectors.rightCols(n1) = parts[1].vectors;
+  // A half whose own count differed from the probe's kept its vectors (not seen on the
+  // arch, but handled): then the result is put together from both places.
+  const bool in_place[2] = {parts[0].vectors.cols() == 0, parts[1].vectors.cols() == 0};
+  if (!in_place[0] || !in_place[1] || n0 != below_mid || n1 != total - below_mid) {
+    Eigen::MatrixXd v(n, n0 + n1);
+    v.leftCols(n0) = in_place[0] ? out.vectors.leftCols(n0) : parts[0].vectors;
+    v.rightCols(n1) = in_place[1] ? out.vectors.middleCols(below_mid, n1) : parts[1].vectors;
+    out.vectors = std::move(v);
+  }
   return out;
 }
 
 namespace {
 
 EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double upper, int max_count,
-                          const SliceOptions& options, SliceStats& stats) {
+                          const SliceOptions& options, SliceStats& stats, VectorSlot slot) {
   const Eigen::Index n = K.rows();
   Slicer slicer(K, M, stats, options.spectra_windows, std::max(options.lanczos_block, 1));
   const int below_lower = slicer.factor_at(lower);
@@ -495,15 +518,20 @@ EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double u
                     max_count, lower, n, n, n - below_lower));
   EigenPairs out;
   out.values.resize(std::max(wanted, 0));
-  out.vectors.resize(n, std::max(wanted, 0));
+  const bool in_slot = slot.matrix != nullptr && slot.count == wanted;
+  if (!in_slot) out.vectors.resize(n, std::max(wanted, 0));
   if (wanted <= 0) return out;
 
-  // Accepted pairs go straight into `out`, in ascending order (the windows move up).
+  // Accepted pairs go straight into `out` (or the slot), in ascending order (the windows
+  // move up).
   int accepted = 0;
   auto accept = [&](const Window& w, Eigen::Index j) {
     if (accepted >= wanted) return;  // a count request: the lowest `wanted` are kept
     out.values[accepted] = w.values[j];
-    out.vectors.col(accepted) = w.vectors.col(j);
+    if (in_slot)
+      slot.matrix->col(slot.first + accepted) = w.vectors.col(j);
+    else
+      out.vectors.col(accepted) = w.vectors.col(j);
     ++accepted;
   };
 

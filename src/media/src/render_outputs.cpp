@@ -392,8 +392,14 @@ void render_outputs(const fs::path& out, const StudySpec& study,
   // The whole deck's largest motion sets an automatic amplification, and the colour range
   // when no probe has a history; otherwise it is not needed.
   double largest = 0;
-  if (first.spec->render.amplification <= 0 || largest_peak <= 0)
-    for (const auto& d : cases) largest = std::max(largest, largest_deck_displacement(*d.c));
+  if (first.spec->render.amplification <= 0 || largest_peak <= 0) {
+    // Case by case over the cores (each is a product of all its stored states); the
+    // largest of the cases' maxima is the same in any order.
+    std::vector<double> each(cases.size(), 0.0);
+    tbb::parallel_for(std::size_t{0}, cases.size(),
+                      [&](std::size_t k) { each[k] = largest_deck_displacement(*cases[k].c); });
+    for (double v : each) largest = std::max(largest, v);
+  }
   double amplification = first.spec->render.amplification > 0
                              ? first.spec->render.amplification
                              : render::automatic_amplification(first.spec->bridge->model, largest);

@@ -130,6 +130,20 @@ RunResult finish(const Started& s, const std::string& program, const fs::path& l
 
 std::string fps_text(double fps) { return fmt::format("{:.6g}", fps); }
 
+constexpr double kPreviewFps = 10.0;
+
+/// Every how many frames the streamed preview takes one: fps / 10 when that is a whole
+/// number above 1, else 1 (then ffmpeg's fps filter picks the frames). Why: at 30 fps the
+/// preview's ffmpeg was sent every 2 MB raw frame (960x540) through its pipe and kept one
+/// in three; now it is sent frames 0, 3, 6, ... at 10 fps (the filter had kept another
+/// phase of the same one in three, by its rounding: the same 89 frames of 0.1 s each for
+/// the arch animation).
+int preview_stride(double fps) {
+  const double ratio = fps / kPreviewFps;
+  const double whole = std::round(ratio);
+  return whole > 1 && std::abs(ratio - whole) < 1e-9 * ratio ? static_cast<int>(whole) : 1;
+}
+
 void check_arguments(double fps, const fs::path& preview) {
   if (!std::isfinite(fps) || fps <= 0 || fps > 240)
     throw InputError(fmt::format("animation frame rate must be in (0, 240] fps, found {}", fps));
@@ -140,22 +154,24 @@ void check_arguments(double fps, const fs::path& preview) {
 }
 
 /// ffmpeg's arguments after the input for one output: the MP4 or the preview (by `mp4`).
+/// `fps` is the rate of the frames this output is given (for the preview: after the stride).
 void add_output_arguments(std::vector<std::string>& args, bool mp4, const std::string& ext,
                           double fps) {
   if (mp4) {
     // H.264 in yuv420p needs even dimensions; faststart lets browsers play it at once.
     // One x264 thread: the frames arrive at the renderer's pace (tens per second), far
     // below what one thread encodes at this size, and x264's own threads only add
-    // synchronisation. On the arch study's 266 frames (960x540, medium, crf 20) that is
-    // 3.7 CPU-s instead of 4.9 (1.1 s of it kernel time), with the same size (978 kB) and
-    // SSIM against the frames (0.99667).
+    // synchronisation (3.7 CPU-s instead of 4.9 on the arch study's 266 frames). Preset
+    // "faster" rather than "medium": on those frames (960x540, crf 20) x264 itself takes
+    // 1.8 CPU-s instead of 2.5, the file is 946 kB instead of 980 kB, and the SSIM against
+    // the frames is 0.9839 instead of 0.9852 (ffmpeg's ssim filter, RGB).
     for (const char* a :
          {"-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-c:v", "libx264", "-threads", "1", "-preset",
-          "medium", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
+          "faster", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
       args.emplace_back(a);
   } else if (ext == ".webp") {
-    const std::string vf =
-        fmt::format("fps={},scale='min(480,iw)':-2:flags=lanczos", fps_text(std::min(fps, 10.0)));
+    const std::string vf = fmt::format("fps={},scale='min(480,iw)':-2:flags=lanczos",
+                                       fps_text(std::min(fps, kPreviewFps)));
     for (const char* a : {"-c:v", "libwebp_anim", "-lossless", "0", "-q:v", "55", "-loop", "0"})
       args.emplace_back(a);
     args.insert(args.end(), {"-vf", vf});
@@ -164,7 +180,7 @@ void add_output_arguments(std::vector<std::string>& args, bool mp4, const std::s
     const std::string vf = fmt::format(
         "fps={},scale='min(480,iw)':-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=128[p];"
         "[b][p]paletteuse=dither=bayer",
-        fps_text(std::min(fps, 10.0)));
+        fps_text(std::min(fps, kPreviewFps)));
     args.insert(args.end(), {"-vf", vf, "-loop", "0"});
   }
 }
@@ -248,6 +264,7 @@ struct AnimationEncoder::Output {
   int pipe = -1;  // write end, -1 once closed
   Started process;
   bool broken = false;  // ffmpeg stopped reading
+  int stride = 1;       // every stride-th frame is given to this output
 };
 
 AnimationEncoder::AnimationEncoder(double fps, int width, int height, const fs::path& mp4,
@@ -266,11 +283,13 @@ AnimationEncoder::AnimationEncoder(double fps, int width, int height, const fs::
   ffmpeg_ = ffmpeg.string();
   // Raw RGBA frames on stdin, in order: nothing to decode, and the encoders work while
   // the next frames are drawn instead of after the last one.
-  const std::vector<std::string> common{
-      ffmpeg_,      "-nostdin",    "-hide_banner", "-loglevel",
-      "error",      "-y",          "-f",           "rawvideo",
-      "-pix_fmt",   "rgba",        "-s",           fmt::format("{}x{}", width, height),
-      "-framerate", fps_text(fps), "-i",           "pipe:0"};
+  auto common = [&](double rate) {
+    return std::vector<std::string>{
+        ffmpeg_,      "-nostdin",     "-hide_banner", "-loglevel",
+        "error",      "-y",           "-f",           "rawvideo",
+        "-pix_fmt",   "rgba",         "-s",           fmt::format("{}x{}", width, height),
+        "-framerate", fps_text(rate), "-i",           "pipe:0"};
+  };
   const std::string ext = preview.extension().string();
   std::error_code ec;
   for (const auto& out : {mp4, preview}) {
@@ -289,8 +308,10 @@ AnimationEncoder::AnimationEncoder(double fps, int width, int height, const fs::
       outputs_.push_back(std::move(o));
       continue;
     }
-    std::vector<std::string> args = common;
-    add_output_arguments(args, out == mp4, ext, fps);
+    o->stride = out == mp4 ? 1 : preview_stride(fps);
+    const double rate = fps / o->stride;
+    std::vector<std::string> args = common(rate);
+    add_output_arguments(args, out == mp4, ext, rate);
     args.push_back(ffmpeg_path_argument(o->temp, false));
     o->process = start(args, o->log, fds[0]);
     ::close(fds[0]);
@@ -323,7 +344,7 @@ void AnimationEncoder::add(const Image& frame) {
   pthread_sigmask(SIG_BLOCK, &pipe_signal, &previous);
   bool lost = false;
   for (auto& o : outputs_) {
-    if (o->broken || o->pipe < 0) continue;
+    if (o->broken || o->pipe < 0 || frames_ % o->stride != 0) continue;
     const auto* p = frame.rgba.data();
     std::size_t left = frame.rgba.size();
     while (left > 0) {

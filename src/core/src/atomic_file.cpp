@@ -32,15 +32,22 @@ void commit_temp_file(const std::filesystem::path& temp, const std::filesystem::
   }
 }
 
-AtomicFile::AtomicFile(std::filesystem::path path, bool binary) : path_(std::move(path)) {
-  if (path_.has_parent_path()) {
+namespace {
+/// The temporary name for `path`, once its folder exists (made if needed).
+std::filesystem::path temp_in_made_folder(const std::filesystem::path& path) {
+  if (path.has_parent_path()) {
     std::error_code ec;
-    std::filesystem::create_directories(path_.parent_path(), ec);
+    std::filesystem::create_directories(path.parent_path(), ec);
     if (ec)
       throw Error(
-          fmt::format("cannot create folder {}: {}", path_.parent_path().string(), ec.message()));
+          fmt::format("cannot create folder {}: {}", path.parent_path().string(), ec.message()));
   }
-  temp_ = temp_name_for(path_);
+  return temp_name_for(path);
+}
+}  // namespace
+
+AtomicFile::AtomicFile(std::filesystem::path path, bool binary) : path_(std::move(path)) {
+  temp_ = temp_in_made_folder(path_);
   out_.open(temp_, binary ? std::ios::out | std::ios::binary | std::ios::trunc
                           : std::ios::out | std::ios::trunc);
   if (!out_) throw Error(fmt::format("cannot write {}", temp_.string()));
@@ -73,14 +80,7 @@ std::string errno_text() { return std::generic_category().message(errno); }
 }  // namespace
 
 UncachedAtomicFile::UncachedAtomicFile(std::filesystem::path path) : path_(std::move(path)) {
-  if (path_.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(path_.parent_path(), ec);
-    if (ec)
-      throw Error(
-          fmt::format("cannot create folder {}: {}", path_.parent_path().string(), ec.message()));
-  }
-  temp_ = temp_name_for(path_);
+  temp_ = temp_in_made_folder(path_);
   const int flags = O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC;
 #ifdef O_DIRECT
   fd_ = ::open(temp_.c_str(), flags | O_DIRECT, 0644);

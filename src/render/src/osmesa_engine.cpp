@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <mutex>
 
 #include "gl_context.h"
 #include "vbi/core/error.h"
@@ -18,6 +19,24 @@ void check_framebuffer(const GlApi& gl, const char* what) {
   const GLenum status = gl.glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE)
     throw Error(fmt::format("OpenGL {} framebuffer incomplete (status 0x{:x})", what, status));
+}
+
+/// Held around every glBlitFramebuffer. Why: Mesa 22.3's llvmpipe (Debian 12) crashed now
+/// and then in whole default jobs (3 of about 30 on 2 cores this week; also once in
+/// bench_render), each time at the same place in libOSMesa, a read of freed memory. The
+/// one core dumped had both TBB workers inside glBlitFramebuffer in the side-by-side
+/// frames, one of them at the crash: two contexts blitting at once on two threads. The
+/// blits are a small part of a frame (the kept background's copy and the MSAA resolve),
+/// so the threads' draws still overlap. Process-wide because Mesa's screen, which all the
+/// contexts use, is.
+std::mutex& blit_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+void blit(const GlApi& gl, int width, int height, GLbitfield mask) {
+  const std::lock_guard lock(blit_mutex());
+  gl.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, mask, GL_NEAREST);
 }
 
 GLint uniform(const GlApi& gl, GLuint program, const char* name) {
@@ -130,8 +149,7 @@ class OsmesaEngine final : public Engine {
       }
       gl_.glBindFramebuffer(GL_READ_FRAMEBUFFER, background_fbo_);
       gl_.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-      gl_.glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_,
-                            GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+      blit(gl_, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       gl_.glBindFramebuffer(GL_FRAMEBUFFER, target);
       if (scissor) {
         gl_.glEnable(GL_SCISSOR_TEST);
@@ -147,8 +165,7 @@ class OsmesaEngine final : public Engine {
         gl_.glDisable(GL_SCISSOR_TEST);
         gl_.glBindFramebuffer(GL_READ_FRAMEBUFFER, background_fbo_);
         gl_.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-        gl_.glBlitFramebuffer(0, 0, width_, strip, 0, 0, width_, strip, GL_COLOR_BUFFER_BIT,
-                              GL_NEAREST);
+        blit(gl_, width_, strip, GL_COLOR_BUFFER_BIT);
         gl_.glBindFramebuffer(GL_FRAMEBUFFER, target);
       }
     } else {
@@ -173,8 +190,7 @@ class OsmesaEngine final : public Engine {
     if (samples_ > 1) {
       gl_.glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo_);
       gl_.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-      gl_.glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                            GL_NEAREST);
+      blit(gl_, width_, height_, GL_COLOR_BUFFER_BIT);
     }
     if (wait)
       gl_.glFinish();

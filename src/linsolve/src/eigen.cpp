@@ -488,10 +488,11 @@ EigenPairs sliced_eigenpairs(const SpMat& K, const SpMat& M, double lower, doubl
   const Eigen::Index n0 = parts[0].values.size(), n1 = parts[1].values.size();
   out.values.resize(n0 + n1);
   out.values << parts[0].values, parts[1].values;
-  // A half whose own count differed from the probe's kept its vectors (not seen on the
-  // arch, but handled): then the result is put together from both places.
-  const bool in_place[2] = {parts[0].vectors.cols() == 0, parts[1].vectors.cols() == 0};
-  if (!in_place[0] || !in_place[1] || n0 != below_mid || n1 != total - below_mid) {
+  // A half yields exactly its own count of pairs, and wrote them into its slot when that
+  // count was the probe's. One whose count differed (not seen on the arch, but handled)
+  // kept its vectors: then the result is put together from both places.
+  const bool in_place[2] = {n0 == below_mid, n1 == total - below_mid};
+  if (!in_place[0] || !in_place[1]) {
     Eigen::MatrixXd v(n, n0 + n1);
     v.leftCols(n0) = in_place[0] ? out.vectors.leftCols(n0) : parts[0].vectors;
     v.rightCols(n1) = in_place[1] ? out.vectors.middleCols(below_mid, n1) : parts[1].vectors;

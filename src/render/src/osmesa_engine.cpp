@@ -22,13 +22,12 @@ void check_framebuffer(const GlApi& gl, const char* what) {
 }
 
 /// Held around every glBlitFramebuffer. Why: Mesa 22.3's llvmpipe (Debian 12) crashed now
-/// and then in whole default jobs (3 of about 30 on 2 cores this week; also once in
-/// bench_render), each time at the same place in libOSMesa, a read of freed memory. The
-/// one core dumped had both TBB workers inside glBlitFramebuffer in the side-by-side
-/// frames, one of them at the crash: two contexts blitting at once on two threads. The
-/// blits are a small part of a frame (the kept background's copy and the MSAA resolve),
-/// so the threads' draws still overlap. Process-wide because Mesa's screen, which all the
-/// contexts use, is.
+/// and then in whole default jobs (4 of about 36 on 2 cores, none in 33 since this lock;
+/// also once in bench_render), each time at the same place in libOSMesa, a read of freed memory.
+/// The one core dumped had both TBB workers inside glBlitFramebuffer in the side-by-side frames,
+/// one of them at the crash: two contexts blitting at once on two threads. The blits are a small
+/// part of a frame (the kept background's copy and the MSAA resolve), so the threads' draws still
+/// overlap. Process-wide because Mesa's screen, which all the contexts use, is.
 std::mutex& blit_mutex() {
   static std::mutex m;
   return m;

@@ -24,14 +24,21 @@ FftProfileCache::Key FftProfileCache::key_of(const RoughnessSpec& spec, double x
              bits(max_spacing)};
 }
 
-void FftProfileCache::reserve(const RoughnessSpec& spec, double x0, double x1, double max_spacing) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+std::shared_ptr<FftProfileCache::Entry> FftProfileCache::entry_for(const RoughnessSpec& spec,
+                                                                   double x0, double x1,
+                                                                   double max_spacing) {
   auto& slot = entries_[key_of(spec, x0, max_spacing)];
   if (!slot) {
     slot = std::make_shared<Entry>();
     slot->x1 = x1;
   }
-  slot->x1 = std::max(slot->x1, x1);
+  return slot;
+}
+
+void FftProfileCache::reserve(const RoughnessSpec& spec, double x0, double x1, double max_spacing) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  Entry& e = *entry_for(spec, x0, x1, max_spacing);
+  e.x1 = std::max(e.x1, x1);
 }
 
 std::shared_ptr<const SampledProfile> FftProfileCache::get(const RoughnessSpec& spec, double x0,
@@ -40,12 +47,7 @@ std::shared_ptr<const SampledProfile> FftProfileCache::get(const RoughnessSpec& 
   double end = x1;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    auto& slot = entries_[key_of(spec, x0, max_spacing)];
-    if (!slot) {
-      slot = std::make_shared<Entry>();
-      slot->x1 = x1;
-    }
-    entry = slot;
+    entry = entry_for(spec, x0, x1, max_spacing);
     // The first get() fixes the end (the largest reserved, or this x1 if larger); a longer
     // one asked for after that is made apart.
     if (!entry->fixed) entry->x1 = std::max(entry->x1, x1);

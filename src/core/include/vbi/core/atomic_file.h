@@ -47,13 +47,13 @@ class UncachedAtomicFile {
   void write(const void* data, std::size_t bytes);  ///< appends; throws vbi::Error
   /// Writes what is staged, sets the exact length and renames into place. Throws vbi::Error.
   void commit();
-  bool direct() const { return direct_; }  ///< whether the writes bypass the page cache
 
  private:
   void flush_staged(std::size_t bytes);  // writes `bytes` (a whole number of blocks)
   std::filesystem::path path_, temp_;
   int fd_ = -1;
-  bool direct_ = false, committed_ = false;
+  bool direct_ = false;  // the writes bypass the page cache
+  bool committed_ = false;
   unsigned char* staging_ = nullptr;
   std::size_t staged_ = 0;     // bytes in staging_
   std::uint64_t written_ = 0;  // bytes given to write()

@@ -45,6 +45,9 @@ class FftProfileCache {
     std::once_flag made;
     std::shared_ptr<const SampledProfile> table;
   };
+  /// The entry of these inputs, made (to end at x1) if new; under mutex_.
+  std::shared_ptr<Entry> entry_for(const RoughnessSpec& spec, double x0, double x1,
+                                   double max_spacing);
   mutable std::mutex mutex_;
   std::map<Key, std::shared_ptr<Entry>> entries_;
 };

@@ -198,6 +198,62 @@ TEST(ModalKernels, SharedHornerDotsEqualEachMembersOwnSweepBitForBit) {
       }
 }
 
+// Without the slope (no convective damping) a sweep forms three sums per member: they must be
+// the slope sweep's own, bit for bit, with dots[3] zero, for one run and for a lockstep group,
+// at lengths with a masked or scalar rest and member counts over one and several tiles.
+TEST(ModalKernels, SweepsWithoutTheSlopeKeepTheOtherDotsBitForBit) {
+  std::mt19937 g(13);
+  for (int n : {1, 5, 16, 21, 256, 300, 1387})
+    for (int members : {1, 3, 4, 7, 10}) {
+      const int count = 6;
+      std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
+      for (auto& x : c) x = random_vector(g, n);
+      std::vector<std::vector<double>> d, v, a;
+      std::vector<const double*> dp, vp, ap;
+      for (int k = 0; k < members; ++k) {
+        d.push_back(random_vector(g, n));
+        v.push_back(random_vector(g, n));
+        a.push_back(random_vector(g, n));
+      }
+      for (int k = 0; k < members; ++k) {
+        dp.push_back(d[k].data());
+        vp.push_back(v[k].data());
+        ap.push_back(a[k].data());
+      }
+      std::vector<double> u_with(static_cast<std::size_t>(n) * count),
+          u_without(static_cast<std::size_t>(n) * count);
+      std::vector<HornerRow> with, without;
+      for (int r = 0; r < count; ++r) {
+        const HornerRow row{
+            {c[4 * r].data(), c[4 * r + 1].data(), c[4 * r + 2].data(), c[4 * r + 3].data()},
+            (r + 0.5) / count,
+            u_with.data() + static_cast<std::size_t>(n) * r,
+            nullptr};
+        with.push_back(row);
+        without.push_back(row);
+        without.back().u = u_without.data() + static_cast<std::size_t>(n) * r;
+      }
+      const auto nd = 4 * static_cast<std::size_t>(count * members);
+      std::vector<double> dots_with(nd), dots_without(nd, 1.0);
+      horner_dots_shared(n, count, with.data(), members, dp.data(), vp.data(), ap.data(),
+                         dots_with.data(), true);
+      horner_dots_shared(n, count, without.data(), members, dp.data(), vp.data(), ap.data(),
+                         dots_without.data(), false);
+      ASSERT_EQ(u_with, u_without) << "n = " << n << ", members " << members;
+      for (std::size_t i = 0; i < nd; ++i)
+        ASSERT_EQ(dots_without[i], i % 4 == 3 ? 0.0 : dots_with[i])
+            << "n = " << n << ", members " << members << ", entry " << i;
+      // A single run's sweep without the slope gives member 0's dots.
+      std::vector<double> own(4 * static_cast<std::size_t>(count));
+      for (int r = 0; r < count; ++r) without[r].dots = own.data() + 4 * r;
+      horner_dots_many(n, count, without.data(), dp[0], vp[0], ap[0], false);
+      for (int r = 0; r < count; ++r)
+        for (int q = 0; q < 4; ++q)
+          ASSERT_EQ(own[4 * r + q], dots_without[4 * (r * members) + q])
+              << "n = " << n << ", row " << r << ", dot " << q;
+    }
+}
+
 // The lockstep group's load pass: each member's accelerations are subtract_channel_loads'
 // for its own weights, bit for bit, for every tile of members and remainder of modes.
 TEST(ModalKernels, SharedChannelLoadsEqualEachMembersOwnPassBitForBit) {

@@ -8,12 +8,13 @@
 namespace vbi::coupling::kernels {
 
 /// u[m] = c0[m] + s (c1[m] + s (c2[m] + s c3[m])) for m < n (Horner, one channel's row of
-/// the bridge at its contact point), and in the same sweep dots[0..2] = u.d, u.v, u.a and
-/// dots[3] = (du/ds).d with du/ds = c1 + s (2 c2 + 3 s c3) (the deck slope's product, per
-/// unit of s).
+/// the bridge at its contact point), and in the same sweep dots[0..2] = u.d, u.v, u.a and,
+/// when `slope`, dots[3] = (du/ds).d with du/ds = c1 + s (2 c2 + 3 s c3) (the deck slope's
+/// product, per unit of s); dots[3] = 0 otherwise. dots[0..2] do not depend on `slope`.
+/// (src/coupling/src/horner_kernels.cpp)
 void horner_dots(int n, const double* c0, const double* c1, const double* c2, const double* c3,
                  double s, const double* d, const double* v, const double* a, double* u,
-                 double* dots);
+                 double* dots, bool slope = true);
 
 /// One row for horner_dots_many: its coefficient vectors c[0..3], its s, where its U goes
 /// (n values) and its four dots.
@@ -28,7 +29,7 @@ struct HornerRow {
 /// d, v and a is read from cache once for all the rows. Each row's results are those of
 /// horner_dots, bit for bit (the same sums in the same order).
 void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, const double* v,
-                      const double* a);
+                      const double* a, bool slope = true);
 
 /// horner_dots_many for `members` sets of vectors (d[k], v[k], a[k]) on the same rows: the
 /// lockstep realisations of one case, whose tyres stand at the same place in all of them.
@@ -38,7 +39,7 @@ void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, 
 /// in the same order: only U's evaluation is shared).
 void horner_dots_shared(int n, int count, const HornerRow* rows, int members,
                         const double* const* d, const double* const* v, const double* const* a,
-                        double* dots);
+                        double* dots, bool slope = true);
 
 /// a0[m] = -dinv[m] (c[m] v[m] + k[m] d[m]): the load-free modal acceleration.
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,

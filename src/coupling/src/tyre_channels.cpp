@@ -222,7 +222,7 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
         // `products`, U's dots with d, v, a in the same sweep (modal_kernels.h).
         if (products) {
           // dU/dx = (dU/ds) / h: the slope's product comes from the same sweep, so the
-          // slope row itself is never stored. The rows of all channels are swept together
+          // slope row itself is never stored (only a chunk of it, inside the kernel). The rows of all channels are swept together
           // after this loop (one pass over the modes for every channel).
           row_s_[i] = s;
           horner_channel_.push_back(static_cast<int>(i));
@@ -279,7 +279,7 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
           horner_row(coeff_, U_, i, row_s_[static_cast<std::size_t>(i)], row_dots_.data() + 4 * i);
     }
     kernels::horner_dots_many(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
-                              products->d, products->v, products->a);
+                              products->d, products->v, products->a, with_slope);
   }
   for (const int i : horner_channel_) {
     const Interval& iv = interval_[static_cast<std::size_t>(i)];
@@ -331,7 +331,7 @@ void TyreChannels::sweep_shared(bool with_slope, const RowProducts* products, in
     }
     kernels::horner_dots_shared(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
                                 members, member_d_.data(), member_v_.data(), member_a_.data(),
-                                member_dots_.data() + 4 * r0 * m);
+                                member_dots_.data() + 4 * r0 * m, with_slope);
   }
   for (std::size_t r = 0; r < horner_channel_.size(); ++r) {
     const int i = horner_channel_[r];

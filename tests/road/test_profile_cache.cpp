@@ -74,6 +74,24 @@ TEST(FftProfileCache, OtherSeedsStartsAndLateLongerStretchesGetTheirOwn) {
   EXPECT_EQ(cache.get(a, 0.0, 200.0, 0.02), ta);
 }
 
+// A study whose cases are prepared while others already run (vbi run's pipelined schedule)
+// may reserve a longer stretch after the shared table was made: that reservation must not
+// make get() hand out the shorter shared table for the longer stretch.
+TEST(FftProfileCache, AReservationAfterTheFirstGetLeavesTheSharedTablesEnd) {
+  RoughnessSpec spec;
+  spec.seed = 9;
+  FftProfileCache cache;
+  cache.reserve(spec, 0.0, 300.0, 0.02);
+  const auto shared = cache.get(spec, 0.0, 300.0, 0.02);
+  cache.reserve(spec, 0.0, 450.0, 0.02);
+  const auto longer = cache.get(spec, 0.0, 450.0, 0.02);
+  EXPECT_NE(longer, shared);
+  EXPECT_GE(longer->samples(), shared->samples());
+  const auto own = tabulate_by_fft(std::make_shared<HarmonicProfile>(spec), 0.0, 450.0, 0.02);
+  expect_same_bits_over(*longer, *own, 0.0, 450.0);
+  EXPECT_EQ(cache.get(spec, 0.0, 250.0, 0.02), shared);
+}
+
 TEST(FftProfileCache, ThreadsAskingForOneSeedAtOnceShareOneTable) {
   RoughnessSpec spec;
   spec.seed = 5;

@@ -38,7 +38,9 @@ std::shared_ptr<FftProfileCache::Entry> FftProfileCache::entry_for(const Roughne
 void FftProfileCache::reserve(const RoughnessSpec& spec, double x0, double x1, double max_spacing) {
   const std::lock_guard<std::mutex> lock(mutex_);
   Entry& e = *entry_for(spec, x0, x1, max_spacing);
-  e.x1 = std::max(e.x1, x1);
+  // Once a get() has fixed the end, the table is (being) made to it: a longer reservation
+  // then gets a table of its own from get(), never this one too short.
+  if (!e.fixed) e.x1 = std::max(e.x1, x1);
 }
 
 std::shared_ptr<const SampledProfile> FftProfileCache::get(const RoughnessSpec& spec, double x0,

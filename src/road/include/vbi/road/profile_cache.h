@@ -24,7 +24,9 @@ namespace vbi::road {
 class FftProfileCache {
  public:
   /// Announces that get() will be asked for this table: the shared table of (spec, x0,
-  /// max_spacing) is made to reach the largest x1 announced. Call before the first get().
+  /// max_spacing) is made to reach the largest x1 announced before its first get(). One
+  /// announced later changes nothing (a get() beyond the shared table's end makes its own);
+  /// thread-safe, like get().
   void reserve(const RoughnessSpec& spec, double x0, double x1, double max_spacing);
   /// A table equal, bit for bit at every station in its own range [x0, x1], to
   /// tabulate_by_fft(HarmonicProfile(spec), x0, x1, max_spacing): the shared one for these

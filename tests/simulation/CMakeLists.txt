@@ -17,3 +17,6 @@ vbi_add_test(test_csv_number SOURCES test_csv_number.cpp DEPS vbi::simulation LA
 target_include_directories(test_csv_number PRIVATE ${PROJECT_SOURCE_DIR}/src/simulation/src)
 vbi_add_test(test_lockstep SOURCES test_lockstep.cpp DEPS vbi::simulation vbi::scene LABELS unit)
 vbi_add_test(test_group_order SOURCES test_group_order.cpp DEPS vbi::simulation LABELS unit)
+# The spectra's private transform of any length (src/simulation/src/dft.h).
+vbi_add_test(test_dft SOURCES test_dft.cpp DEPS vbi::simulation LABELS unit)
+target_include_directories(test_dft PRIVATE ${PROJECT_SOURCE_DIR}/src/simulation/src)

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <complex>
 #include <numeric>
-#include <unsupported/Eigen/FFT>
+
+#include "dft.h"
 
 namespace vbi::simulation::comparison {
 
@@ -161,9 +162,7 @@ AccelerationBands acceleration_bands(const History& history, const std::string& 
   if (!(dt > 0)) return out;
   std::vector<double> a(n);
   for (std::size_t i = 0; i < n; ++i) a[i] = history.rows[i][k_col];
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> X;
-  fft.fwd(X, a);
+  const std::vector<std::complex<double>> X = detail::dft(a);
   out.edges_hz.assign(std::begin(kBandEdgesHz), std::end(kBandEdgesHz));
   const std::size_t bands = out.edges_hz.size();
   std::vector<double> ms(bands, 0.0), peak(bands, -1.0);

@@ -15,9 +15,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <unsupported/Eigen/FFT>
 
 #include "csv_number.h"
+#include "dft.h"
 #include "vbi/core/atomic_file.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
@@ -98,9 +98,7 @@ void write_road_files(const fs::path& dir, const CaseOutcome& c, json& road) {
 
   if (!spec.road.roughness) return;
   // One-sided periodogram G(n_k) = 2 dx |X_k|^2 / N, band-averaged on a log scale.
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> X;
-  fft.fwd(X, left);
+  const std::vector<std::complex<double>> X = detail::dft(left);
   const auto& rs = *spec.road.roughness;
   const double length = dx * static_cast<double>(n);
   std::string psd = "n_per_m,periodogram_m3,target_m3\n";

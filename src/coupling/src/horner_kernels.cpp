@@ -13,8 +13,9 @@
 // per mode and member. From the values it is four (U.d, dU/ds.d, U.v, U.a), three without
 // convective damping, while U and dU/ds cost six operations per mode and row once for the
 // whole group. On the built-in study (lockstep groups of five) this loop was 42 % of the
-// integration's CPU before; bench_coupling's lockstep step went from 15.3 to 12.4 us per
-// realisation and step. A single run (one member) pays about the same as before.
+// integration's CPU before; bench_coupling's lockstep step went from 15.1-15.4 to 12.3-12.6 us
+// per realisation and step (medians, side by side). A single run (one member, U formed in
+// registers) pays 3-5 % more than before: 20.3-20.7 against 19.7-19.8 us.
 #include <cstddef>
 
 #include "modal_kernels.h"
@@ -223,18 +224,28 @@ template <bool Slope>
   }
 }
 
+// Eight values at p: all of them (Full, a whole block: a plain load the FMAs can take as
+// their memory operand), or the lanes of k with zeros elsewhere.
+template <bool Full>
+[[VBI_AVX512, gnu::always_inline]] inline __m512d load8(__mmask8 k, const double* p) {
+  if constexpr (Full)
+    return _mm512_loadu_pd(p);
+  else
+    return _mm512_maskz_loadu_pd(k, p);
+}
+
 // One 8-mode block of T members' sums at o (lanes outside k read as zero).
-template <int T, bool Slope>
+template <int T, bool Slope, bool Full>
 [[VBI_AVX512, gnu::always_inline]] inline void add_block(__m512d (&s)[T][4], __m512d x, __m512d y,
                                                          const double* const* d,
                                                          const double* const* v,
                                                          const double* const* a, int o,
                                                          __mmask8 k) {
   for (int t = 0; t < T; ++t) {
-    const __m512d dd = _mm512_maskz_loadu_pd(k, d[t] + o);
+    const __m512d dd = load8<Full>(k, d[t] + o);
     s[t][0] = _mm512_fmadd_pd(x, dd, s[t][0]);
-    s[t][1] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v[t] + o), s[t][1]);
-    s[t][2] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a[t] + o), s[t][2]);
+    s[t][1] = _mm512_fmadd_pd(x, load8<Full>(k, v[t] + o), s[t][1]);
+    s[t][2] = _mm512_fmadd_pd(x, load8<Full>(k, a[t] + o), s[t][2]);
     if constexpr (Slope) s[t][3] = _mm512_fmadd_pd(y, dd, s[t][3]);
   }
 }
@@ -262,13 +273,14 @@ template <int T, bool Slope>
       for (int h = 0; h < kHalvesPerPass; ++h) {
         const int o = m + 8 * (h0 + h);
         const __m512d x = _mm512_loadu_pd(u + o);
-        add_block<T, Slope>(sum[h], x, Slope ? _mm512_loadu_pd(g + (o - m0)) : x, d, v, a, o, kAll);
+        add_block<T, Slope, true>(sum[h], x, Slope ? _mm512_loadu_pd(g + (o - m0)) : x, d, v, a, o,
+                                  kAll);
       }
     for (; h0 == 0 && m < m1; m += 8) {  // only in the last chunk: fewer than 16 modes left
       const __mmask8 k = lanes_below(m, n);
       const __m512d x = _mm512_maskz_loadu_pd(k, u + m);
-      add_block<T, Slope>(sum[0], x, Slope ? _mm512_maskz_loadu_pd(k, g + (m - m0)) : x, d, v, a, m,
-                          k);
+      add_block<T, Slope, false>(sum[0], x, Slope ? _mm512_maskz_loadu_pd(k, g + (m - m0)) : x, d,
+                                 v, a, m, k);
     }
     for (int h = 0; h < kHalvesPerPass; ++h)
       for (int t = 0; t < T; ++t)
@@ -278,23 +290,25 @@ template <int T, bool Slope>
 
 // One 8-mode block of a single run at o: U (and dU/ds) by the operations of horner_avx512,
 // stored, and dotted by add_block<1>.
-template <bool Slope>
+template <bool Slope, bool Full>
 [[VBI_AVX512, gnu::always_inline]] inline void fused_block(
     const HornerRow& row, __m512d S, __m512d S3, int o, __mmask8 k, __m512d (&sum)[1][4],
     const double* const* d, const double* const* v, const double* const* a) {
-  const __m512d k3 = _mm512_maskz_loadu_pd(k, row.c[3] + o),
-                k2 = _mm512_maskz_loadu_pd(k, row.c[2] + o),
-                k1 = _mm512_maskz_loadu_pd(k, row.c[1] + o);
+  const __m512d k3 = load8<Full>(k, row.c[3] + o), k2 = load8<Full>(k, row.c[2] + o),
+                k1 = load8<Full>(k, row.c[1] + o);
   __m512d x = _mm512_fmadd_pd(k3, S, k2);
   x = _mm512_fmadd_pd(x, S, k1);
-  x = _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, row.c[0] + o));
-  _mm512_mask_storeu_pd(row.u + o, k, x);
+  x = _mm512_fmadd_pd(x, S, load8<Full>(k, row.c[0] + o));
+  if constexpr (Full)
+    _mm512_storeu_pd(row.u + o, x);
+  else
+    _mm512_mask_storeu_pd(row.u + o, k, x);
   __m512d y = x;
   if constexpr (Slope) {
     const __m512d t = _mm512_fmadd_pd(k3, S3, _mm512_mul_pd(_mm512_set1_pd(2.0), k2));
-    y = _mm512_maskz_mov_pd(k, _mm512_fmadd_pd(t, S, k1));
+    y = _mm512_fmadd_pd(t, S, k1);  // zero outside k already: its coefficients are
   }
-  add_block<1, Slope>(sum, x, y, d, v, a, o, k);
+  add_block<1, Slope, Full>(sum, x, y, d, v, a, o, k);
 }
 
 // One member (a single run): U formed in registers and dotted in the same pass, with the
@@ -314,10 +328,11 @@ template <bool Slope>
   constexpr auto kAll = static_cast<__mmask8>(0xFF);
   int m = m0;
   for (; m + 16 <= m1; m += 16) {
-    fused_block<Slope>(row, S, S3, m, kAll, sum[0], dp, vp, ap);
-    fused_block<Slope>(row, S, S3, m + 8, kAll, sum[1], dp, vp, ap);
+    fused_block<Slope, true>(row, S, S3, m, kAll, sum[0], dp, vp, ap);
+    fused_block<Slope, true>(row, S, S3, m + 8, kAll, sum[1], dp, vp, ap);
   }
-  for (; m < m1; m += 8) fused_block<Slope>(row, S, S3, m, lanes_below(m, n), sum[0], dp, vp, ap);
+  for (; m < m1; m += 8)
+    fused_block<Slope, false>(row, S, S3, m, lanes_below(m, n), sum[0], dp, vp, ap);
   for (int h = 0; h < 2; ++h)
     for (int q = 0; q < 4; ++q) acc[4 * h + q] = sum[h][0][q];
 }

@@ -18,6 +18,9 @@
 // repetitions, medians of two rounds, cpu_us_per_step): BM_StepsModal 19.6 / 20.3 (main) and
 // 19.6 / 20.1 (this); BM_StepsModalLockstep/5 15.3 / 15.7, /10 14.2 / 15.0 per
 // realisation-step.
+// After the value-form row sweep (src/coupling/src/horner_kernels.cpp), against 0b3fdff's
+// binary, three rounds: BM_StepsModal 19.7-19.8 (before) and 20.3-20.7 (after) us per step;
+// BM_StepsModalLockstep/5 15.1-15.4 and 12.3-12.6 us per realisation-step.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 

@@ -28,6 +28,25 @@ std::vector<double> random_vector(std::mt19937& g, int n) {
   return v;
 }
 
+// Random d, v and a of each member of a lockstep group, and the pointer arrays the shared
+// kernels take.
+struct Members {
+  std::vector<std::vector<double>> d, v, a;
+  std::vector<const double*> dp, vp, ap;
+  Members(std::mt19937& g, int n, int members) {
+    for (int k = 0; k < members; ++k) {
+      d.push_back(random_vector(g, n));
+      v.push_back(random_vector(g, n));
+      a.push_back(random_vector(g, n));
+    }
+    for (int k = 0; k < members; ++k) {
+      dp.push_back(d[k].data());
+      vp.push_back(v[k].data());
+      ap.push_back(a[k].data());
+    }
+  }
+};
+
 // VBI_SIMD caps the variants (ctest runs this file at avx2 and at baseline too): the level
 // in use must not exceed the cap, or those runs would test the widest variants again.
 TEST(ModalKernels, TheLevelInUseRespectsVbiSimd) {
@@ -156,18 +175,9 @@ TEST(ModalKernels, SharedHornerDotsEqualEachMembersOwnSweepBitForBit) {
       for (int members : {1, 2, 3, 5, 10, 33}) {
         std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
         for (auto& x : c) x = random_vector(g, n);
-        std::vector<std::vector<double>> d, v, a;
-        std::vector<const double*> dp, vp, ap;
-        for (int k = 0; k < members; ++k) {
-          d.push_back(random_vector(g, n));
-          v.push_back(random_vector(g, n));
-          a.push_back(random_vector(g, n));
-        }
-        for (int k = 0; k < members; ++k) {
-          dp.push_back(d[k].data());
-          vp.push_back(v[k].data());
-          ap.push_back(a[k].data());
-        }
+        const Members mv(g, n, members);
+        const auto &d = mv.d, &v = mv.v, &a = mv.a;
+        const auto &dp = mv.dp, &vp = mv.vp, &ap = mv.ap;
         const auto un = static_cast<std::size_t>(n) * count;
         std::vector<double> u_shared(un), u_own(un);
         std::vector<double> shared(4 * static_cast<std::size_t>(count * members));
@@ -208,18 +218,8 @@ TEST(ModalKernels, SweepsWithoutTheSlopeKeepTheOtherDotsBitForBit) {
       const int count = 6;
       std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
       for (auto& x : c) x = random_vector(g, n);
-      std::vector<std::vector<double>> d, v, a;
-      std::vector<const double*> dp, vp, ap;
-      for (int k = 0; k < members; ++k) {
-        d.push_back(random_vector(g, n));
-        v.push_back(random_vector(g, n));
-        a.push_back(random_vector(g, n));
-      }
-      for (int k = 0; k < members; ++k) {
-        dp.push_back(d[k].data());
-        vp.push_back(v[k].data());
-        ap.push_back(a[k].data());
-      }
+      const Members mv(g, n, members);
+      const auto &dp = mv.dp, &vp = mv.vp, &ap = mv.ap;
       std::vector<double> u_with(static_cast<std::size_t>(n) * count),
           u_without(static_cast<std::size_t>(n) * count);
       std::vector<HornerRow> with, without;

@@ -101,8 +101,7 @@ void sweep_default(int n, int count, const HornerRow* rows, int members, const d
       _mm256_storeu_pd(g + (m - from), _mm256_fmadd_pd(y, S, k1));
     }
   }
-  HornerRow rest = row;
-  rows_at(rest, g + (m - from), m, to, slope);
+  rows_at(row, g + (m - from), m, to, slope);
 }
 
 // Sums of T members over the 8-mode blocks of [m0, m1): lanes 0-3 of a block into acc[t][q],
@@ -219,7 +218,8 @@ template <bool Slope>
     _mm512_mask_storeu_pd(row.u + m, k, _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, c0 + m)));
     if (slope) {
       const __m512d y = _mm512_fmadd_pd(k3, S3, _mm512_mul_pd(S2, k2));
-      _mm512_storeu_pd(g + (m - from), _mm512_maskz_mov_pd(k, _mm512_fmadd_pd(y, S, k1)));
+      // Zero outside k (its coefficients were loaded as zeros), as the masked reads expect.
+      _mm512_storeu_pd(g + (m - from), _mm512_fmadd_pd(y, S, k1));
     }
   }
 }
@@ -306,7 +306,7 @@ template <bool Slope, bool Full>
   __m512d y = x;
   if constexpr (Slope) {
     const __m512d t = _mm512_fmadd_pd(k3, S3, _mm512_mul_pd(_mm512_set1_pd(2.0), k2));
-    y = _mm512_fmadd_pd(t, S, k1);  // zero outside k already: its coefficients are
+    y = _mm512_fmadd_pd(t, S, k1);  // zero outside k: its coefficients were loaded as zeros
   }
   add_block<1, Slope, Full>(sum, x, y, d, v, a, o, k);
 }

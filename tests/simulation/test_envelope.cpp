@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <random>
 
 #include "case_text.h"
+#include "vbi/simulation/envelope.h"
 #include "vbi/simulation/run_case.h"
 
 namespace vbi::simulation {
@@ -111,6 +114,30 @@ TEST(Envelope, NotRecordedWithoutTheHistory) {
   RunOptions o;
   o.record_history = false;
   EXPECT_TRUE(run_realisation(prep, prep.base_seed(), o).envelope.empty());
+}
+
+TEST(Envelope, LargestAbsProjectionIsTheLargestEntryOfTheProduct) {
+  // Against the double-precision product it replaces (the renderer's automatic
+  // amplification): random rows and states with a planted largest entry of known sign,
+  // sizes that leave partial SIMD tiles and a partial block of states.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (const auto& [n, rows, cols] : {std::array{37, 5, 3}, std::array{230, 41, 150}}) {
+    Eigen::MatrixXf R(n, rows), Q(n, cols);
+    for (Eigen::Index i = 0; i < R.size(); ++i) R.data()[i] = u(rng);
+    for (Eigen::Index i = 0; i < Q.size(); ++i) Q.data()[i] = u(rng);
+    // Row 2 against state 1: all terms positive and twice as large, so it is the largest
+    // in magnitude by far; negated, so the sign of the extreme does not matter.
+    R.col(2) = 2.0f * R.col(2).cwiseAbs();
+    Q.col(1) = -2.0f * Q.col(1).cwiseAbs();
+    const Eigen::MatrixXd exact = R.cast<double>().transpose() * Q.cast<double>();
+    const double expected = exact.cwiseAbs().maxCoeff();
+    EXPECT_DOUBLE_EQ(expected, std::abs(exact(2, 1)));
+    const double largest = largest_abs_projection(R, Q);
+    // Single-precision sums of n terms: within a few float epsilons of the terms' sum.
+    EXPECT_NEAR(largest, expected, 1e-6 * n * expected) << n;
+  }
+  EXPECT_EQ(largest_abs_projection(Eigen::MatrixXf(4, 0), Eigen::MatrixXf(4, 3)), 0.0);
 }
 
 }  // namespace

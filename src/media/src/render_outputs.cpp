@@ -36,6 +36,7 @@
 #include "vbi/render/layout.h"
 #include "vbi/render/png.h"
 #include "vbi/render/renderer.h"
+#include "vbi/simulation/envelope.h"
 
 namespace vbi::media {
 
@@ -84,13 +85,16 @@ double largest_deck_displacement(const CaseOutcome& c) {
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   if (nodes.empty() || frames.empty()) return 0.0;
   const auto& rep = c.prepared->bridge();
-  Eigen::MatrixXd rows(static_cast<Eigen::Index>(nodes.size()), rep.size());
+  Eigen::MatrixXf rows(rep.size(), static_cast<Eigen::Index>(nodes.size()));
   for (std::size_t k = 0; k < nodes.size(); ++k)
-    rows.row(static_cast<Eigen::Index>(k)) = rep.project({{6 * nodes[k] + 2, 1.0}}).transpose();
-  Eigen::MatrixXd states(rep.size(), static_cast<Eigen::Index>(frames.size()));
+    rows.col(static_cast<Eigen::Index>(k)) = rep.project({{6 * nodes[k] + 2, 1.0}}).cast<float>();
+  Eigen::MatrixXf states(rep.size(), static_cast<Eigen::Index>(frames.size()));
   for (std::size_t f = 0; f < frames.size(); ++f)
-    states.col(static_cast<Eigen::Index>(f)) = frames[f].bridge;
-  return (rows * states).cwiseAbs().maxCoeff();
+    states.col(static_cast<Eigen::Index>(f)) = frames[f].bridge.cast<float>();
+  // Only a nice round amplification is made of it, so single precision serves (as for the
+  // envelopes), and the product of every deck node with every stored state takes a tenth
+  // of the time (2 s of a default run before the frames, in double precision).
+  return simulation::largest_abs_projection(rows, states);
 }
 
 /// The smallest 1, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k at or above v (> 0): colour-bar ends
@@ -373,6 +377,28 @@ struct SidePainter {
 
 void render_outputs(const fs::path& out, const StudySpec& study,
                     const std::vector<CaseOutcome>& outcomes) {
+  // Wall and CPU time of each stage (vbi's threads, llvmpipe's among them, and the ffmpeg
+  // processes it waited for), printed with --verbose: where the render phase goes.
+  auto cpu_now = [] {
+    double s = 0;
+    for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
+      rusage u{};
+      getrusage(who, &u);
+      for (const auto& t : {u.ru_utime, u.ru_stime})
+        s += static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+    }
+    return s;
+  };
+  auto clock = std::chrono::steady_clock::now();
+  double cpu = cpu_now();
+  auto stage = [&](std::string_view what) {
+    const auto now = std::chrono::steady_clock::now();
+    const double c = cpu_now();
+    log::verbose("render: {} {:.2f} s wall, {:.2f} s CPU", what,
+                 std::chrono::duration<double>(now - clock).count(), c - cpu);
+    clock = now;
+    cpu = c;
+  };
   json summary;
   {
     std::ifstream in(out / "summary.json");
@@ -410,6 +436,7 @@ void render_outputs(const fs::path& out, const StudySpec& study,
   const double colour_range = reference > 0 ? nice_ceiling(reference) : 1e-3;
   log::info("rendering {} case{} (amplification x{:g}, colour range +-{:g} mm)", cases.size(),
             cases.size() == 1 ? "" : "s", amplification, 1e3 * colour_range);
+  stage("amplification and colour range");
 
   const CaseDraw* baseline = nullptr;
   const CaseDraw* partner = nullptr;
@@ -449,28 +476,6 @@ void render_outputs(const fs::path& out, const StudySpec& study,
     notice_shown = true;
   };
 
-  // Wall and CPU time of each stage (vbi's threads, llvmpipe's among them, and the ffmpeg
-  // processes it waited for), printed with --verbose: where the render phase goes.
-  auto cpu_now = [] {
-    double s = 0;
-    for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
-      rusage u{};
-      getrusage(who, &u);
-      for (const auto& t : {u.ru_utime, u.ru_stime})
-        s += static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
-    }
-    return s;
-  };
-  auto clock = std::chrono::steady_clock::now();
-  double cpu = cpu_now();
-  auto stage = [&](std::string_view what) {
-    const auto now = std::chrono::steady_clock::now();
-    const double c = cpu_now();
-    log::verbose("render: {} {:.2f} s wall, {:.2f} s CPU", what,
-                 std::chrono::duration<double>(now - clock).count(), c - cpu);
-    clock = now;
-    cpu = c;
-  };
   Eigen::MatrixXd baseline_u;  // the baseline's displacements at side_times, if made
   auto& cases_json = summary["cases"];
   // Stills for the report, at the moment of each case's peak: every case and camera is

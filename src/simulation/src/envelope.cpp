@@ -146,6 +146,24 @@ void EnvelopeObserver::flush() {
 
 void EnvelopeObserver::finish() { flush(); }
 
+double largest_abs_projection(const Eigen::MatrixXf& rows, const Eigen::MatrixXf& states) {
+  assert(rows.rows() == states.rows());
+  const auto n = static_cast<int>(rows.rows());
+  if (n == 0 || rows.cols() == 0 || states.cols() == 0) return 0.0;
+  const Eigen::VectorXf zeros = Eigen::VectorXf::Zero(n);
+  // A block of states at a time: the products stay in cache, not rows x all states.
+  Eigen::MatrixXd out(rows.cols(), std::min(kBlock, states.cols()));
+  double largest = 0.0;
+  for (Eigen::Index j = 0; j < states.cols(); j += kBlock) {
+    const auto cols = static_cast<int>(std::min(kBlock, states.cols() - j));
+    kernels::rows_dot_columns(n, static_cast<int>(rows.cols()), rows.data(), rows.outerStride(),
+                              cols, states.data() + j * states.outerStride(), states.outerStride(),
+                              zeros.data(), out.data(), out.outerStride());
+    largest = std::max(largest, out.leftCols(cols).cwiseAbs().maxCoeff());
+  }
+  return largest;
+}
+
 std::string envelope_csv(const Envelope& e) {
   // One buffer; the text of fmt::format("{:.4f},{:.6e},{:.6e},{:.6e}\n") per station.
   fmt::memory_buffer csv;

@@ -88,6 +88,13 @@ class EnvelopeObserver : public integration::StepObserver {
   Eigen::Index used_ = 0;
 };
 
+/// The largest |r_i . q_j| over the columns r_i of `rows` and q_j of `states` (both the
+/// bridge's size tall): e.g. the deck's largest vertical displacement over a run's stored
+/// states, which sets the renderer's automatic amplification. The products run in single
+/// precision through the envelope's kernel (relative error about 1e-6 of the terms' sum),
+/// some ten times faster than a double-precision Eigen product on the baseline target.
+double largest_abs_projection(const Eigen::MatrixXf& rows, const Eigen::MatrixXf& states);
+
 /// `x_m,w_min_m,w_max_m,a_absmax_m_s2`, one row per station.
 std::string envelope_csv(const Envelope& e);
 

@@ -369,6 +369,31 @@ TEST(ModeCache, TwoSolvesStoringAtOnceLeaveOneValidEntry) {
   expect_identical(fresh, modal_analysis(m, sys, lowest(10), &c));
 }
 
+TEST(ModeCache, ModesToSolveCountsWhatAFreshSolveFindsAndNothingWhenCached) {
+  // The study schedules its bridges by this estimate (longest first): it must be the
+  // number of pairs the solve really computes, and zero once the cache holds them.
+  TempDir tmp;
+  const ModeCache cache(tmp.path());
+  const Model m = cantilever(30);
+  const AssembledModel sys = assemble(m);
+  // A frequency limit between two modes: the Sturm count below it.
+  const ModalResult all = selected_modes(m, sys, {40, 0.0});
+  ASSERT_GE(all.omega.size(), 20);
+  const double f_limit = 0.5 * (all.frequency_hz[14] + all.frequency_hz[15]);
+  const ModalSelection by_frequency{0, f_limit};
+  EXPECT_EQ(modes_to_solve(sys, by_frequency), 15);
+  EXPECT_EQ(modes_to_solve(sys, by_frequency, &cache), 15);
+  const ModalResult solved = selected_modes(m, sys, by_frequency, &cache);
+  EXPECT_EQ(solved.omega.size(), 15);
+  EXPECT_EQ(modes_to_solve(sys, by_frequency, &cache), 0);  // now a hit
+  // A count: that many (at least the ten always reported), not limited by a frequency.
+  EXPECT_EQ(modes_to_solve(sys, {12, 0.0}, &cache), 12);
+  EXPECT_EQ(modes_to_solve(sys, {4, 0.0}), 10);
+  // A stiffer cantilever has fewer modes below the same limit.
+  const AssembledModel stiff = assemble(cantilever(30, 4.0));
+  EXPECT_LT(modes_to_solve(stiff, by_frequency), 15);
+}
+
 TEST(ModeCache, DefaultFolderFollowsXdg) {
   const char* old = std::getenv("XDG_CACHE_HOME");
   const std::string saved = old ? old : "";

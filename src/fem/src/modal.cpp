@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "vbi/core/log.h"
 #include "vbi/fem/mode_cache.h"
 #include "vbi/linsolve/eigen.h"
+#include "vbi/linsolve/ldlt_factor.h"
 
 namespace vbi::fem {
 namespace {
@@ -23,6 +25,33 @@ namespace {
 // free-free structures (rigid-body modes at lambda = 0), and it is small next to the
 // lowest flexible eigenvalue of any bridge (0.16 Hz would be lambda = 1).
 constexpr double kShift = -1.0;
+
+// The solver's version in every cache key, so a change to it invalidates old entries.
+constexpr int kSolverVersion = 3;
+
+/// The mode cache's request text: every parameter the solver sees, and its version.
+std::string request_text(int solver_version, int nev, double lambda_max) {
+  return fmt::format("sliced-lanczos-{} count={} lambda_max={:a} shift={:a}", solver_version, nev,
+                     lambda_max, kShift);
+}
+
+double lambda_of(double frequency_hz) {
+  return frequency_hz > 0.0 ? std::pow(2.0 * std::numbers::pi * frequency_hz, 2) : 0.0;
+}
+
+/// The request selected_modes makes first.
+ModalRequest request_for(const ModalSelection& selection) {
+  ModalRequest request;
+  if (selection.modes > 0) {
+    request.count = std::max(selection.modes, 10);
+  } else {
+    // A cap well above any bridge's count below a useful f_max; the Sturm count at the
+    // limit decides how many are actually solved for.
+    request.count = 2000;
+    request.max_frequency_hz = selection.max_frequency_hz;
+  }
+  return request;
+}
 
 linsolve::EigenPairs solve_pairs_uncached(const Model& model, const AssembledModel& sys, int nev,
                                           double lambda_max) {
@@ -222,16 +251,11 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   const int nev = std::min(req.count, n);
   // All modes below f_max in one sliced solve: the Sturm count at lambda_max says how
   // many there are, so no growing of the request is needed.
-  const double lambda_max =
-      req.max_frequency_hz > 0.0 ? std::pow(2.0 * std::numbers::pi * req.max_frequency_hz, 2) : 0.0;
-
-  // Every parameter the solver sees is in the key; the solver's version too, so a
-  // change to it invalidates old entries.
+  const double lambda_max = lambda_of(req.max_frequency_hz);
   const auto request_of = [&](int solver_version) {
-    return fmt::format("sliced-lanczos-{} count={} lambda_max={:a} shift={:a}", solver_version, nev,
-                       lambda_max, kShift);
+    return request_text(solver_version, nev, lambda_max);
   };
-  const std::string request = request_of(3);
+  const std::string request = request_of(kSolverVersion);
   std::string key;
   if (cache) {
     key = ModeCache::key(sys.K, sys.M, request);
@@ -296,16 +320,8 @@ double mode_at(const ModalResult& modes, const DofWeights& weights, int mode) {
 ModalResult selected_modes(const Model& model, const AssembledModel& sys,
                            const ModalSelection& selection, const ModeCache* cache,
                            const ShapeSelection& shapes) {
-  ModalRequest request;
+  ModalRequest request = request_for(selection);
   request.shapes = shapes;
-  if (selection.modes > 0) {
-    request.count = std::max(selection.modes, 10);
-  } else {
-    // A cap well above any bridge's count below a useful f_max; the Sturm count at the
-    // limit decides how many are actually solved for.
-    request.count = 2000;
-    request.max_frequency_hz = selection.max_frequency_hz;
-  }
   ModalResult modes = modal_analysis(model, sys, request, cache);
   if (modes.omega.size() < 10 && modes.omega.size() < sys.reduced_size()) {
     ModalRequest ten;
@@ -314,6 +330,39 @@ ModalResult selected_modes(const Model& model, const AssembledModel& sys,
     modes = modal_analysis(model, sys, ten, cache);
   }
   return modes;
+}
+
+int modes_to_solve(const AssembledModel& sys, const ModalSelection& selection,
+                   const ModeCache* cache) {
+  const ModalRequest request = request_for(selection);
+  const int nev = std::min(request.count, sys.reduced_size());
+  const double lambda_max = lambda_of(request.max_frequency_hz);
+  // Only whether the entry is there: modal_analysis opens and checks it (and warns once
+  // when it is damaged).
+  if (cache != nullptr) {
+    std::error_code ec;
+    const auto key = ModeCache::key(sys.K, sys.M, request_text(kSolverVersion, nev, lambda_max));
+    if (std::filesystem::exists(cache->path_of(key), ec)) return 0;
+  }
+  if (lambda_max <= 0.0) return nev;
+  // Sylvester's law of inertia: K - lambda M (M positive definite) has as many negative
+  // pivots as the pencil has eigenvalues below lambda.
+  Eigen::SparseMatrix<double> A = sys.K - lambda_max * sys.M;
+  A.makeCompressed();
+  linsolve::CholmodLdlt f;
+  for (const double nudge : {0.0, 1e-9, 1e-6}) {
+    try {
+      if (nudge > 0.0) {
+        A = sys.K - lambda_max * (1.0 + nudge) * sys.M;
+        A.makeCompressed();
+      }
+      f.factor(A);
+      return std::min(nev, f.negative_pivots());
+    } catch (const SolverError&) {
+      // Exactly on an eigenvalue (a zero pivot): any nearby limit serves an estimate.
+    }
+  }
+  return nev;
 }
 
 int retained_mode_count(const ModalResult& modes, const ModalSelection& selection) {

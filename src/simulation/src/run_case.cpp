@@ -88,13 +88,25 @@ std::vector<double> deck_positions(const CaseSpec& spec) {
   return y;
 }
 
+fem::AssembledModel assemble_bridge(const CaseSpec& spec) {
+  const auto& bridge = *spec.bridge;
+  fem::validate_deck(bridge.model, bridge.deck);
+  return fem::assemble(bridge.model);
+}
+
 std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
                                                      const std::filesystem::path& mode_cache,
                                                      const ShapeScope& scope) {
+  return analyse_bridge(spec, assemble_bridge(spec), mode_cache, scope);
+}
+
+std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
+                                                     fem::AssembledModel system,
+                                                     const std::filesystem::path& mode_cache,
+                                                     const ShapeScope& scope) {
   const auto& bridge = *spec.bridge;
-  fem::validate_deck(bridge.model, bridge.deck);
   auto r = std::make_shared<BridgeAnalysis>();
-  r->system = fem::assemble(bridge.model);
+  r->system = std::move(system);
   const auto& a = spec.analysis;
 
   const fem::ModalSelection selection{a.modes, a.max_frequency_hz};

@@ -584,9 +584,28 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
     std::vector<std::shared_ptr<const BridgeAnalysis>> analyses(n_cases);
     Progress progress("analysing", static_cast<double>(leaders.size() + n_cases));
     std::atomic<long> prepared{0};
+    // Assembled first, with a Sturm count of the modes each will solve for (none when
+    // cached), so that the solves run longest first: a greedy schedule then ends on a short
+    // one. In the given order the study's two largest came last, and one core idled for
+    // the last bridge's second half (4.5 s of the 42 s modal phase).
+    std::vector<fem::AssembledModel> systems(leaders.size());
+    std::vector<double> solve_work(leaders.size(), 0.0);
+    std::optional<fem::ModeCache> cache;
+    if (!options.mode_cache.empty()) cache.emplace(options.mode_cache);
     for_each_task(arena, leaders.size(), [&](std::size_t k) {
+      const CaseSpec& spec = *outcomes[leaders[k]].spec;
+      log::verbose("{}: assembling the bridge", spec.name);
+      const auto t_case = Clock::now();
+      systems[k] = assemble_bridge(spec);
+      solve_work[k] =
+          fem::modes_to_solve(systems[k], {spec.analysis.modes, spec.analysis.max_frequency_hz},
+                              cache ? &*cache : nullptr);
+      times[leaders[k]].modal = seconds_since(t_case);
+    });
+    for_each_in_order(arena, longest_first(solve_work), [&](std::size_t k) {
       const std::size_t i = leaders[k];
-      log::verbose("{}: assembling and analysing the bridge", outcomes[i].spec->name);
+      log::verbose("{}: analysing the bridge ({} modes to solve)", outcomes[i].spec->name,
+                   static_cast<long>(solve_work[k]));
       const auto t_case = Clock::now();
       // Numbers only: the rows of the deck lines under every sharing case's tyres and
       // probes are all the runs read (issue 11).
@@ -599,8 +618,9 @@ StudyResult run_study(const StudySpec& study, const fs::path& out, const StudyOp
             scope.deck_y.insert(scope.deck_y.end(), y.begin(), y.end());
           }
       }
-      analyses[i] = analyse_bridge(*outcomes[i].spec, options.mode_cache, scope);
-      times[i].modal = seconds_since(t_case);
+      analyses[i] =
+          analyse_bridge(*outcomes[i].spec, std::move(systems[k]), options.mode_cache, scope);
+      times[i].modal += seconds_since(t_case);
       progress.update(static_cast<double>(++prepared));
     });
     for_each_task(arena, n_cases, [&](std::size_t i) {

@@ -79,6 +79,13 @@ ModalResult selected_modes(const Model& model, const AssembledModel& system,
                            const ModalSelection& selection, const ModeCache* cache = nullptr,
                            const ShapeSelection& shapes = {});
 
+/// How many eigenpairs selected_modes would solve for: 0 when `cache` holds them, else the
+/// Sturm count below the selection's frequency limit (capped by the count), or the count.
+/// One factorization of K - lambda M, a few per cent of a solve's: for scheduling a study's
+/// bridges longest first.
+int modes_to_solve(const AssembledModel& system, const ModalSelection& selection,
+                   const ModeCache* cache = nullptr);
+
 /// How many of `modes` the selection retains (a prefix). Throws InputError when a
 /// frequency limit lies below the first mode.
 int retained_mode_count(const ModalResult& modes, const ModalSelection& selection);

@@ -88,6 +88,13 @@ struct ShapeScope {
 std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
                                                      const std::filesystem::path& mode_cache = {},
                                                      const ShapeScope& scope = {});
+/// The same on the bridge's system assembled beforehand (by assemble_bridge).
+std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
+                                                     fem::AssembledModel system,
+                                                     const std::filesystem::path& mode_cache,
+                                                     const ShapeScope& scope);
+/// The case's bridge checked (its deck) and assembled: the first step of analyse_bridge.
+fem::AssembledModel assemble_bridge(const CaseSpec& spec);
 
 /// The lateral positions (m) at which a case's runs read the deck: each tyre's path, each
 /// probe, and the first vehicle's lane (envelopes, deck-modes CSV).

@@ -1,6 +1,7 @@
 #include "synthetic_results.h"
 
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 #include <png.h>
 #include <unistd.h>
 
@@ -16,13 +17,34 @@ namespace vbi::report::testing {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
+namespace {
+
+/// The folders this process made, removed when it exits unless a test failed (then they
+/// are kept for a look). Without this every ctest run left ~50 folders of stills behind.
+class FixtureFolders {
+ public:
+  ~FixtureFolders() {
+    if (::testing::UnitTest::GetInstance()->Failed()) return;
+    std::error_code ec;
+    for (const auto& d : dirs_) fs::remove_all(d, ec);
+  }
+  void add(const fs::path& d) { dirs_.push_back(d); }
+
+ private:
+  std::vector<fs::path> dirs_;
+};
+
+}  // namespace
+
 fs::path fixture_dir(const std::string& name) {
   // ctest runs each test in its own process, several at once: one folder per process,
   // or two tests rebuilding the same fixture race each other.
+  static FixtureFolders made;
   fs::path dir =
       fs::path(VBI_TEST_BINARY_DIR) / "report-fixtures" / (name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  made.add(dir);
   return dir;
 }
 

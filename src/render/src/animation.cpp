@@ -162,12 +162,15 @@ void add_output_arguments(std::vector<std::string>& args, bool mp4, const std::s
     // One x264 thread: the frames arrive at the renderer's pace (tens per second), far
     // below what one thread encodes at this size, and x264's own threads only add
     // synchronisation (3.7 CPU-s instead of 4.9 on the arch study's 266 frames). Preset
-    // "faster" rather than "medium": on those frames (960x540, crf 20) x264 itself takes
-    // 1.8 CPU-s instead of 2.5, the file is 946 kB instead of 980 kB, and the SSIM against
-    // the frames is 0.9839 instead of 0.9852 (ffmpeg's ssim filter, RGB).
+    // "veryfast" at crf 18: on those frames (960x540) x264 itself takes 1.4 CPU-s against
+    // 2.3 for "faster" at crf 20 (measured side by side, PNG decoding subtracted), for an
+    // SSIM against the frames of 0.9841 against 0.9839 (ffmpeg's ssim filter, RGB) and
+    // 1.13 MB against 0.95 MB; the side-by-side's 266 frames 1.4 against 2.2 CPU-s, 0.96 MB
+    // against 0.80 MB. The encoder runs beside the frames' rendering on the same two
+    // cores, so its CPU is the job's time.
     for (const char* a :
          {"-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-c:v", "libx264", "-threads", "1", "-preset",
-          "faster", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
+          "veryfast", "-crf", "18", "-pix_fmt", "yuv420p", "-movflags", "+faststart"})
       args.emplace_back(a);
   } else if (ext == ".webp") {
     const std::string vf = fmt::format("fps={},scale='min(480,iw)':-2:flags=lanczos",

@@ -21,7 +21,16 @@ int resolve_jobs(int requested) {
 }
 
 void use_single_threaded_blas() {
-  // OpenBLAS's public entry point (cblas.h): void openblas_set_num_threads(int).
+  // Not yet loaded (the executable opens CHOLMOD, and with it OpenBLAS and libgomp, on its
+  // first factorization: src/cli/src/cholmod_on_demand.cpp): both read these when they are
+  // loaded, and OpenBLAS then starts no thread pool at all. Before this, `vbi run` set
+  // nothing there, and OpenBLAS ran CHOLMOD's supernodal factorizations on two threads
+  // inside the two workers, its idle threads spinning after each (0.8 % of a warm default
+  // study's CPU time in exec_blas_async, and as much in sched_yield).
+  setenv("OPENBLAS_NUM_THREADS", "1", 1);
+  setenv("OMP_NUM_THREADS", "1", 1);
+  // Already loaded (libraries and tests link CHOLMOD as usual): OpenBLAS's public entry
+  // point (cblas.h), void openblas_set_num_threads(int).
   using SetThreads = void (*)(int);
   if (void* f = dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) reinterpret_cast<SetThreads>(f)(1);
 }

@@ -172,7 +172,7 @@ TEST(ModalKernels, SharedHornerDotsEqualEachMembersOwnSweepBitForBit) {
   std::mt19937 g(11);
   for (int n : {1, 16, 21, 256, 257, 1387})
     for (int count : {1, 7, 16})
-      for (int members : {1, 2, 3, 5, 10, 33}) {
+      for (int members : {1, 2, 3, 4, 5, 6, 10, 33}) {
         std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
         for (auto& x : c) x = random_vector(g, n);
         const Members mv(g, n, members);

@@ -16,6 +16,11 @@
 // integration's CPU before; bench_coupling's lockstep step went from 15.1-15.4 to 12.3-12.6 us
 // per realisation and step (medians, side by side). A single run (one member, U formed in
 // registers) pays 3-5 % more than before: 20.3-20.7 against 19.7-19.8 us.
+//
+// On AVX-512 a lockstep group forms U in registers too, for up to five members at a time,
+// whose vectors are first copied chunk by chunk into one block (sweep_group_avx512; why at
+// kTileMembers). bench_roofline shows what bounds it: about a quarter of the machine's
+// multiply-add peak, the rest going to the loads of the members' vectors and coefficients.
 #include <cstddef>
 
 #include "modal_kernels.h"
@@ -204,26 +209,6 @@ template <bool Slope>
   return m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
 }
 
-// U (and dU/ds into g) over [from, to); the last 8-block masked (zeros beyond n).
-[[VBI_AVX512]] void horner_avx512(const HornerRow& row, double* g, int from, int to, bool slope) {
-  const __m512d S = _mm512_set1_pd(row.s), S2 = _mm512_set1_pd(2.0),
-                S3 = _mm512_set1_pd(3.0 * row.s);
-  const double *c0 = row.c[0], *c1 = row.c[1], *c2 = row.c[2], *c3 = row.c[3];
-  for (int m = from; m < to; m += 8) {
-    const __mmask8 k = lanes_below(m, to);
-    const __m512d k3 = _mm512_maskz_loadu_pd(k, c3 + m), k2 = _mm512_maskz_loadu_pd(k, c2 + m),
-                  k1 = _mm512_maskz_loadu_pd(k, c1 + m);
-    __m512d x = _mm512_fmadd_pd(k3, S, k2);
-    x = _mm512_fmadd_pd(x, S, k1);
-    _mm512_mask_storeu_pd(row.u + m, k, _mm512_fmadd_pd(x, S, _mm512_maskz_loadu_pd(k, c0 + m)));
-    if (slope) {
-      const __m512d y = _mm512_fmadd_pd(k3, S3, _mm512_mul_pd(S2, k2));
-      // Zero outside k (its coefficients were loaded as zeros), as the masked reads expect.
-      _mm512_storeu_pd(g + (m - from), _mm512_fmadd_pd(y, S, k1));
-    }
-  }
-}
-
 // Eight values at p: all of them (Full, a whole block: a plain load the FMAs can take as
 // their memory operand), or the lanes of k with zeros elsewhere.
 template <bool Full>
@@ -234,115 +219,170 @@ template <bool Full>
     return _mm512_maskz_loadu_pd(k, p);
 }
 
-// One 8-mode block of T members' sums at o (lanes outside k read as zero).
-template <int T, bool Slope, bool Full>
-[[VBI_AVX512, gnu::always_inline]] inline void add_block(__m512d (&s)[T][4], __m512d x, __m512d y,
-                                                         const double* const* d,
-                                                         const double* const* v,
-                                                         const double* const* a, int o,
-                                                         __mmask8 k) {
-  for (int t = 0; t < T; ++t) {
-    const __m512d dd = load8<Full>(k, d[t] + o);
-    s[t][0] = _mm512_fmadd_pd(x, dd, s[t][0]);
-    s[t][1] = _mm512_fmadd_pd(x, load8<Full>(k, v[t] + o), s[t][1]);
-    s[t][2] = _mm512_fmadd_pd(x, load8<Full>(k, a[t] + o), s[t][2]);
-    if constexpr (Slope) s[t][3] = _mm512_fmadd_pd(y, dd, s[t][3]);
-  }
-}
-
-// Sums of T members over [m0, m1): the first half of each 16-mode block (and the last
-// chunk's 8-mode rest, masked) into acc[t][q], the second half into acc[t][4 + q]. Up to two
-// members take both halves in one pass (their 16 sums fit the registers); more take one half
-// per pass, reading U twice. Either way each lane sum adds the same products in the same
-// order, so a member's sums do not depend on the tile it was in.
-template <int T, bool Slope>
-[[VBI_AVX512, gnu::always_inline]] inline void tile_avx512(int n, int m0, int m1, const double* u,
-                                                           const double* g, const double* const* d,
-                                                           const double* const* v,
-                                                           const double* const* a,
-                                                           __m512d* const* acc) {
-  constexpr int kHalvesPerPass = T <= 2 ? 2 : 1;
-  for (int h0 = 0; h0 < 2; h0 += kHalvesPerPass) {
-    __m512d sum[kHalvesPerPass][T][4];
-    for (int h = 0; h < kHalvesPerPass; ++h)
-      for (int t = 0; t < T; ++t)
-        for (int q = 0; q < 4; ++q) sum[h][t][q] = acc[t][4 * (h0 + h) + q];
-    constexpr auto kAll = static_cast<__mmask8>(0xFF);
-    int m = m0;
-    for (; m + 16 <= m1; m += 16)
-      for (int h = 0; h < kHalvesPerPass; ++h) {
-        const int o = m + 8 * (h0 + h);
-        const __m512d x = _mm512_loadu_pd(u + o);
-        add_block<T, Slope, true>(sum[h], x, Slope ? _mm512_loadu_pd(g + (o - m0)) : x, d, v, a, o,
-                                  kAll);
-      }
-    for (; h0 == 0 && m < m1; m += 8) {  // only in the last chunk: fewer than 16 modes left
-      const __mmask8 k = lanes_below(m, n);
-      const __m512d x = _mm512_maskz_loadu_pd(k, u + m);
-      add_block<T, Slope, false>(sum[0], x, Slope ? _mm512_maskz_loadu_pd(k, g + (m - m0)) : x, d,
-                                 v, a, m, k);
-    }
-    for (int h = 0; h < kHalvesPerPass; ++h)
-      for (int t = 0; t < T; ++t)
-        for (int q = 0; q < 4; ++q) acc[t][4 * (h0 + h) + q] = sum[h][t][q];
-  }
-}
-
-// One 8-mode block of a single run at o: U (and dU/ds) by the operations of horner_avx512,
-// stored, and dotted by add_block<1>.
+// U (into w, and stored) and dU/ds (into y; U again without the slope) of one row on the
+// 8-mode block at o by Horner's rule; zeros outside k, as its coefficients are read as zeros
+// there. Every path forms U with these operations, so U's bits are the same on all of them.
 template <bool Slope, bool Full>
-[[VBI_AVX512, gnu::always_inline]] inline void fused_block(
-    const HornerRow& row, __m512d S, __m512d S3, int o, __mmask8 k, __m512d (&sum)[1][4],
-    const double* const* d, const double* const* v, const double* const* a) {
+[[VBI_AVX512, gnu::always_inline]] inline void horner_block(const HornerRow& row, __m512d S,
+                                                            __m512d S3, int o, __mmask8 k,
+                                                            __m512d& w, __m512d& y) {
   const __m512d k3 = load8<Full>(k, row.c[3] + o), k2 = load8<Full>(k, row.c[2] + o),
                 k1 = load8<Full>(k, row.c[1] + o);
-  __m512d x = _mm512_fmadd_pd(k3, S, k2);
-  x = _mm512_fmadd_pd(x, S, k1);
-  x = _mm512_fmadd_pd(x, S, load8<Full>(k, row.c[0] + o));
+  w = _mm512_fmadd_pd(k3, S, k2);
+  w = _mm512_fmadd_pd(w, S, k1);
+  w = _mm512_fmadd_pd(w, S, load8<Full>(k, row.c[0] + o));
   if constexpr (Full)
-    _mm512_storeu_pd(row.u + o, x);
+    _mm512_storeu_pd(row.u + o, w);
   else
-    _mm512_mask_storeu_pd(row.u + o, k, x);
-  __m512d y = x;
-  if constexpr (Slope) {
-    const __m512d t = _mm512_fmadd_pd(k3, S3, _mm512_mul_pd(_mm512_set1_pd(2.0), k2));
-    y = _mm512_fmadd_pd(t, S, k1);  // zero outside k: its coefficients were loaded as zeros
-  }
-  add_block<1, Slope, Full>(sum, x, y, d, v, a, o, k);
+    _mm512_mask_storeu_pd(row.u + o, k, w);
+  y = w;
+  if constexpr (Slope)
+    y = _mm512_fmadd_pd(_mm512_fmadd_pd(k3, S3, _mm512_mul_pd(_mm512_set1_pd(2.0), k2)), S, k1);
 }
 
-// One member (a single run): U formed in registers and dotted in the same pass, with the
-// products and sums of tile_avx512<1>, so the bits are a lockstep group member's.
+// The four sums of one run (one member) on the 8-mode block at o from U (w) and dU/ds (y).
+template <bool Slope, bool Full>
+[[VBI_AVX512, gnu::always_inline]] inline void add_block(__m512d (&s)[4], __m512d w, __m512d y,
+                                                         const double* d, const double* v,
+                                                         const double* a, int o, __mmask8 k) {
+  const __m512d dd = load8<Full>(k, d + o);
+  s[0] = _mm512_fmadd_pd(w, dd, s[0]);
+  s[1] = _mm512_fmadd_pd(w, load8<Full>(k, v + o), s[1]);
+  s[2] = _mm512_fmadd_pd(w, load8<Full>(k, a + o), s[2]);
+  if constexpr (Slope) s[3] = _mm512_fmadd_pd(y, dd, s[3]);
+}
+
+// One member (a single run) over [m0, m1): U formed in registers and dotted in the same
+// pass; the first half of each 16-mode block (and the last chunk's rest of fewer than 16
+// modes, masked) into acc[q], the second half into acc[4 + q]. The group path adds the same
+// products in the same order into the same lanes, so a run's bits do not depend on whether
+// it ran alone or in a lockstep group.
 template <bool Slope>
 [[VBI_AVX512, gnu::always_inline]] inline void fused_avx512(int n, int m0, int m1,
                                                             const HornerRow& row, const double* d,
                                                             const double* v, const double* a,
                                                             __m512d* acc) {
   const __m512d S = _mm512_set1_pd(row.s), S3 = _mm512_set1_pd(3.0 * row.s);
-  const double* const dp[1] = {d};
-  const double* const vp[1] = {v};
-  const double* const ap[1] = {a};
-  __m512d sum[2][1][4];
+  __m512d sum[2][4];
   for (int h = 0; h < 2; ++h)
-    for (int q = 0; q < 4; ++q) sum[h][0][q] = acc[4 * h + q];
+    for (int q = 0; q < 4; ++q) sum[h][q] = acc[4 * h + q];
   constexpr auto kAll = static_cast<__mmask8>(0xFF);
+  __m512d w, y;
   int m = m0;
-  for (; m + 16 <= m1; m += 16) {
-    fused_block<Slope, true>(row, S, S3, m, kAll, sum[0], dp, vp, ap);
-    fused_block<Slope, true>(row, S, S3, m + 8, kAll, sum[1], dp, vp, ap);
+  for (; m + 16 <= m1; m += 16)
+    for (int h = 0; h < 2; ++h) {
+      horner_block<Slope, true>(row, S, S3, m + 8 * h, kAll, w, y);
+      add_block<Slope, true>(sum[h], w, y, d, v, a, m + 8 * h, kAll);
+    }
+  for (; m < m1; m += 8) {
+    const __mmask8 k = lanes_below(m, n);
+    horner_block<Slope, false>(row, S, S3, m, k, w, y);
+    add_block<Slope, false>(sum[0], w, y, d, v, a, m, k);
   }
-  for (; m < m1; m += 8)
-    fused_block<Slope, false>(row, S, S3, m, lanes_below(m, n), sum[0], dp, vp, ap);
   for (int h = 0; h < 2; ++h)
-    for (int q = 0; q < 4; ++q) acc[4 * h + q] = sum[h][0][q];
+    for (int q = 0; q < 4; ++q) acc[4 * h + q] = sum[h][q];
 }
 
 template <bool Slope>
-[[VBI_AVX512]] void sweep_avx512(int n, int count, const HornerRow* rows, int members,
-                                 const double* const* d, const double* const* v,
-                                 const double* const* a, double* dots) {
-  constexpr int kTile = 4;
-  alignas(64) double g[kChunk];
+[[VBI_AVX512]] void sweep_one_avx512(int n, int count, const HornerRow* rows, const double* d,
+                                     const double* v, const double* a, double* dots) {
+  for (int r0 = 0; r0 < count; r0 += kSlots) {
+    const int rows_here = count - r0 < kSlots ? count - r0 : kSlots;
+    __m512d acc[kSlots][8];
+    for (int i = 0; i < rows_here; ++i)
+      for (auto& x : acc[i]) x = _mm512_setzero_pd();
+    for (int m0 = 0; m0 < n; m0 += kChunk) {
+      const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
+      for (int r = 0; r < rows_here; ++r)
+        fused_avx512<Slope>(n, m0, m1, rows[r0 + r], d, v, a, acc[r]);
+    }
+    for (int i = 0; i < rows_here; ++i) {
+      double* out = dots + 4 * (r0 + i);
+      for (int q = 0; q < 4; ++q) out[q] = hsum512(_mm512_add_pd(acc[i][q], acc[i][4 + q]));
+      if (!Slope) out[3] = 0.0;
+    }
+  }
+}
+
+// A lockstep group's members, at most kTileMembers at a time, are copied chunk by chunk into
+// one block X (member t's d, v and a at (3 t + 0, 1, 2) kStride, zeros past the last mode):
+// every row's pass then reads them from L1 through one base address. With a pointer per
+// member vector (fifteen for five members) the compiler ran out of registers and reloaded
+// them on every use, and the members were split into tiles of four and one, each forming U
+// again; the row sweep took 6.4-6.8 us per member and step against 5.3-5.5 now
+// (bench_roofline BM_RowSweep/5 and a standalone loop, side by side).
+constexpr int kTileMembers = 5;
+// Distance between two vectors of the copy: a chunk and a cache line, so that the fifteen
+// streams do not fall into the same two L1 sets.
+constexpr int kStride = kChunk + 8;
+
+// T members' four sums on the 8-mode block whose copy is at x, from U (w) and dU/ds (y).
+template <int T, bool Slope>
+[[VBI_AVX512, gnu::always_inline]] inline void add_members(__m512d (&s)[T][4], __m512d w, __m512d y,
+                                                           const double* x) {
+  for (int t = 0; t < T; ++t) {
+    const __m512d dd = _mm512_load_pd(x + (3 * t) * kStride);
+    s[t][0] = _mm512_fmadd_pd(w, dd, s[t][0]);
+    s[t][1] = _mm512_fmadd_pd(w, _mm512_load_pd(x + (3 * t + 1) * kStride), s[t][1]);
+    s[t][2] = _mm512_fmadd_pd(w, _mm512_load_pd(x + (3 * t + 2) * kStride), s[t][2]);
+    if constexpr (Slope) s[t][3] = _mm512_fmadd_pd(y, dd, s[t][3]);
+  }
+}
+
+// T members on one row over [m0, m1) (their copy at X): the 8-mode blocks that add into half
+// h of the lane sums (fused_avx512's halves), in mode order, so each member's sums are its
+// single run's bit for bit. Twenty sums, U, dU/ds and the coefficients fit the 32 vector
+// registers; U is formed once per block for all T.
+template <int T, bool Slope>
+[[VBI_AVX512, gnu::always_inline]] inline void group_half(int n, int m0, int m1, int h,
+                                                          const HornerRow& row, const double* X,
+                                                          __m512d* const* acc) {
+  const __m512d S = _mm512_set1_pd(row.s), S3 = _mm512_set1_pd(3.0 * row.s);
+  __m512d sum[T][4];
+  for (int t = 0; t < T; ++t)
+    for (int q = 0; q < 4; ++q) sum[t][q] = acc[t][4 * h + q];
+  constexpr auto kAll = static_cast<__mmask8>(0xFF);
+  __m512d w, y;
+  int m = m0;
+  for (; m + 16 <= m1; m += 16) {
+    const int o = m + 8 * h;
+    horner_block<Slope, true>(row, S, S3, o, kAll, w, y);
+    add_members<T, Slope>(sum, w, y, X + (o - m0));
+  }
+  // The rest (only in the last chunk: fewer than 16 modes) belongs to half 0.
+  if (h == 0)
+    for (; m < m1; m += 8) {
+      const __mmask8 k = lanes_below(m, n);
+      if (k == kAll)
+        horner_block<Slope, true>(row, S, S3, m, k, w, y);
+      else
+        horner_block<Slope, false>(row, S, S3, m, k, w, y);
+      add_members<T, Slope>(sum, w, y, X + (m - m0));
+    }
+  for (int t = 0; t < T; ++t)
+    for (int q = 0; q < 4; ++q) acc[t][4 * h + q] = sum[t][q];
+}
+
+// Every row for members j .. j + T - 1 over one chunk (their copy at X).
+template <int T, bool Slope>
+[[VBI_AVX512]] void group_rows(int n, int m0, int m1, int rows_here, const HornerRow* rows,
+                               int members, int j, const double* X, __m512d (*acc)[8]) {
+  for (int r = 0; r < rows_here; ++r) {
+    __m512d* A[T];
+    for (int t = 0; t < T; ++t) A[t] = acc[r * members + j + t];
+    group_half<T, Slope>(n, m0, m1, 0, rows[r], X, A);
+    group_half<T, Slope>(n, m0, m1, 1, rows[r], X, A);
+  }
+}
+
+// A lockstep group (members > 1): per chunk of modes and tile of members, the members'
+// vectors copied once, then swept by every row.
+template <bool Slope>
+[[VBI_AVX512]] void sweep_group_avx512(int n, int count, const HornerRow* rows, int members,
+                                       const double* const* d, const double* const* v,
+                                       const double* const* a, double* dots) {
+  alignas(64) double X[3 * kTileMembers * kStride];
+  const int tiles = (members + kTileMembers - 1) / kTileMembers;
   for (int r0 = 0; r0 < count; r0 += kSlots / members) {
     const int rows_here = count - r0 < kSlots / members ? count - r0 : kSlots / members;
     __m512d acc[kSlots][8];
@@ -350,32 +390,36 @@ template <bool Slope>
       for (auto& x : acc[i]) x = _mm512_setzero_pd();
     for (int m0 = 0; m0 < n; m0 += kChunk) {
       const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
-      for (int r = 0; r < rows_here; ++r) {
-        const HornerRow& row = rows[r0 + r];
-        if (members == 1) {
-          fused_avx512<Slope>(n, m0, m1, row, d[0], v[0], a[0], acc[r]);
-          continue;
-        }
-        horner_avx512(row, g, m0, m1, Slope);
-        for (int j = 0; j < members; j += kTile) {
-          const int tile = members - j < kTile ? members - j : kTile;
-          __m512d* A[4] = {acc[r * members + j], nullptr, nullptr, nullptr};
-          for (int t = 1; t < tile; ++t) A[t] = acc[r * members + j + t];
-          switch (tile) {
-            case 4:
-              tile_avx512<4, Slope>(n, m0, m1, row.u, g, d + j, v + j, a + j, A);
-              break;
-            case 3:
-              tile_avx512<3, Slope>(n, m0, m1, row.u, g, d + j, v + j, a + j, A);
-              break;
-            case 2:
-              tile_avx512<2, Slope>(n, m0, m1, row.u, g, d + j, v + j, a + j, A);
-              break;
-            default:
-              tile_avx512<1, Slope>(n, m0, m1, row.u, g, d + j, v + j, a + j, A);
-              break;
+      const int len = m1 - m0, padded = (len + 7) & ~7;
+      // Tiles as even as possible (six members: three and three).
+      for (int j = 0, i = 0; i < tiles; ++i) {
+        const int tile = (members - j) / (tiles - i);
+        for (int t = 0; t < tile; ++t) {
+          const double* src[3] = {d[j + t] + m0, v[j + t] + m0, a[j + t] + m0};
+          for (int q = 0; q < 3; ++q) {
+            double* dst = X + (3 * t + q) * kStride;
+            for (int e = 0; e < padded; e += 8)
+              _mm512_store_pd(dst + e, _mm512_maskz_loadu_pd(lanes_below(e, len), src[q] + e));
           }
         }
+        switch (tile) {
+          case 5:
+            group_rows<5, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
+            break;
+          case 4:
+            group_rows<4, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
+            break;
+          case 3:
+            group_rows<3, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
+            break;
+          case 2:
+            group_rows<2, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
+            break;
+          default:
+            group_rows<1, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
+            break;
+        }
+        j += tile;
       }
     }
     for (int i = 0; i < rows_here * members; ++i) {
@@ -393,9 +437,12 @@ void sweep(int n, int count, const HornerRow* rows, int members, const double* c
            const double* const* v, const double* const* a, double* dots, bool slope) {
 #ifdef VBI_X86_DISPATCH
   const core::SimdLevel level = core::simd_level();
+  if (level >= core::SimdLevel::avx512 && members == 1)
+    return slope ? sweep_one_avx512<true>(n, count, rows, d[0], v[0], a[0], dots)
+                 : sweep_one_avx512<false>(n, count, rows, d[0], v[0], a[0], dots);
   if (level >= core::SimdLevel::avx512)
-    return slope ? sweep_avx512<true>(n, count, rows, members, d, v, a, dots)
-                 : sweep_avx512<false>(n, count, rows, members, d, v, a, dots);
+    return slope ? sweep_group_avx512<true>(n, count, rows, members, d, v, a, dots)
+                 : sweep_group_avx512<false>(n, count, rows, members, d, v, a, dots);
   if (level >= core::SimdLevel::avx2)
     return slope ? sweep_avx2<true>(n, count, rows, members, d, v, a, dots)
                  : sweep_avx2<false>(n, count, rows, members, d, v, a, dots);

@@ -13,6 +13,11 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Eigen's heap blocks (every dynamic vector and matrix: the modal states, the rows at the
+# tyres) start on a 64-byte cache line, so that the AVX-512 kernels' 64-byte loads of them do
+# not straddle two lines; fixed-size objects keep Eigen's 16 bytes. Set for every target, as
+# all code sharing Eigen objects must agree on it.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 
 option(VBI_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VBI_BUILD_BENCH "Build the Google Benchmark programs" ON)

@@ -32,3 +32,16 @@ void station_extremes(int n, int rows, const float* Rt, long ldt, int cols, cons
                       long ldq, float* lo, float* hi, float* abs);
 
 }  // namespace vbi::simulation::kernels
+
+namespace vbi::simulation::kernels {
+
+/// out[3 p + 0, 1, 2] = R_p . d, R_p . v, R_p . a for the p < probes columns R_p of R
+/// (column-major, n rows, leading dimension ldr), in double precision: a probe's deflection,
+/// velocity and acceleration of one step in one pass over its row. Eigen's product for this
+/// shape (a few columns, compiled for SSE2) took 6.6 % of a warm default study's samples.
+/// The AVX-512F and AVX2 variants sum in eight and four lanes, the baseline in mode order, so
+/// the three differ by round-off.
+void probe_products(int n, int probes, const double* R, long ldr, const double* d, const double* v,
+                    const double* a, double* out);
+
+}  // namespace vbi::simulation::kernels

@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
 
+#include "envelope_kernels.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
 #include "vbi/coupling/full_bridge.h"
@@ -308,12 +310,19 @@ class MaximaObserver : public integration::StepObserver {
     w_.resize(rows_.cols());
     v_.resize(rows_.cols());
     a_.resize(rows_.cols());
+    wva_.resize(static_cast<std::size_t>(3 * rows_.cols()));
   }
   void on_step(const integration::StepState& s) override {
     const int nb = sys_.bridge_size();
-    w_.noalias() = rows_.transpose() * s.d.head(nb);
-    v_.noalias() = rows_.transpose() * s.v.head(nb);
-    a_.noalias() = rows_.transpose() * s.a.head(nb);
+    const auto probes = rows_.cols();
+    assert(rows_.rows() == nb);
+    kernels::probe_products(nb, static_cast<int>(probes), rows_.data(), rows_.outerStride(),
+                            s.d.data(), s.v.data(), s.a.data(), wva_.data());
+    for (Eigen::Index p = 0; p < probes; ++p) {
+      w_[p] = wva_[3 * p];
+      v_[p] = wva_[3 * p + 1];
+      a_[p] = wva_[3 * p + 2];
+    }
     last_step_ = s.step;
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const auto i = static_cast<Eigen::Index>(p);
@@ -349,6 +358,7 @@ class MaximaObserver : public integration::StepObserver {
   std::vector<VehicleOutcome>& vehicles_;
   const std::function<void(long)>& progress_;
   Eigen::VectorXd w_, v_, a_;
+  std::vector<double> wva_;  // the kernel's interleaved products
   long last_step_ = -1;
 };
 

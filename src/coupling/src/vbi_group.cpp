@@ -16,6 +16,10 @@ VbiGroup::VbiGroup(const fem::Model& model, const fem::Deck& deck,
   if (roads.empty()) throw Error("a lockstep group needs at least one member");
   for (const auto& road : roads)
     members_.push_back(std::make_unique<VbiSystem>(model, deck, bridge, vehicles, road));
+  const int nc = members_.front()->channels_.count();
+  factor_.lu.resize(nc, nc);
+  factor_.pivot.resize(static_cast<std::size_t>(nc));
+  factor_.active.reserve(static_cast<std::size_t>(nc));
   products_.reserve(roads.size());
   loads_.reserve(roads.size());
   free_.reserve(roads.size());
@@ -69,6 +73,7 @@ void VbiGroup::solve_accelerations(double t, const integration::StepCoefficients
   // G = U^T A^-1 U depends on the positions only: the leader's serves every member.
   lead.modal_influence(*dinv);
   const Matrix& U = lead.channels_.U();
+  ++epoch_;  // this step's active-set elimination is shared by the members that agree on it
   loads_.clear();
   free_.clear();
   out_.clear();
@@ -78,7 +83,7 @@ void VbiGroup::solve_accelerations(double t, const integration::StepCoefficients
     const Vector& dp = *d_pred[r];
     const Vector& vp = *v_pred[r];
     m.channel_kinematics(dp, vp, true);
-    m.contact_forces(t, c.beta_dt2, c.gamma_dt, dp, vp, lead.G_);
+    m.contact_forces(t, c.beta_dt2, c.gamma_dt, dp, vp, lead.G_, factor_, epoch_);
     m.vehicle_acceleration(*a[r]);
     loads_.push_back(m.wf_.data());
     free_.push_back(m.X_.col(2).data());

@@ -87,8 +87,9 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   for (int i = 0; i < nc; ++i) W_[i] = channels_.channel(i).preload;
   act_.assign(static_cast<std::size_t>(nc), 0);
   active_list_.reserve(static_cast<std::size_t>(nc));
-  S_.resize(nc, nc);
-  pivot_.resize(static_cast<std::size_t>(nc));
+  factor_.lu.resize(nc, nc);
+  factor_.pivot.resize(static_cast<std::size_t>(nc));
+  factor_.active.reserve(static_cast<std::size_t>(nc));
 }
 
 std::string VbiSystem::dof_name(int i) const {
@@ -215,29 +216,41 @@ void VbiSystem::prepare_step(double beta_dt2, double gamma_dt) {
   }
 }
 
-// Solves S F_A = rhs (na x na, in S_ and rhs_) by Gaussian elimination with partial
-// pivoting in place, leaving F_A in rhs_.
-void VbiSystem::solve_forces(int na) {
+void VbiSystem::factor_forces(ForceFactor& f, int na) {
+  auto& S = f.lu;
   for (int k = 0; k < na; ++k) {
     int p = k;
     for (int i = k + 1; i < na; ++i)
-      if (std::abs(S_(i, k)) > std::abs(S_(p, k))) p = i;
-    if (p != k) {
-      S_.row(k).head(na).swap(S_.row(p).head(na));
-      std::swap(rhs_[k], rhs_[p]);
-    }
-    const double pivot = S_(k, k);
+      if (std::abs(S(i, k)) > std::abs(S(p, k))) p = i;
+    f.pivot[static_cast<std::size_t>(k)] = p;
+    // Only the columns still to be eliminated move: each multiplier stays where it was used,
+    // so that substitute_forces replays the elimination step by step.
+    if (p != k) S.row(k).segment(k, na - k).swap(S.row(p).segment(k, na - k));
+    const double pivot = S(k, k);
     for (int i = k + 1; i < na; ++i) {
-      const double l = S_(i, k) / pivot;
+      const double l = S(i, k) / pivot;
+      S(i, k) = l;
       if (l == 0.0) continue;
-      for (int j = k + 1; j < na; ++j) S_(i, j) -= l * S_(k, j);
+      for (int j = k + 1; j < na; ++j) S(i, j) -= l * S(k, j);
+    }
+  }
+}
+
+void VbiSystem::substitute_forces(const ForceFactor& f, int na) {
+  const auto& S = f.lu;
+  for (int k = 0; k < na; ++k) {
+    const int p = f.pivot[static_cast<std::size_t>(k)];
+    if (p != k) std::swap(rhs_[k], rhs_[p]);
+    for (int i = k + 1; i < na; ++i) {
+      const double l = S(i, k);
+      if (l == 0.0) continue;
       rhs_[i] -= l * rhs_[k];
     }
   }
   for (int k = na; k-- > 0;) {
     double r = rhs_[k];
-    for (int j = k + 1; j < na; ++j) r -= S_(k, j) * rhs_[j];
-    rhs_[k] = r / S_(k, k);
+    for (int j = k + 1; j < na; ++j) r -= S(k, j) * rhs_[j];
+    rhs_[k] = r / S(k, k);
   }
 }
 
@@ -285,7 +298,7 @@ void VbiSystem::modal_influence(const Vector& dinv) {
 }
 
 void VbiSystem::contact_forces(double t, double beta_dt2, double gamma_dt, const Vector& dp,
-                               const Vector& vp, const Matrix& G) {
+                               const Vector& vp, const Matrix& G, ForceFactor& factor, long epoch) {
   const int nv = vehicle_dofs_, nc = channels_.count();
   const Matrix& B = channels_.B();
   if (nv > 0) {
@@ -316,19 +329,25 @@ void VbiSystem::contact_forces(double t, double beta_dt2, double gamma_dt, const
     }
     const int na = static_cast<int>(active_list_.size());
     if (na > 0) {
+      const bool reuse = factor.epoch == epoch && factor.active == active_list_;
       for (int p = 0; p < na; ++p) {
         const int i = active_list_[p];
         double r = f0_[i] + s_[i] * (Uab0_[i] - Bav0_[i]);
         for (int q = 0; q < na; ++q) {
           const int j = active_list_[q];
-          S_(p, q) = (p == q ? 1.0 : 0.0) + s_[i] * (G(i, j) + H(i, j));
+          if (!reuse) factor.lu(p, q) = (p == q ? 1.0 : 0.0) + s_[i] * (G(i, j) + H(i, j));
           r -= s_[i] * G(i, j) * W_[j];
         }
         for (int j = 0; j < nc; ++j)
           if (!act_[j]) r -= s_[i] * H(i, j) * F_[j];
         rhs_[p] = r;
       }
-      solve_forces(na);
+      if (!reuse) {
+        factor_forces(factor, na);
+        factor.epoch = epoch;
+        factor.active = active_list_;
+      }
+      substitute_forces(factor, na);
       for (int p = 0; p < na; ++p) F_[active_list_[p]] = rhs_[p];
     }
     for (int j = 0; j < nc; ++j) wf_[j] = act_[j] ? W_[j] + F_[j] : 0.0;
@@ -410,7 +429,7 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
     Uab0_.noalias() = U.transpose() * R_.col(0);
   }
   channel_kinematics(dp, vp, dinv != nullptr);
-  contact_forces(t, beta_dt2, gamma_dt, dp, vp, G_);
+  contact_forces(t, beta_dt2, gamma_dt, dp, vp, G_, factor_, ++epoch_);
 
   // a_b = a_b0 - A_b^-1 U wf, a_v = a_v0 + A_v^-1 B F.
   if (dinv) {

@@ -48,6 +48,10 @@ class VbiGroup : public integration::LockstepSystem {
   /// Per live member: its channel loads W + F, its a_b0 and its acceleration (sized once).
   std::vector<const double*> loads_, free_;
   std::vector<double*> out_;
+  /// The active-set elimination of the current step (VbiSystem::ForceFactor), made by the
+  /// first member that needs it and reused by those with the same active set.
+  VbiSystem::ForceFactor factor_;
+  long epoch_ = 0;  ///< solve_accelerations' calls
 };
 
 }  // namespace vbi::coupling

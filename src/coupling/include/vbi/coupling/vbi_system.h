@@ -86,12 +86,30 @@ class VbiSystem : public integration::SecondOrderSystem {
   /// Modal form: G = U^T A^-1 U from the cached products of the channels' coefficient
   /// vectors (recomputed only for channels that entered a new deck interval).
   void modal_influence(const Vector& inverse_diagonal);
-  void solve_forces(int na);
+  /// The active-set system S F_A = rhs of one step, eliminated: S = I + diag(s) (G + H) on
+  /// the active channels depends on the tyres' positions and the active set only, not on the
+  /// road, so a lockstep group's runs with the same active set share one elimination
+  /// (VbiGroup), and each run only substitutes its own right-hand side.
+  struct ForceFactor {
+    long epoch = -1;          ///< the solve it was made in (a group's step, a run's call)
+    std::vector<int> active;  ///< the active channels it is for
+    /// Top-left na x na: the multipliers below the diagonal (where they were used), the
+    /// eliminated rows on and above it; row-major, as the elimination works on rows.
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> lu;
+    std::vector<int> pivot;  ///< row swapped with row k at step k
+  };
+  /// Gaussian elimination with partial pivoting of the na x na system in f.lu.
+  static void factor_forces(ForceFactor& f, int na);
+  /// rhs_ = S^-1 rhs_ through f: the row operations of factor_forces in their order, so the
+  /// solution has the bits of eliminating S and rhs_ together.
+  void substitute_forces(const ForceFactor& f, int na);
   /// The step from the channel kinematics on: the vehicles' load-free accelerations, the
   /// contact forces and the active set (into F_, wf_, last_force_), with the channels'
-  /// influence G = U^T A_b^-1 U (this run's G_, or a lockstep group's shared one).
+  /// influence G = U^T A_b^-1 U (this run's G_, or a lockstep group's shared one). `factor`
+  /// (this run's own, or the group's) is reused when it was made in the same `epoch` for the
+  /// same active set, and made there otherwise.
   void contact_forces(double t, double beta_dt2, double gamma_dt, const Vector& dp,
-                      const Vector& vp, const Matrix& G);
+                      const Vector& vp, const Matrix& G, ForceFactor& factor, long epoch);
   /// a_v = a_v0 + A_v^-1 B F into the vehicle part of a.
   void vehicle_acceleration(Vector& a) const;
   friend class VbiGroup;  // drives the step's phases for several runs at once
@@ -128,10 +146,9 @@ class VbiSystem : public integration::SecondOrderSystem {
   Vector f0_, s_, W_, F_, last_force_;
   std::vector<char> act_;
   std::vector<int> active_list_;
-  /// Active-set system, top-left na x na used; row-major, as the elimination works on rows.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> S_;
+  ForceFactor factor_;  ///< a run's own (solve_acceleration)
+  long epoch_ = 0;      ///< solve_acceleration's calls
   Vector rhs_;
-  std::vector<int> pivot_;
 };
 
 }  // namespace vbi::coupling

@@ -1,7 +1,8 @@
-// The envelope's float kernel (src/simulation/src/envelope_kernels.h) against a double
-// reference, at station, step and mode counts that hit every tile edge and remainder. A
-// reordered float sum stays within a few ulp (2^-24) of the sum of the absolute values of its
-// terms (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., eq. 4.4).
+// The envelope's float kernel and the probes' double kernel (src/simulation/src/
+// envelope_kernels.h) against references in higher precision, at station, step and mode counts that
+// hit every tile edge and remainder. A reordered float sum stays within a few ulp (2^-24) of the
+// sum of the absolute values of its terms (Higham, Accuracy and Stability of Numerical Algorithms,
+// 2nd ed., eq. 4.4).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -115,6 +116,39 @@ TEST(EnvelopeKernels, StationExtremesFoldTheTileKernelsSums) {
           ASSERT_EQ(ab[k], 0.5f);
         }
       }
+}
+
+// The three products of each probe's row with a step's state, against long double sums, at
+// lengths below, at and between the 4-, 8- and 16-mode blocks and the study's 1,387 modes, for
+// one and several probes with a padded leading dimension. A reordered double sum stays within
+// a few ulp (2^-53) of the sum of the absolute values of its terms (Higham, eq. 4.4).
+TEST(EnvelopeKernels, ProbeProductsAreEachProbesDeflectionVelocityAndAcceleration) {
+  std::mt19937 g(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n : {1, 3, 4, 7, 8, 9, 15, 16, 17, 31, 33, 1387})
+    for (int probes : {1, 2, 3}) {
+      const long ldr = n + 5;
+      std::vector<double> R(static_cast<std::size_t>(ldr * probes)), d(n), v(n), a(n);
+      for (auto* x : {&R, &d, &v, &a})
+        for (double& e : *x) e = u(g);
+      std::vector<double> out(static_cast<std::size_t>(3 * probes), -7.0);
+      vbi::simulation::kernels::probe_products(n, probes, R.data(), ldr, d.data(), v.data(),
+                                               a.data(), out.data());
+      for (int p = 0; p < probes; ++p) {
+        const double* r = R.data() + p * ldr;
+        const std::vector<double>* vecs[3] = {&d, &v, &a};
+        for (int q = 0; q < 3; ++q) {
+          long double ref = 0, mag = 0;
+          for (int m = 0; m < n; ++m) {
+            ref += static_cast<long double>(r[m]) * (*vecs[q])[m];
+            mag += std::abs(static_cast<long double>(r[m]) * (*vecs[q])[m]);
+          }
+          ASSERT_NEAR(out[3 * p + q], static_cast<double>(ref),
+                      16 * 1.2e-16 * static_cast<double>(mag))
+              << n << " modes, probe " << p << ", quantity " << q;
+        }
+      }
+    }
 }
 
 }  // namespace

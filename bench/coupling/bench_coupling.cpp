@@ -21,6 +21,10 @@
 // After the value-form row sweep (src/coupling/src/horner_kernels.cpp), against 0b3fdff's
 // binary, three rounds: BM_StepsModal 19.7-19.8 (before) and 20.3-20.7 (after) us per step;
 // BM_StepsModalLockstep/5 15.1-15.4 and 12.3-12.6 us per realisation-step.
+// Session of 2026-12-17 (five alternating runs each, medians of BM_StepsModalLockstep/5, us
+// per realisation-step): the AVX-512 group row sweep 13.11 -> 11.83; Eigen's heap on 64-byte
+// lines 12.30 -> 10.87; one active-set elimination per group step 10.51 -> 10.14.
+// bench_roofline puts the row sweep at about 0.3 of the machine's multiply-add peak.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 

@@ -375,6 +375,13 @@ template <int T, bool Slope>
   }
 }
 
+// group_rows for tiles of 1 to kTileMembers members.
+template <bool Slope>
+constexpr void (*kGroupRows[kTileMembers])(int, int, int, int, const HornerRow*, int, int,
+                                           const double*, __m512d (*)[8]) = {
+    group_rows<1, Slope>, group_rows<2, Slope>, group_rows<3, Slope>, group_rows<4, Slope>,
+    group_rows<5, Slope>};
+
 // A lockstep group (members > 1): per chunk of modes and tile of members, the members'
 // vectors copied once, then swept by every row.
 template <bool Slope>
@@ -402,23 +409,7 @@ template <bool Slope>
               _mm512_store_pd(dst + e, _mm512_maskz_loadu_pd(lanes_below(e, len), src[q] + e));
           }
         }
-        switch (tile) {
-          case 5:
-            group_rows<5, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
-            break;
-          case 4:
-            group_rows<4, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
-            break;
-          case 3:
-            group_rows<3, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
-            break;
-          case 2:
-            group_rows<2, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
-            break;
-          default:
-            group_rows<1, Slope>(n, m0, m1, rows_here, rows + r0, members, j, X, acc);
-            break;
-        }
+        kGroupRows<Slope>[tile - 1](n, m0, m1, rows_here, rows + r0, members, j, X, acc);
         j += tile;
       }
     }

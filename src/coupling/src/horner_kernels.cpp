@@ -19,8 +19,8 @@
 //
 // On AVX-512 a lockstep group forms U in registers too, for up to five members at a time,
 // whose vectors are first copied chunk by chunk into one block (sweep_group_avx512; why at
-// kTileMembers). bench_roofline shows what bounds it: about a quarter of the machine's
-// multiply-add peak, the rest going to the loads of the members' vectors and coefficients.
+// kTileMembers). bench_roofline shows what bounds it: about 0.3 of the machine's multiply-add
+// peak, the rest going to the loads of the members' vectors and coefficients.
 #include <cstddef>
 
 #include "modal_kernels.h"
@@ -252,6 +252,16 @@ template <bool Slope, bool Full>
   if constexpr (Slope) s[3] = _mm512_fmadd_pd(y, dd, s[3]);
 }
 
+// The four dots of each of `sums` (row, member) pairs from their two halves' lane sums.
+template <bool Slope>
+[[VBI_AVX512]] void store_dots(const __m512d (*acc)[8], int sums, double* dots) {
+  for (int i = 0; i < sums; ++i) {
+    double* out = dots + 4 * i;
+    for (int q = 0; q < 4; ++q) out[q] = hsum512(_mm512_add_pd(acc[i][q], acc[i][4 + q]));
+    if (!Slope) out[3] = 0.0;
+  }
+}
+
 // One member (a single run) over [m0, m1): U formed in registers and dotted in the same
 // pass; the first half of each 16-mode block (and the last chunk's rest of fewer than 16
 // modes, masked) into acc[q], the second half into acc[4 + q]. The group path adds the same
@@ -296,11 +306,7 @@ template <bool Slope>
       for (int r = 0; r < rows_here; ++r)
         fused_avx512<Slope>(n, m0, m1, rows[r0 + r], d, v, a, acc[r]);
     }
-    for (int i = 0; i < rows_here; ++i) {
-      double* out = dots + 4 * (r0 + i);
-      for (int q = 0; q < 4; ++q) out[q] = hsum512(_mm512_add_pd(acc[i][q], acc[i][4 + q]));
-      if (!Slope) out[3] = 0.0;
-    }
+    store_dots<Slope>(acc, rows_here, dots + 4 * r0);
   }
 }
 
@@ -309,8 +315,9 @@ template <bool Slope>
 // every row's pass then reads them from L1 through one base address. With a pointer per
 // member vector (fifteen for five members) the compiler ran out of registers and reloaded
 // them on every use, and the members were split into tiles of four and one, each forming U
-// again; the row sweep took 6.4-6.8 us per member and step against 5.3-5.5 now
-// (bench_roofline BM_RowSweep/5 and a standalone loop, side by side).
+// again. A standalone loop at the study's sizes, old and new side by side: 6.4-6.8 us per
+// member and step before, 5.3-5.5 now (bench_roofline BM_RowSweep/5: 7.3 before, 5.4 now, in
+// two sittings).
 constexpr int kTileMembers = 5;
 // Distance between two vectors of the copy: a chunk and a cache line, so that the fifteen
 // streams do not fall into the same two L1 sets.
@@ -413,11 +420,7 @@ template <bool Slope>
         j += tile;
       }
     }
-    for (int i = 0; i < rows_here * members; ++i) {
-      double* out = dots + 4 * (r0 * members + i);
-      for (int q = 0; q < 4; ++q) out[q] = hsum512(_mm512_add_pd(acc[i][q], acc[i][4 + q]));
-      if (!Slope) out[3] = 0.0;
-    }
+    store_dots<Slope>(acc, rows_here * members, dots + 4 * r0 * members);
   }
 }
 

@@ -16,10 +16,7 @@ VbiGroup::VbiGroup(const fem::Model& model, const fem::Deck& deck,
   if (roads.empty()) throw Error("a lockstep group needs at least one member");
   for (const auto& road : roads)
     members_.push_back(std::make_unique<VbiSystem>(model, deck, bridge, vehicles, road));
-  const int nc = members_.front()->channels_.count();
-  factor_.lu.resize(nc, nc);
-  factor_.pivot.resize(static_cast<std::size_t>(nc));
-  factor_.active.reserve(static_cast<std::size_t>(nc));
+  factor_.size_for(members_.front()->channels_.count());
   products_.reserve(roads.size());
   loads_.reserve(roads.size());
   free_.reserve(roads.size());

@@ -87,9 +87,7 @@ VbiSystem::VbiSystem(const fem::Model& model, const fem::Deck& deck,
   for (int i = 0; i < nc; ++i) W_[i] = channels_.channel(i).preload;
   act_.assign(static_cast<std::size_t>(nc), 0);
   active_list_.reserve(static_cast<std::size_t>(nc));
-  factor_.lu.resize(nc, nc);
-  factor_.pivot.resize(static_cast<std::size_t>(nc));
-  factor_.active.reserve(static_cast<std::size_t>(nc));
+  factor_.size_for(nc);
 }
 
 std::string VbiSystem::dof_name(int i) const {
@@ -214,6 +212,12 @@ void VbiSystem::prepare_step(double beta_dt2, double gamma_dt) {
     factors_.Z = Matrix::Zero(0, nc);
     factors_.H = Matrix::Zero(nc, nc);
   }
+}
+
+void VbiSystem::ForceFactor::size_for(int channels) {
+  lu.resize(channels, channels);
+  pivot.resize(static_cast<std::size_t>(channels));
+  active.reserve(static_cast<std::size_t>(channels));
 }
 
 void VbiSystem::factor_forces(ForceFactor& f, int na) {

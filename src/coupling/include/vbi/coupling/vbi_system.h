@@ -97,6 +97,8 @@ class VbiSystem : public integration::SecondOrderSystem {
     /// eliminated rows on and above it; row-major, as the elimination works on rows.
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> lu;
     std::vector<int> pivot;  ///< row swapped with row k at step k
+    /// Room for `channels` channels, so that no step allocates.
+    void size_for(int channels);
   };
   /// Gaussian elimination with partial pivoting of the na x na system in f.lu.
   static void factor_forces(ForceFactor& f, int na);

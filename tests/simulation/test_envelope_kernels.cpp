@@ -131,9 +131,11 @@ TEST(EnvelopeKernels, ProbeProductsAreEachProbesDeflectionVelocityAndAcceleratio
       std::vector<double> R(static_cast<std::size_t>(ldr * probes)), d(n), v(n), a(n);
       for (auto* x : {&R, &d, &v, &a})
         for (double& e : *x) e = u(g);
-      std::vector<double> out(static_cast<std::size_t>(3 * probes), -7.0);
+      std::vector<double> out[3];
+      for (auto& o : out) o.assign(static_cast<std::size_t>(probes), -7.0);
       vbi::simulation::kernels::probe_products(n, probes, R.data(), ldr, d.data(), v.data(),
-                                               a.data(), out.data());
+                                               a.data(), out[0].data(), out[1].data(),
+                                               out[2].data());
       for (int p = 0; p < probes; ++p) {
         const double* r = R.data() + p * ldr;
         const std::vector<double>* vecs[3] = {&d, &v, &a};
@@ -143,8 +145,7 @@ TEST(EnvelopeKernels, ProbeProductsAreEachProbesDeflectionVelocityAndAcceleratio
             ref += static_cast<long double>(r[m]) * (*vecs[q])[m];
             mag += std::abs(static_cast<long double>(r[m]) * (*vecs[q])[m]);
           }
-          ASSERT_NEAR(out[3 * p + q], static_cast<double>(ref),
-                      16 * 1.2e-16 * static_cast<double>(mag))
+          ASSERT_NEAR(out[q][p], static_cast<double>(ref), 16 * 1.2e-16 * static_cast<double>(mag))
               << n << " modes, probe " << p << ", quantity " << q;
         }
       }

@@ -177,6 +177,90 @@ void extremes_scalar(int n, int rows, const float* Rt, long ldt, int cols, const
 
 int level() { return static_cast<int>(core::simd_level()); }
 
+void probe_products_default(int n, int probes, const double* R, long ldr, const double* d,
+                            const double* v, const double* a, double* wd, double* wv, double* wa) {
+  for (int p = 0; p < probes; ++p) {
+    const double* r = R + p * ldr;
+    double sd = 0.0, sv = 0.0, sa = 0.0;
+    for (int m = 0; m < n; ++m) {
+      sd += r[m] * d[m];
+      sv += r[m] * v[m];
+      sa += r[m] * a[m];
+    }
+    wd[p] = sd, wv[p] = sv, wa[p] = sa;
+  }
+}
+
+#ifdef VBI_X86_DISPATCH
+[[gnu::target("avx512f,avx2,fma")]] void probe_products_avx512(int n, int probes, const double* R,
+                                                               long ldr, const double* d,
+                                                               const double* v, const double* a,
+                                                               double* wd, double* wv, double* wa) {
+  for (int p = 0; p < probes; ++p) {
+    const double* r = R + p * ldr;
+    // Two sums per quantity, so that consecutive blocks do not wait on one another.
+    __m512d s[2][3];
+    for (auto& h : s)
+      for (auto& x : h) x = _mm512_setzero_pd();
+    int m = 0;
+    for (; m + 16 <= n; m += 16)
+      for (int h = 0; h < 2; ++h) {
+        const int o = m + 8 * h;
+        const __m512d x = _mm512_loadu_pd(r + o);
+        s[h][0] = _mm512_fmadd_pd(x, _mm512_loadu_pd(d + o), s[h][0]);
+        s[h][1] = _mm512_fmadd_pd(x, _mm512_loadu_pd(v + o), s[h][1]);
+        s[h][2] = _mm512_fmadd_pd(x, _mm512_loadu_pd(a + o), s[h][2]);
+      }
+    for (; m < n; m += 8) {
+      const auto k = static_cast<__mmask8>(m + 8 <= n ? 0xFF : (1u << (n - m)) - 1u);
+      const __m512d x = _mm512_maskz_loadu_pd(k, r + m);
+      s[0][0] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, d + m), s[0][0]);
+      s[0][1] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v + m), s[0][1]);
+      s[0][2] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a + m), s[0][2]);
+    }
+    double* const out[3] = {wd, wv, wa};
+    for (int q = 0; q < 3; ++q) {
+      alignas(64) double t[8];
+      _mm512_store_pd(t, _mm512_add_pd(s[0][q], s[1][q]));
+      out[q][p] = ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
+    }
+  }
+}
+
+[[gnu::target("avx2,fma")]] void probe_products_avx2(int n, int probes, const double* R, long ldr,
+                                                     const double* d, const double* v,
+                                                     const double* a, double* wd, double* wv,
+                                                     double* wa) {
+  for (int p = 0; p < probes; ++p) {
+    const double* r = R + p * ldr;
+    __m256d s[2][3];
+    for (auto& h : s)
+      for (auto& x : h) x = _mm256_setzero_pd();
+    int m = 0;
+    for (; m + 8 <= n; m += 8)
+      for (int h = 0; h < 2; ++h) {
+        const int o = m + 4 * h;
+        const __m256d x = _mm256_loadu_pd(r + o);
+        s[h][0] = _mm256_fmadd_pd(x, _mm256_loadu_pd(d + o), s[h][0]);
+        s[h][1] = _mm256_fmadd_pd(x, _mm256_loadu_pd(v + o), s[h][1]);
+        s[h][2] = _mm256_fmadd_pd(x, _mm256_loadu_pd(a + o), s[h][2]);
+      }
+    double tail[3] = {0.0, 0.0, 0.0};
+    for (; m < n; ++m) {
+      tail[0] = __builtin_fma(r[m], d[m], tail[0]);
+      tail[1] = __builtin_fma(r[m], v[m], tail[1]);
+      tail[2] = __builtin_fma(r[m], a[m], tail[2]);
+    }
+    double* const out[3] = {wd, wv, wa};
+    for (int q = 0; q < 3; ++q) {
+      alignas(32) double t[4];
+      _mm256_store_pd(t, _mm256_add_pd(s[0][q], s[1][q]));
+      out[q][p] = ((t[0] + t[2]) + (t[1] + t[3])) + tail[q];
+    }
+  }
+}
+#endif
+
 }  // namespace
 
 void rows_dot_columns(int n, int rows, const float* R, long ldr, int cols, const float* Q, long ldq,
@@ -221,98 +305,13 @@ void station_extremes(int n, int rows, const float* Rt, long ldt, int cols, cons
   extremes_scalar(n, rows, Rt, ldt, cols, Q, ldq, lo, hi, abs);
 }
 
-namespace {
-
-void probe_products_default(int n, int probes, const double* R, long ldr, const double* d,
-                            const double* v, const double* a, double* out) {
-  for (int p = 0; p < probes; ++p) {
-    const double* r = R + p * ldr;
-    double sd = 0.0, sv = 0.0, sa = 0.0;
-    for (int m = 0; m < n; ++m) {
-      sd += r[m] * d[m];
-      sv += r[m] * v[m];
-      sa += r[m] * a[m];
-    }
-    out[3 * p] = sd, out[3 * p + 1] = sv, out[3 * p + 2] = sa;
-  }
-}
-
-#ifdef VBI_X86_DISPATCH
-[[gnu::target("avx512f,avx2,fma")]] void probe_products_avx512(int n, int probes, const double* R,
-                                                               long ldr, const double* d,
-                                                               const double* v, const double* a,
-                                                               double* out) {
-  for (int p = 0; p < probes; ++p) {
-    const double* r = R + p * ldr;
-    // Two sums per quantity, so that consecutive blocks do not wait on one another.
-    __m512d s[2][3];
-    for (auto& h : s)
-      for (auto& x : h) x = _mm512_setzero_pd();
-    int m = 0;
-    for (; m + 16 <= n; m += 16)
-      for (int h = 0; h < 2; ++h) {
-        const int o = m + 8 * h;
-        const __m512d x = _mm512_loadu_pd(r + o);
-        s[h][0] = _mm512_fmadd_pd(x, _mm512_loadu_pd(d + o), s[h][0]);
-        s[h][1] = _mm512_fmadd_pd(x, _mm512_loadu_pd(v + o), s[h][1]);
-        s[h][2] = _mm512_fmadd_pd(x, _mm512_loadu_pd(a + o), s[h][2]);
-      }
-    for (; m < n; m += 8) {
-      const auto k = static_cast<__mmask8>(m + 8 <= n ? 0xFF : (1u << (n - m)) - 1u);
-      const __m512d x = _mm512_maskz_loadu_pd(k, r + m);
-      s[0][0] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, d + m), s[0][0]);
-      s[0][1] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, v + m), s[0][1]);
-      s[0][2] = _mm512_fmadd_pd(x, _mm512_maskz_loadu_pd(k, a + m), s[0][2]);
-    }
-    for (int q = 0; q < 3; ++q) {
-      alignas(64) double t[8];
-      _mm512_store_pd(t, _mm512_add_pd(s[0][q], s[1][q]));
-      out[3 * p + q] = ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
-    }
-  }
-}
-
-[[gnu::target("avx2,fma")]] void probe_products_avx2(int n, int probes, const double* R, long ldr,
-                                                     const double* d, const double* v,
-                                                     const double* a, double* out) {
-  for (int p = 0; p < probes; ++p) {
-    const double* r = R + p * ldr;
-    __m256d s[2][3];
-    for (auto& h : s)
-      for (auto& x : h) x = _mm256_setzero_pd();
-    int m = 0;
-    for (; m + 8 <= n; m += 8)
-      for (int h = 0; h < 2; ++h) {
-        const int o = m + 4 * h;
-        const __m256d x = _mm256_loadu_pd(r + o);
-        s[h][0] = _mm256_fmadd_pd(x, _mm256_loadu_pd(d + o), s[h][0]);
-        s[h][1] = _mm256_fmadd_pd(x, _mm256_loadu_pd(v + o), s[h][1]);
-        s[h][2] = _mm256_fmadd_pd(x, _mm256_loadu_pd(a + o), s[h][2]);
-      }
-    double tail[3] = {0.0, 0.0, 0.0};
-    for (; m < n; ++m) {
-      tail[0] = __builtin_fma(r[m], d[m], tail[0]);
-      tail[1] = __builtin_fma(r[m], v[m], tail[1]);
-      tail[2] = __builtin_fma(r[m], a[m], tail[2]);
-    }
-    for (int q = 0; q < 3; ++q) {
-      alignas(32) double t[4];
-      _mm256_store_pd(t, _mm256_add_pd(s[0][q], s[1][q]));
-      out[3 * p + q] = ((t[0] + t[2]) + (t[1] + t[3])) + tail[q];
-    }
-  }
-}
-#endif
-
-}  // namespace
-
 void probe_products(int n, int probes, const double* R, long ldr, const double* d, const double* v,
-                    const double* a, double* out) {
+                    const double* a, double* wd, double* wv, double* wa) {
 #ifdef VBI_X86_DISPATCH
-  if (level() == 2) return probe_products_avx512(n, probes, R, ldr, d, v, a, out);
-  if (level() == 1) return probe_products_avx2(n, probes, R, ldr, d, v, a, out);
+  if (level() == 2) return probe_products_avx512(n, probes, R, ldr, d, v, a, wd, wv, wa);
+  if (level() == 1) return probe_products_avx2(n, probes, R, ldr, d, v, a, wd, wv, wa);
 #endif
-  probe_products_default(n, probes, R, ldr, d, v, a, out);
+  probe_products_default(n, probes, R, ldr, d, v, a, wd, wv, wa);
 }
 
 }  // namespace vbi::simulation::kernels

@@ -1,10 +1,11 @@
 #pragma once
-// The envelope's one hot loop: the deck line's station rows against a block of buffered
+// The envelope's hot loop: the deck line's station rows against a block of buffered
 // states, in single precision (as DeckLine stores them), compiled for AVX-512F, for
 // AVX2+FMA and for baseline x86-64, chosen once at run time by the CPU's features. Eigen's
 // own product is compiled for the baseline only (SSE2: four floats, no FMA), so it ran at a
 // quarter of the machine's width. Summation order differs between the variants and from
-// Eigen's, by float round-off only.
+// Eigen's, by float round-off only. Beside it, the probes' products with every step's state
+// (probe_products), in double precision, with the same three variants.
 namespace vbi::simulation::kernels {
 
 /// out[j ldo + i] = sum_{m < n} R[i ldr + m] Q[j ldq + m] for i < rows, j < cols (R and Q
@@ -31,17 +32,13 @@ bool stations_kernel_applies(int n);
 void station_extremes(int n, int rows, const float* Rt, long ldt, int cols, const float* Q,
                       long ldq, float* lo, float* hi, float* abs);
 
-}  // namespace vbi::simulation::kernels
-
-namespace vbi::simulation::kernels {
-
-/// out[3 p + 0, 1, 2] = R_p . d, R_p . v, R_p . a for the p < probes columns R_p of R
+/// wd[p], wv[p], wa[p] = R_p . d, R_p . v, R_p . a for the p < probes columns R_p of R
 /// (column-major, n rows, leading dimension ldr), in double precision: a probe's deflection,
 /// velocity and acceleration of one step in one pass over its row. Eigen's product for this
 /// shape (a few columns, compiled for SSE2) took 6.6 % of a warm default study's samples.
 /// The AVX-512F and AVX2 variants sum in eight and four lanes, the baseline in mode order, so
 /// the three differ by round-off.
 void probe_products(int n, int probes, const double* R, long ldr, const double* d, const double* v,
-                    const double* a, double* out);
+                    const double* a, double* wd, double* wv, double* wa);
 
 }  // namespace vbi::simulation::kernels

@@ -310,19 +310,13 @@ class MaximaObserver : public integration::StepObserver {
     w_.resize(rows_.cols());
     v_.resize(rows_.cols());
     a_.resize(rows_.cols());
-    wva_.resize(static_cast<std::size_t>(3 * rows_.cols()));
   }
   void on_step(const integration::StepState& s) override {
     const int nb = sys_.bridge_size();
     const auto probes = rows_.cols();
     assert(rows_.rows() == nb);
     kernels::probe_products(nb, static_cast<int>(probes), rows_.data(), rows_.outerStride(),
-                            s.d.data(), s.v.data(), s.a.data(), wva_.data());
-    for (Eigen::Index p = 0; p < probes; ++p) {
-      w_[p] = wva_[3 * p];
-      v_[p] = wva_[3 * p + 1];
-      a_[p] = wva_[3 * p + 2];
-    }
+                            s.d.data(), s.v.data(), s.a.data(), w_.data(), v_.data(), a_.data());
     last_step_ = s.step;
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const auto i = static_cast<Eigen::Index>(p);
@@ -358,7 +352,6 @@ class MaximaObserver : public integration::StepObserver {
   std::vector<VehicleOutcome>& vehicles_;
   const std::function<void(long)>& progress_;
   Eigen::VectorXd w_, v_, a_;
-  std::vector<double> wva_;  // the kernel's interleaved products
   long last_step_ = -1;
 };
 

@@ -25,6 +25,9 @@
 // per realisation-step): the AVX-512 group row sweep 13.11 -> 11.83; Eigen's heap on 64-byte
 // lines 12.30 -> 10.87; one active-set elimination per group step 10.51 -> 10.14.
 // bench_roofline puts the row sweep at about 0.3 of the machine's multiply-add peak.
+// Session of 2026-12-17, later (three alternating runs, medians of BM_StepsModalLockstep/5):
+// 9.99 before; the members laid out for the sweep by the a0 pass and U's columns on 64-byte
+// lines 9.68; all twelve rows in one sweep (64 slots, chunks of 128 modes) 9.58.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 

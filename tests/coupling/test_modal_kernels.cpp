@@ -5,6 +5,7 @@
 // Accuracy and Stability of Numerical Algorithms, 2nd ed., eq. 4.4).
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -172,7 +173,7 @@ TEST(ModalKernels, SharedHornerDotsEqualEachMembersOwnSweepBitForBit) {
   std::mt19937 g(11);
   for (int n : {1, 16, 21, 256, 257, 1387})
     for (int count : {1, 7, 16})
-      for (int members : {1, 2, 3, 4, 5, 6, 10, 33}) {
+      for (int members : {1, 2, 3, 4, 5, 6, 10, 33, 65}) {
         std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
         for (auto& x : c) x = random_vector(g, n);
         const Members mv(g, n, members);
@@ -332,5 +333,82 @@ TEST(ModalKernels, HornerDotsManyEqualsTheRowByRowSweepBitForBit) {
                                           std::fabs(c[4 * r + 2][m]) + std::fabs(c[4 * r + 3][m]));
       }
       EXPECT_NEAR(dots2[4 * r + 1], (double)ref, kUlps * (double)mag) << n << " " << count;
+    }
+}
+
+// The pass that forms each member's a0 and lays d, v, a0 out for the group sweep: a0 must be
+// load_free_acceleration's bit for bit (a group member's run is its single run's), the layout
+// the documented one with zeros past the last mode (the sweep's last block reads them).
+TEST(ModalKernels, LoadFreeBlocksGiveEachMembersA0AndTheInterleavedLayout) {
+  std::mt19937 g(17);
+  for (int n : kLengths)
+    for (int members = 2; members <= kMaxBlockMembers; ++members) {
+      const auto dinv = random_vector(g, n), c = random_vector(g, n), k = random_vector(g, n);
+      const Members mv(g, n, members);
+      std::vector<std::vector<double>> a0(static_cast<std::size_t>(members),
+                                          std::vector<double>(static_cast<std::size_t>(n), 7.0));
+      std::vector<double*> a0p;
+      for (auto& x : a0) a0p.push_back(x.data());
+      Eigen::VectorXd X = Eigen::VectorXd::Constant(member_blocks_size(n, members), 9.0);
+      load_free_blocks(n, dinv.data(), c.data(), k.data(), members, mv.dp.data(), mv.vp.data(),
+                       a0p.data(), X.data());
+      for (int t = 0; t < members; ++t) {
+        std::vector<double> own(static_cast<std::size_t>(n));
+        load_free_acceleration(n, dinv.data(), c.data(), k.data(), mv.d[t].data(), mv.v[t].data(),
+                               own.data());
+        ASSERT_EQ(own, a0[t]) << "n = " << n << ", members " << members << ", member " << t;
+        if (!member_blocks_apply(members)) continue;  // only the AVX-512 sweep reads X
+        for (int m = 0; m < (n + 7) / 8 * 8; ++m) {
+          const bool in = m < n;
+          const auto um = static_cast<std::size_t>(m);
+          for (int q = 0; q < 3; ++q) {
+            const double want = !in ? 0.0 : q == 0 ? mv.d[t][um] : q == 1 ? mv.v[t][um] : own[um];
+            ASSERT_EQ(want, X[(3 * members * (m / 8) + 3 * t + q) * 8 + m % 8])
+                << "n = " << n << ", members " << members << ", member " << t << ", mode " << m
+                << ", quantity " << q;
+          }
+        }
+      }
+    }
+}
+
+// The group sweep reading the members from that layout gives what it gives from their vectors.
+TEST(ModalKernels, SharedHornerDotsFromTheInterleavedLayoutAreThoseFromTheVectors) {
+  std::mt19937 g(19);
+  for (int n : {1, 16, 21, 127, 128, 129, 1387})
+    for (int members = 2; members <= kMaxBlockMembers; ++members) {
+      const int count = 12;
+      std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
+      for (auto& x : c) x = random_vector(g, n);
+      const Members mv(g, n, members);
+      Eigen::VectorXd X = Eigen::VectorXd::Zero(member_blocks_size(n, members));
+      for (int t = 0; t < members; ++t)
+        for (int m = 0; m < n; ++m) {
+          const auto um = static_cast<std::size_t>(m);
+          const long at = (3L * members * (m / 8) + 3 * t) * 8 + m % 8;
+          X[at] = mv.d[t][um];
+          X[at + 8] = mv.v[t][um];
+          X[at + 16] = mv.a[t][um];
+        }
+      std::vector<double> u1(static_cast<std::size_t>(n) * count), u2 = u1;
+      std::vector<HornerRow> r1, r2;
+      for (int r = 0; r < count; ++r) {
+        const HornerRow row{
+            {c[4 * r].data(), c[4 * r + 1].data(), c[4 * r + 2].data(), c[4 * r + 3].data()},
+            (r + 0.5) / count,
+            u1.data() + static_cast<std::size_t>(n) * r,
+            nullptr};
+        r1.push_back(row);
+        r2.push_back(row);
+        r2.back().u = u2.data() + static_cast<std::size_t>(n) * r;
+      }
+      const auto nd = 4 * static_cast<std::size_t>(count * members);
+      std::vector<double> from_vectors(nd), from_blocks(nd);
+      horner_dots_shared(n, count, r1.data(), members, mv.dp.data(), mv.vp.data(), mv.ap.data(),
+                         from_vectors.data());
+      horner_dots_shared(n, count, r2.data(), members, mv.dp.data(), mv.vp.data(), mv.ap.data(),
+                         from_blocks.data(), true, X.data());
+      ASSERT_EQ(from_vectors, from_blocks) << "n = " << n << ", members " << members;
+      ASSERT_EQ(u1, u2) << "n = " << n << ", members " << members;
     }
 }

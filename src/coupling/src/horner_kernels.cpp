@@ -18,9 +18,11 @@
 // registers) pays 3-5 % more than before: 20.3-20.7 against 19.7-19.8 us.
 //
 // On AVX-512 a lockstep group forms U in registers too, for up to five members at a time,
-// whose vectors are first copied chunk by chunk into one block (sweep_group_avx512; why at
-// kTileMembers). bench_roofline shows what bounds it: about 0.3 of the machine's multiply-add
-// peak, the rest going to the loads of the members' vectors and coefficients.
+// whose vectors it reads interleaved in one block (sweep_group_avx512; why at kTileMembers):
+// laid out by the caller in the pass that forms a0 (VbiGroup, kernels::load_free_blocks), or
+// else copied here chunk by chunk. bench_roofline shows what bounds it: about 0.3 of the
+// machine's multiply-add peak, the rest going to the loads of the members' vectors and
+// coefficients.
 #include <cstddef>
 
 #include "modal_kernels.h"
@@ -35,12 +37,16 @@ namespace vbi::coupling::kernels {
 
 namespace {
 
-// Modes per chunk: one chunk of every member's d, v and a (6 KB per member) and of the rows'
+// Modes per chunk: one chunk of every member's d, v and a (3 KB per member) and of the rows'
 // coefficients is swept for all rows before the next, so the members' vectors are read from
-// L1/L2 rather than from further out once per row.
-constexpr int kChunk = 256;
-// (row, member) pairs whose running sums are kept (on the stack) through a whole sweep.
-constexpr int kSlots = 32;
+// L1 rather than from further out once per row.
+constexpr int kChunk = 128;
+// (row, member) pairs whose running sums are kept (on the stack) through a whole sweep: the
+// twelve channels of the study's truck for a group of five in one sweep, so every chunk of the
+// members' vectors comes into L1 once per step, not once per six rows. A standalone loop at
+// the study's sizes (1,387 modes, 12 rows, 5 members), side by side: 5.26 us per member and
+// step with 32 slots and chunks of 256, 4.45 with 64 slots, 4.25 with 64 and chunks of 128.
+constexpr int kSlots = 64;
 
 // Horner's rule for U and dU/ds at s over [from, to).
 [[gnu::always_inline]] inline void rows_at(const HornerRow& row, double* g, int from, int to,
@@ -310,40 +316,42 @@ template <bool Slope>
   }
 }
 
-// A lockstep group's members, at most kTileMembers at a time, are copied chunk by chunk into
-// one block X (member t's d, v and a at (3 t + 0, 1, 2) kStride, zeros past the last mode):
-// every row's pass then reads them from L1 through one base address. With a pointer per
-// member vector (fifteen for five members) the compiler ran out of registers and reloaded
-// them on every use, and the members were split into tiles of four and one, each forming U
-// again. A standalone loop at the study's sizes, old and new side by side: 6.4-6.8 us per
-// member and step before, 5.3-5.5 now (bench_roofline BM_RowSweep/5: 7.3 before, 5.4 now, in
-// two sittings).
+// A lockstep group's members, at most kTileMembers at a time, are read through one base
+// address in the interleaved layout of kernels::MemberBlocks (per 8-mode block, each member's
+// d, v and a side by side): every row's pass then reads them as one stream, from L1 after the
+// chunk's first row. With a pointer per member vector (fifteen for five members) the compiler
+// ran out of registers and reloaded them on every use, and the members were split into tiles
+// of four and one, each forming U again. A standalone loop at the study's sizes, old and new
+// side by side: 6.4-6.8 us per member and step before, 5.3-5.5 with the members copied chunk by
+// chunk into one block (bench_roofline BM_RowSweep/5: 7.3 before, 5.4 then, in two sittings).
+// When the caller has laid the members out that way already (VbiGroup does it in the pass
+// that forms a0), the copy is skipped.
 constexpr int kTileMembers = 5;
-// Distance between two vectors of the copy: a chunk and a cache line, so that the fifteen
-// streams do not fall into the same two L1 sets.
-constexpr int kStride = kChunk + 8;
+static_assert(kTileMembers == kMaxBlockMembers);
 
-// T members' four sums on the 8-mode block whose copy is at x, from U (w) and dU/ds (y).
+// T members' four sums on the 8-mode block whose interleaved values start at x, from U (w)
+// and dU/ds (y).
 template <int T, bool Slope>
 [[VBI_AVX512, gnu::always_inline]] inline void add_members(__m512d (&s)[T][4], __m512d w, __m512d y,
                                                            const double* x) {
   for (int t = 0; t < T; ++t) {
-    const __m512d dd = _mm512_load_pd(x + (3 * t) * kStride);
+    const __m512d dd = _mm512_load_pd(x + (3 * t) * 8);
     s[t][0] = _mm512_fmadd_pd(w, dd, s[t][0]);
-    s[t][1] = _mm512_fmadd_pd(w, _mm512_load_pd(x + (3 * t + 1) * kStride), s[t][1]);
-    s[t][2] = _mm512_fmadd_pd(w, _mm512_load_pd(x + (3 * t + 2) * kStride), s[t][2]);
+    s[t][1] = _mm512_fmadd_pd(w, _mm512_load_pd(x + (3 * t + 1) * 8), s[t][1]);
+    s[t][2] = _mm512_fmadd_pd(w, _mm512_load_pd(x + (3 * t + 2) * 8), s[t][2]);
     if constexpr (Slope) s[t][3] = _mm512_fmadd_pd(y, dd, s[t][3]);
   }
 }
 
-// T members on one row over [m0, m1) (their copy at X): the 8-mode blocks that add into half
-// h of the lane sums (fused_avx512's halves), in mode order, so each member's sums are its
-// single run's bit for bit. Twenty sums, U, dU/ds and the coefficients fit the 32 vector
-// registers; U is formed once per block for all T.
+// T members on one row over [m0, m1) (their interleaved blocks from X, the block of mode m0):
+// the 8-mode blocks that add into half h of the lane sums (fused_avx512's halves), in mode
+// order, so each member's sums are its single run's bit for bit. Twenty sums, U, dU/ds and the
+// coefficients fit the 32 vector registers; U is formed once per block for all T.
 template <int T, bool Slope>
 [[VBI_AVX512, gnu::always_inline]] inline void group_half(int n, int m0, int m1, int h,
                                                           const HornerRow& row, const double* X,
                                                           __m512d* const* acc) {
+  constexpr int kBlock = 24 * T;  // doubles per 8-mode block of the interleaved layout
   const __m512d S = _mm512_set1_pd(row.s), S3 = _mm512_set1_pd(3.0 * row.s);
   __m512d sum[T][4];
   for (int t = 0; t < T; ++t)
@@ -354,7 +362,7 @@ template <int T, bool Slope>
   for (; m + 16 <= m1; m += 16) {
     const int o = m + 8 * h;
     horner_block<Slope, true>(row, S, S3, o, kAll, w, y);
-    add_members<T, Slope>(sum, w, y, X + (o - m0));
+    add_members<T, Slope>(sum, w, y, X + ((o - m0) / 8) * kBlock);
   }
   // The rest (only in the last chunk: fewer than 16 modes) belongs to half 0.
   if (h == 0)
@@ -364,13 +372,13 @@ template <int T, bool Slope>
         horner_block<Slope, true>(row, S, S3, m, k, w, y);
       else
         horner_block<Slope, false>(row, S, S3, m, k, w, y);
-      add_members<T, Slope>(sum, w, y, X + (m - m0));
+      add_members<T, Slope>(sum, w, y, X + ((m - m0) / 8) * kBlock);
     }
   for (int t = 0; t < T; ++t)
     for (int q = 0; q < 4; ++q) acc[t][4 * h + q] = sum[t][q];
 }
 
-// Every row for members j .. j + T - 1 over one chunk (their copy at X).
+// Every row for members j .. j + T - 1 over one chunk (their interleaved blocks from X).
 template <int T, bool Slope>
 [[VBI_AVX512]] void group_rows(int n, int m0, int m1, int rows_here, const HornerRow* rows,
                                int members, int j, const double* X, __m512d (*acc)[8]) {
@@ -389,13 +397,14 @@ constexpr void (*kGroupRows[kTileMembers])(int, int, int, int, const HornerRow*,
     group_rows<1, Slope>, group_rows<2, Slope>, group_rows<3, Slope>, group_rows<4, Slope>,
     group_rows<5, Slope>};
 
-// A lockstep group (members > 1): per chunk of modes and tile of members, the members'
-// vectors copied once, then swept by every row.
+// A lockstep group (members > 1): per chunk of modes and tile of members, every row swept
+// over the members' interleaved blocks: `blocks` (the caller's layout of every member, when
+// members <= kTileMembers), or else a copy of the tile's chunk made here.
 template <bool Slope>
 [[VBI_AVX512]] void sweep_group_avx512(int n, int count, const HornerRow* rows, int members,
                                        const double* const* d, const double* const* v,
-                                       const double* const* a, double* dots) {
-  alignas(64) double X[3 * kTileMembers * kStride];
+                                       const double* const* a, const double* blocks, double* dots) {
+  alignas(64) double X[3 * kTileMembers * kChunk];
   const int tiles = (members + kTileMembers - 1) / kTileMembers;
   for (int r0 = 0; r0 < count; r0 += kSlots / members) {
     const int rows_here = count - r0 < kSlots / members ? count - r0 : kSlots / members;
@@ -404,17 +413,21 @@ template <bool Slope>
       for (auto& x : acc[i]) x = _mm512_setzero_pd();
     for (int m0 = 0; m0 < n; m0 += kChunk) {
       const int m1 = n - m0 < kChunk ? n : m0 + kChunk;
+      if (blocks) {
+        kGroupRows<Slope>[members - 1](n, m0, m1, rows_here, rows + r0, members, 0,
+                                       blocks + (m0 / 8) * 24 * members, acc);
+        continue;
+      }
       const int len = m1 - m0, padded = (len + 7) & ~7;
       // Tiles as even as possible (six members: three and three).
       for (int j = 0, i = 0; i < tiles; ++i) {
         const int tile = (members - j) / (tiles - i);
         for (int t = 0; t < tile; ++t) {
           const double* src[3] = {d[j + t] + m0, v[j + t] + m0, a[j + t] + m0};
-          for (int q = 0; q < 3; ++q) {
-            double* dst = X + (3 * t + q) * kStride;
+          for (int q = 0; q < 3; ++q)
             for (int e = 0; e < padded; e += 8)
-              _mm512_store_pd(dst + e, _mm512_maskz_loadu_pd(lanes_below(e, len), src[q] + e));
-          }
+              _mm512_store_pd(X + (e / 8) * 24 * tile + (3 * t + q) * 8,
+                              _mm512_maskz_loadu_pd(lanes_below(e, len), src[q] + e));
         }
         kGroupRows<Slope>[tile - 1](n, m0, m1, rows_here, rows + r0, members, j, X, acc);
         j += tile;
@@ -428,15 +441,16 @@ template <bool Slope>
 
 // dots[4 (r members + k) + q] for every row and member (members <= kSlots).
 void sweep(int n, int count, const HornerRow* rows, int members, const double* const* d,
-           const double* const* v, const double* const* a, double* dots, bool slope) {
+           const double* const* v, const double* const* a, const double* blocks, double* dots,
+           bool slope) {
 #ifdef VBI_X86_DISPATCH
   const core::SimdLevel level = core::simd_level();
   if (level >= core::SimdLevel::avx512 && members == 1)
     return slope ? sweep_one_avx512<true>(n, count, rows, d[0], v[0], a[0], dots)
                  : sweep_one_avx512<false>(n, count, rows, d[0], v[0], a[0], dots);
   if (level >= core::SimdLevel::avx512)
-    return slope ? sweep_group_avx512<true>(n, count, rows, members, d, v, a, dots)
-                 : sweep_group_avx512<false>(n, count, rows, members, d, v, a, dots);
+    return slope ? sweep_group_avx512<true>(n, count, rows, members, d, v, a, blocks, dots)
+                 : sweep_group_avx512<false>(n, count, rows, members, d, v, a, blocks, dots);
   if (level >= core::SimdLevel::avx2)
     return slope ? sweep_avx2<true>(n, count, rows, members, d, v, a, dots)
                  : sweep_avx2<false>(n, count, rows, members, d, v, a, dots);
@@ -448,16 +462,17 @@ void sweep(int n, int count, const HornerRow* rows, int members, const double* c
 
 void horner_dots_shared(int n, int count, const HornerRow* rows, int members,
                         const double* const* d, const double* const* v, const double* const* a,
-                        double* dots, bool slope) {
+                        double* dots, bool slope, const double* blocks) {
   if (members <= 0 || count <= 0) return;
-  if (members <= kSlots) return sweep(n, count, rows, members, d, v, a, dots, slope);
+  if (!member_blocks_apply(members)) blocks = nullptr;
+  if (members <= kSlots) return sweep(n, count, rows, members, d, v, a, blocks, dots, slope);
   // More members than the sums kept at once: in groups of kSlots, U evaluated again per
   // group (to the same bits), each group's dots gathered into place.
   double part[4 * kSlots];
   for (int j = 0; j < members; j += kSlots) {
     const int here = members - j < kSlots ? members - j : kSlots;
     for (int r = 0; r < count; ++r) {
-      sweep(n, 1, rows + r, here, d + j, v + j, a + j, part, slope);
+      sweep(n, 1, rows + r, here, d + j, v + j, a + j, nullptr, part, slope);
       for (int k = 0; k < here; ++k)
         for (int q = 0; q < 4; ++q) dots[4 * (r * members + j + k) + q] = part[4 * k + q];
     }
@@ -469,7 +484,7 @@ void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, 
   double part[4 * kSlots];
   for (int r0 = 0; r0 < count; r0 += kSlots) {
     const int here = count - r0 < kSlots ? count - r0 : kSlots;
-    sweep(n, here, rows + r0, 1, &d, &v, &a, part, slope);
+    sweep(n, here, rows + r0, 1, &d, &v, &a, nullptr, part, slope);
     for (int r = 0; r < here; ++r)
       for (int q = 0; q < 4; ++q) rows[r0 + r].dots[q] = part[4 * r + q];
   }

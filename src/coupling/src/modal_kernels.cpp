@@ -114,9 +114,49 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   _mm512_store_pd(t, x);
   return ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
 }
+// a0 = -dinv (c v + k d) on the 8 modes at m (lanes of `in`, zeros elsewhere), with the
+// operations GCC made of load_free_body's expression for this target (k d rounded, then
+// c v + that in one FMA): both AVX-512 passes below use this, so they agree bit for bit
+// whatever a compiler would contract.
+[[VBI_AVX512, gnu::always_inline]] inline __m512d load_free_block(__mmask8 in, int m,
+                                                                  const double* dinv,
+                                                                  const double* c, const double* k,
+                                                                  const double* d,
+                                                                  const double* v) {
+  const __m512d p = _mm512_fmadd_pd(
+      _mm512_maskz_loadu_pd(in, c + m), _mm512_maskz_loadu_pd(in, v + m),
+      _mm512_mul_pd(_mm512_maskz_loadu_pd(in, k + m), _mm512_maskz_loadu_pd(in, d + m)));
+  // (-1) dinv is dinv with its sign flipped, zeros included, as the unary minus.
+  const __m512d minus_dinv =
+      _mm512_mul_pd(_mm512_set1_pd(-1.0), _mm512_maskz_loadu_pd(in, dinv + m));
+  return _mm512_maskz_mov_pd(in, _mm512_mul_pd(minus_dinv, p));
+}
+[[VBI_AVX512]] inline __mmask8 lanes_below(int m, int n) {
+  return m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
+}
 [[VBI_AVX512]] void load_free_avx512(int n, const double* dinv, const double* c, const double* k,
                                      const double* d, const double* v, double* a0) {
-  load_free_body(n, dinv, c, k, d, v, a0);
+  for (int m = 0; m < n; m += 8) {
+    const __mmask8 in = lanes_below(m, n);
+    _mm512_mask_storeu_pd(a0 + m, in, load_free_block(in, m, dinv, c, k, d, v));
+  }
+}
+// The same a0 per member, and d, v and a0 into the MemberBlocks layout in the same pass.
+[[VBI_AVX512]] void load_free_blocks_avx512(int n, const double* dinv, const double* c,
+                                            const double* k, int members, const double* const* d,
+                                            const double* const* v, double* const* a0, double* X) {
+  const long stride = 24L * members;
+  for (int t = 0; t < members; ++t) {
+    double* x = X + 24 * t;
+    for (int m = 0; m < n; m += 8, x += stride) {
+      const __mmask8 in = lanes_below(m, n);
+      const __m512d a = load_free_block(in, m, dinv, c, k, d[t], v[t]);
+      _mm512_mask_storeu_pd(a0[t] + m, in, a);
+      _mm512_store_pd(x, _mm512_maskz_loadu_pd(in, d[t] + m));
+      _mm512_store_pd(x + 8, _mm512_maskz_loadu_pd(in, v[t] + m));
+      _mm512_store_pd(x + 16, a);
+    }
+  }
 }
 [[VBI_AVX512]] void subtract_avx512(int n, int nc, const double* U, long ld, const double* w,
                                     const double* dinv, const double* a0, double* out) {
@@ -306,6 +346,25 @@ void load_free_acceleration(int n, const double* dinv, const double* c, const do
   if (avx2()) return load_free_avx2(n, dinv, c, k, d, v, a0);
 #endif
   load_free_default(n, dinv, c, k, d, v, a0);
+}
+
+bool member_blocks_apply(int members) {
+#ifdef VBI_X86_DISPATCH
+  return avx512() && members >= 2 && members <= kMaxBlockMembers;
+#else
+  (void)members;
+  return false;
+#endif
+}
+
+void load_free_blocks(int n, const double* dinv, const double* c, const double* k, int members,
+                      const double* const* d, const double* const* v, double* const* a0,
+                      double* X) {
+#ifdef VBI_X86_DISPATCH
+  if (avx512()) return load_free_blocks_avx512(n, dinv, c, k, members, d, v, a0, X);
+#endif
+  // Only the AVX-512 sweep reads the layout; elsewhere a0 as load_free_acceleration gives it.
+  for (int t = 0; t < members; ++t) load_free_acceleration(n, dinv, c, k, d[t], v[t], a0[t]);
 }
 
 void subtract_channel_loads(int n, int nc, const double* U, long ld, const double* w,

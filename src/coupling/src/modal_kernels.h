@@ -37,9 +37,29 @@ void horner_dots_many(int n, int count, const HornerRow* rows, const double* d, 
 /// r go to dots[4 (r members + k) + 0..3] (row.dots is not used). Each member's dots are,
 /// bit for bit, those horner_dots_many gives for its own vectors (the same products summed
 /// in the same order: only U's evaluation is shared).
+/// `blocks` (optional): the same members' vectors already in the MemberBlocks layout (made by
+/// load_free_blocks), read instead of d, v and a where member_blocks_apply(members).
 void horner_dots_shared(int n, int count, const HornerRow* rows, int members,
                         const double* const* d, const double* const* v, const double* const* a,
-                        double* dots, bool slope = true);
+                        double* dots, bool slope = true, const double* blocks = nullptr);
+
+/// The lockstep sweep's layout of its members' vectors (issue 11): per block of eight modes
+/// b < ceil(n / 8), member t's d, v and a side by side,
+///   X[(3 members b + 3 t + q) 8 + l] = (d, v, a)[q][t][8 b + l], zero for 8 b + l >= n,
+/// so that the sweep reads every member through one address as one stream. Only the AVX-512
+/// sweep reads it, for groups of 2 to kMaxBlockMembers members (member_blocks_apply); the
+/// pass that forms a0 lays it out (load_free_blocks) and the sweep's own copy is skipped.
+constexpr int kMaxBlockMembers = 5;
+bool member_blocks_apply(int members);
+/// Doubles of the layout for n modes and `members` members (64-byte aligned storage).
+inline long member_blocks_size(int n, int members) { return 24L * members * ((n + 7) / 8); }
+
+/// load_free_acceleration for each of `members` runs (a0[t] from d[t] and v[t], bit for bit
+/// as load_free_acceleration), and the same pass lays d[t], v[t] and a0[t] out in X as
+/// MemberBlocks (member_blocks_apply(members) must hold; X of member_blocks_size doubles,
+/// 64-byte aligned).
+void load_free_blocks(int n, const double* dinv, const double* c, const double* k, int members,
+                      const double* const* d, const double* const* v, double* const* a0, double* X);
 
 /// a0[m] = -dinv[m] (c[m] v[m] + k[m] d[m]): the load-free modal acceleration.
 void load_free_acceleration(int n, const double* dinv, const double* c, const double* k,

@@ -103,10 +103,12 @@ TyreChannels::TyreChannels(const fem::Model& model, const fem::Deck& deck,
   const int nc = count(), nb = bridge_.size();
   B_ = Matrix::Zero(vehicle_dofs, nc);
   for (int i = 0; i < nc; ++i) B_.col(i) = b_cols[static_cast<std::size_t>(i)];
-  U_ = Matrix::Zero(nb, nc);
-  dU_ = Matrix::Zero(nb, nc);
+  nb_ = nb;
+  const Eigen::Index padded = (nb_ + 7) / 8 * 8;
+  U_ = Matrix::Zero(padded, nc);
+  dU_ = Matrix::Zero(padded, nc);
   interval_.resize(channels_.size());
-  coeff_ = Matrix::Zero(nb, 4 * nc);
+  coeff_ = Matrix::Zero(padded, 4 * nc);
   powers_ = Vector::Zero(4 * nc);
   moved_.assign(channels_.size(), 1);
   horner_channel_.reserve(channels_.size());
@@ -159,13 +161,13 @@ void TyreChannels::locate(std::size_t i) {
         }
         for (int p = 0; p < 4; ++p) it->c[p] += (sign * w) * kToMonomial(k, p);
       }
-    bridge_.add_cubic_projection(poly_.data(), static_cast<int>(poly_.size()), coeff);
+    bridge_.add_cubic_projection(poly_.data(), static_cast<int>(poly_.size()), coeff.topRows(nb_));
     iv.x_lo = d.x_lo;
     iv.x_hi = d.x_hi;
   } else {
     // Beyond the flexible part of the end beams the weights are those of the beam end:
     // U is constant there. Only this point is covered, so the next step locates again.
-    bridge_.add_projection(weights_at(ch.x), sign, coeff.col(0));
+    bridge_.add_projection(weights_at(ch.x), sign, coeff.col(0).head(nb_));
     iv.x_lo = iv.x_hi = ch.x;
   }
 }
@@ -196,7 +198,8 @@ void TyreChannels::follow(const TyreChannels& leader) {
   }
 }
 
-void TyreChannels::update(double t, bool with_slope, const RowProducts* products, int members) {
+void TyreChannels::update(double t, bool with_slope, const RowProducts* products, int members,
+                          const double* blocks) {
   if (members <= 0) products = nullptr;
   std::fill(moved_.begin(), moved_.end(), 0);
   horner_channel_.clear();
@@ -222,8 +225,9 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
         // `products`, U's dots with d, v, a in the same sweep (modal_kernels.h).
         if (products) {
           // dU/dx = (dU/ds) / h: the slope's product comes from the same sweep, so the
-          // slope row itself is never stored (only a chunk of it, inside the kernel). The rows of all channels are swept together
-          // after this loop (one pass over the modes for every channel).
+          // slope row itself is never stored (only a chunk of it, inside the kernel). The rows of
+          // all channels are swept together after this loop (one pass over the modes for every
+          // channel).
           row_s_[i] = s;
           horner_channel_.push_back(static_cast<int>(i));
         } else {
@@ -252,8 +256,8 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
         if (pk.us) pk.us[i] = 0.0;
       } else if (!(interval_[i].x_hi > interval_[i].x_lo)) {
         // At a beam end (rare): U is constant, plain dots.
-        const Eigen::Index nb = U_.rows();
-        const auto u = U_.col(col);
+        const Eigen::Index nb = nb_;
+        const auto u = U_.col(col).head(nb);
         pk.ud[i] = u.dot(Eigen::Map<const Vector>(pk.d, nb));
         pk.uv[i] = u.dot(Eigen::Map<const Vector>(pk.v, nb));
         pk.ua[i] = u.dot(Eigen::Map<const Vector>(pk.a, nb));
@@ -265,7 +269,7 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
   }
   if (!products) return;
   if (members > 1) {
-    sweep_shared(with_slope, products, members);
+    sweep_shared(with_slope, products, members, blocks);
     return;
   }
   // Sixteen rows per sweep (the rows' running sums live on the stack).
@@ -278,8 +282,8 @@ void TyreChannels::update(double t, bool with_slope, const RowProducts* products
       rows[r - r0] =
           horner_row(coeff_, U_, i, row_s_[static_cast<std::size_t>(i)], row_dots_.data() + 4 * i);
     }
-    kernels::horner_dots_many(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
-                              products->d, products->v, products->a, with_slope);
+    kernels::horner_dots_many(static_cast<int>(nb_), static_cast<int>(r1 - r0), rows, products->d,
+                              products->v, products->a, with_slope);
   }
   for (const int i : horner_channel_) {
     const Interval& iv = interval_[static_cast<std::size_t>(i)];
@@ -308,7 +312,8 @@ void TyreChannels::accept(double t, const Vector& force) {
   }
 }
 
-void TyreChannels::sweep_shared(bool with_slope, const RowProducts* products, int members) {
+void TyreChannels::sweep_shared(bool with_slope, const RowProducts* products, int members,
+                                const double* blocks) {
   const auto m = static_cast<std::size_t>(members);
   member_d_.resize(m);
   member_v_.resize(m);
@@ -329,9 +334,9 @@ void TyreChannels::sweep_shared(bool with_slope, const RowProducts* products, in
       const int i = horner_channel_[r];
       rows[r - r0] = horner_row(coeff_, U_, i, row_s_[static_cast<std::size_t>(i)], nullptr);
     }
-    kernels::horner_dots_shared(static_cast<int>(U_.rows()), static_cast<int>(r1 - r0), rows,
-                                members, member_d_.data(), member_v_.data(), member_a_.data(),
-                                member_dots_.data() + 4 * r0 * m, with_slope);
+    kernels::horner_dots_shared(static_cast<int>(nb_), static_cast<int>(r1 - r0), rows, members,
+                                member_d_.data(), member_v_.data(), member_a_.data(),
+                                member_dots_.data() + 4 * r0 * m, with_slope, blocks);
   }
   for (std::size_t r = 0; r < horner_channel_.size(); ++r) {
     const int i = horner_channel_[r];

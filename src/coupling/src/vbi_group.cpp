@@ -20,6 +20,9 @@ VbiGroup::VbiGroup(const fem::Model& model, const fem::Deck& deck,
   products_.reserve(roads.size());
   loads_.reserve(roads.size());
   free_.reserve(roads.size());
+  member_d_.reserve(roads.size());
+  member_v_.reserve(roads.size());
+  member_a0_.reserve(roads.size());
   out_.reserve(roads.size());
 }
 
@@ -47,15 +50,27 @@ void VbiGroup::solve_accelerations(double t, const integration::StepCoefficients
   const int nb = lead.bridge_size_, nc = lead.channels_.count();
   // Per member, as VbiSystem::solve_acceleration: a_b0 in one pass, then its products with
   // the rows U, which the leader's channels evaluate once for all (TyreChannels::update).
+  // Where the sweep reads the members interleaved, the pass that forms a_b0 lays them out.
+  const int nlive = static_cast<int>(live.size());
+  const bool blocks = kernels::member_blocks_apply(nlive);
   products_.clear();
+  member_d_.clear();
+  member_v_.clear();
+  member_a0_.clear();
   for (const int r : live) {
     VbiSystem& m = member(r);
     m.prepare_step(c.beta_dt2, c.gamma_dt);
     const Vector& dp = *d_pred[r];
     const Vector& vp = *v_pred[r];
-    kernels::load_free_acceleration(nb, dinv->data(), modal->damping_diagonal().data(),
-                                    modal->stiffness_diagonal().data(), dp.data(), vp.data(),
-                                    m.X_.col(2).data());
+    if (blocks) {
+      member_d_.push_back(dp.data());
+      member_v_.push_back(vp.data());
+      member_a0_.push_back(m.X_.col(2).data());
+    } else {
+      kernels::load_free_acceleration(nb, dinv->data(), modal->damping_diagonal().data(),
+                                      modal->stiffness_diagonal().data(), dp.data(), vp.data(),
+                                      m.X_.col(2).data());
+    }
     TyreChannels::RowProducts rp;
     rp.d = dp.data();
     rp.v = vp.data();
@@ -66,10 +81,18 @@ void VbiGroup::solve_accelerations(double t, const integration::StepCoefficients
     rp.us = m.Uslope_d_.data();
     products_.push_back(rp);
   }
-  lead.channels_.update(t, lead.convective_, products_.data(), static_cast<int>(products_.size()));
+  if (blocks) {
+    const auto size = kernels::member_blocks_size(nb, nlive);
+    if (blocks_.size() < size) blocks_ = Vector::Zero(size);
+    kernels::load_free_blocks(nb, dinv->data(), modal->damping_diagonal().data(),
+                              modal->stiffness_diagonal().data(), nlive, member_d_.data(),
+                              member_v_.data(), member_a0_.data(), blocks_.data());
+  }
+  lead.channels_.update(t, lead.convective_, products_.data(), nlive,
+                        blocks ? blocks_.data() : nullptr);
   // G = U^T A^-1 U depends on the positions only: the leader's serves every member.
   lead.modal_influence(*dinv);
-  const Matrix& U = lead.channels_.U();
+  const auto U = lead.channels_.U();
   ++epoch_;  // this step's active-set elimination is shared by the members that agree on it
   loads_.clear();
   free_.clear();

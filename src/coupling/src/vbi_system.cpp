@@ -109,7 +109,7 @@ Vector VbiSystem::displacement_limits() const {
 
 void VbiSystem::channel_kinematics(const Vector& d, const Vector& v, bool bridge_projected) {
   const int nb = bridge_size_, nv = vehicle_dofs_;
-  const Matrix& U = channels_.U();
+  const auto U = channels_.U();
   const Matrix& B = channels_.B();
   if (!bridge_projected) {
     Ud_.noalias() = U.transpose() * d.head(nb);
@@ -173,7 +173,7 @@ double VbiSystem::highest_vehicle_frequency_hz() const {
 void VbiSystem::initial_acceleration(double t0, const Vector& d0, const Vector& v0, Vector& a0) {
   channels_.update(t0, convective_);
   channel_kinematics(d0, v0, false);
-  const Matrix& U = channels_.U();
+  const auto U = channels_.U();
   Vector fb = Vector::Zero(bridge_size_), fv = Vector::Zero(vehicle_dofs_);
   for (int i = 0; i < channels_.count(); ++i) {
     const auto& ch = channels_.channel(i);
@@ -260,7 +260,7 @@ void VbiSystem::substitute_forces(const ForceFactor& f, int na) {
 
 void VbiSystem::modal_influence(const Vector& dinv) {
   const int nc = channels_.count(), nb = bridge_size_;
-  const Matrix& C = channels_.coefficients();
+  const auto C = channels_.coefficients();
   // Q_ij = C_i^T A^-1 C_j changes only when channel i or j enters a new interval (on the
   // arch's deck every ~90 steps, the joints' short intervals included): G_ij = p_i^T Q_ij p_j
   // then costs 16 products instead of a bridge-length dot product. A renewed channel's 4 x 4
@@ -410,7 +410,7 @@ void VbiSystem::solve_acceleration(double t, const integration::StepCoefficients
     channels_.update(t, convective_);
     bridge_.internal_force(dp.head(nb), vp.head(nb), ib_);
   }
-  const Matrix& U = channels_.U();
+  const auto U = channels_.U();
   if (dinv) {
     if (!modal) {
       // A diagonal operator of another bridge form: one product gives U^T [d | v | a_b0].

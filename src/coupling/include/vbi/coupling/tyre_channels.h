@@ -87,13 +87,16 @@ class TyreChannels {
 
   int count() const { return static_cast<int>(channels_.size()); }
   const Channel& channel(int i) const { return channels_[static_cast<std::size_t>(i)]; }
+  // U, its slope and the coefficients are stored with a leading dimension rounded up to eight
+  // (zero rows past the bridge's size), so that every column starts on a 64-byte line: the
+  // AVX-512 sweep's loads of misaligned columns each touched two lines.
   /// Bridge rows of the channels at the last update (bridge size x count; zero off the deck).
-  const Matrix& U() const { return U_; }
+  Eigen::Ref<const Matrix> U() const { return U_.topRows(nb_); }
   /// d U / d x (per m) at the last update with the slope and without `products`: the deck
   /// slope under each contact point (with `products` only its product with d is formed).
-  const Matrix& U_slope() const { return dU_; }
+  Eigen::Ref<const Matrix> U_slope() const { return dU_.topRows(nb_); }
   /// U of channel i is coefficients().middleCols(4 i, 4) * powers().segment(4 i, 4).
-  const Matrix& coefficients() const { return coeff_; }
+  Eigen::Ref<const Matrix> coefficients() const { return coeff_.topRows(nb_); }
   const Vector& powers() const { return powers_; }
   /// Whether channel i's coefficients changed in the last update (it entered a new interval).
   bool moved(int i) const { return moved_[static_cast<std::size_t>(i)] != 0; }
@@ -116,8 +119,10 @@ class TyreChannels {
   /// every tyre is at the same place in all of them): U is evaluated once, and products[k]
   /// gets run k's products, each bit for bit what update(t, with_slope, &products[k]) would
   /// give. This object's own road heights are set as by update(); the other runs' channels
-  /// take their positions with follow().
-  void update(double t, bool with_slope, const RowProducts* products, int members);
+  /// take their positions with follow(). `blocks` (optional): the members' d, v and a also
+  /// laid out as kernels::load_free_blocks does it, which the sweep then reads instead.
+  void update(double t, bool with_slope, const RowProducts* products, int members,
+              const double* blocks = nullptr);
   /// A run of a lockstep group whose geometry `leader` holds (updated to the same time):
   /// the contact points, their rates and whether they are on the deck are copied, the road
   /// heights and rates read from this run's road. U, its slope and the coefficients are not
@@ -161,8 +166,10 @@ class TyreChannels {
   /// Road height and rate of channel i at its current contact point (vertical channels).
   void read_road(Channel& ch) const;
   /// update()'s sweep over the rows for several members (kernels::horner_dots_shared).
-  void sweep_shared(bool with_slope, const RowProducts* products, int members);
+  void sweep_shared(bool with_slope, const RowProducts* products, int members,
+                    const double* blocks);
   Matrix U_, dU_, B_;
+  Eigen::Index nb_ = 0;       ///< bridge size (U_, dU_ and coeff_ have it rounded up to eight rows)
   std::vector<char> active_;  ///< per flat tyre
   std::vector<int> open_loss_;
   std::vector<ContactLoss> losses_;

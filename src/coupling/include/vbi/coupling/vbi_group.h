@@ -48,6 +48,11 @@ class VbiGroup : public integration::LockstepSystem {
   /// Per live member: its channel loads W + F, its a_b0 and its acceleration (sized once).
   std::vector<const double*> loads_, free_;
   std::vector<double*> out_;
+  /// Per live member: d~, v~ and where a_b0 goes, for kernels::load_free_blocks (sized once),
+  /// and the layout it fills for the row sweep (sized on first use, 64-byte aligned).
+  std::vector<const double*> member_d_, member_v_;
+  std::vector<double*> member_a0_;
+  Vector blocks_;
   /// The active-set elimination of the current step (VbiSystem::ForceFactor), made by the
   /// first member that needs it and reused by those with the same active set.
   VbiSystem::ForceFactor factor_;

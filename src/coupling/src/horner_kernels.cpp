@@ -25,13 +25,9 @@
 // coefficients.
 #include <cstddef>
 
+#include "avx512_common.h"
 #include "modal_kernels.h"
 #include "vbi/core/simd.h"
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define VBI_X86_DISPATCH 1
-#endif
 
 namespace vbi::coupling::kernels {
 
@@ -200,20 +196,6 @@ template <bool Slope>
 }
 
 // ---- AVX-512F: 16-mode blocks in two 8-lane halves, the last chunk's rest masked --------
-
-#define VBI_AVX512 gnu::target("avx512f,avx2,fma")
-
-// Through memory: GCC 12's _mm512_reduce_add_pd warns (-Wuninitialized) inside a target
-// function.
-[[VBI_AVX512]] double hsum512(__m512d x) {
-  alignas(64) double t[8];
-  _mm512_store_pd(t, x);
-  return ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
-}
-
-[[VBI_AVX512]] inline __mmask8 lanes_below(int m, int n) {
-  return m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
-}
 
 // Eight values at p: all of them (Full, a whole block: a plain load the FMAs can take as
 // their memory operand), or the lanes of k with zeros elsewhere.

@@ -1,11 +1,7 @@
 #include "modal_kernels.h"
 
+#include "avx512_common.h"
 #include "vbi/core/simd.h"
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define VBI_X86_DISPATCH 1
-#endif
 
 namespace vbi::coupling::kernels {
 
@@ -106,14 +102,7 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
 
 // AVX-512F: eight modes per register, 32 registers, so two lane groups of every chain fit
 // with room to spare; the remainder (< 16 modes) goes through the portable body.
-#define VBI_AVX512 gnu::target("avx512f,avx2,fma")
-// Through memory: GCC 12's _mm512_reduce_add_pd and _mm512_extractf64x4_pd warn
-// (-Wuninitialized on their _mm256_undefined_pd) inside a target function.
-[[VBI_AVX512]] double hsum512(__m512d x) {
-  alignas(64) double t[8];
-  _mm512_store_pd(t, x);
-  return ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
-}
+
 // a0 = -dinv (c v + k d) on the 8 modes at m (lanes of `in`, zeros elsewhere), with the
 // operations GCC made of load_free_body's expression for this target (k d rounded, then
 // c v + that in one FMA): both AVX-512 passes below use this, so they agree bit for bit
@@ -130,9 +119,6 @@ void subtract_default(int n, int nc, const double* U, long ld, const double* w, 
   const __m512d minus_dinv =
       _mm512_mul_pd(_mm512_set1_pd(-1.0), _mm512_maskz_loadu_pd(in, dinv + m));
   return _mm512_maskz_mov_pd(in, _mm512_mul_pd(minus_dinv, p));
-}
-[[VBI_AVX512]] inline __mmask8 lanes_below(int m, int n) {
-  return m + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - m)) - 1u);
 }
 [[VBI_AVX512]] void load_free_avx512(int n, const double* dinv, const double* c, const double* k,
                                      const double* d, const double* v, double* a0) {

@@ -118,6 +118,36 @@ TEST(EnvelopeKernels, StationExtremesFoldTheTileKernelsSums) {
       }
 }
 
+// rows_dot_columns takes the modes in chunks (of at most 768, whole multiples of sixteen) so
+// that a row tile stays in L1; each lane must still sum its modes in the one order written out
+// above, so the chunked sums are those of one pass. At mode counts below, at and past a chunk
+// and across several, and at step counts past one group of sixteen column tiles (64 steps).
+TEST(EnvelopeKernels, RowsDotColumnsSumInTheTileOrderAcrossChunksOfModes) {
+  if (vbi::core::simd_level() != vbi::core::SimdLevel::avx512)
+    GTEST_SKIP() << "the order is written out for the AVX-512F tiles";
+  std::mt19937 g(17);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int n : {767, 768, 769, 1387, 1537, 2400})
+    for (int rows : {3, 9})
+      for (int cols : {5, 64, 65, 130}) {
+        const long ldr = n + 5, ldq = n + 3, ldo = rows + 1;
+        std::vector<float> R(static_cast<std::size_t>(ldr * rows)),
+            Q(static_cast<std::size_t>(ldq * cols)), zeros(static_cast<std::size_t>(n), 0.0f);
+        for (float& x : R) x = u(g);
+        for (float& x : Q) x = u(g);
+        std::vector<double> out(static_cast<std::size_t>(ldo * cols), -7.0);
+        vbi::simulation::kernels::rows_dot_columns(n, rows, R.data(), ldr, cols, Q.data(), ldq,
+                                                   zeros.data(), out.data(), ldo);
+        for (int j = 0; j < cols; ++j) {
+          for (int i = 0; i < rows; ++i)
+            ASSERT_EQ(out[j * ldo + i],
+                      static_cast<double>(avx512_order(n, &R[i * ldr], &Q[j * ldq])))
+                << n << " modes, station " << i << ", step " << j << " of " << cols;
+          ASSERT_EQ(out[j * ldo + rows], -7.0);
+        }
+      }
+}
+
 // The three products of each probe's row with a step's state, against long double sums, at
 // lengths below, at and between the 4-, 8- and 16-mode blocks and the study's 1,387 modes, for
 // one and several probes with a padded leading dimension. A reordered double sum stays within

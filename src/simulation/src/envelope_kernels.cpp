@@ -14,74 +14,180 @@ namespace vbi::simulation::kernels {
 
 namespace {
 
-// t[4 p + q] += sum_{m >= from} a_p[m] b_q[m]: one 4 x 4 tile.
-[[gnu::always_inline]] inline void tile_body(int n, const float* const* a, const float* const* b,
-                                             float* t, int from) {
-  for (int m = from; m < n; ++m)
+// Why the product runs in chunks of modes: a 4 x 4 tile reads four station rows and four
+// state columns, 44 KB at the study's 1,387 modes, more than L1 (32 KB on AMD Zen 4), so
+// every tile brought its rows in from L2 again. In chunks of at most kChunkModes modes a row
+// tile's four rows (12 KB) stay in L1 while the block's column tiles stream past them, and the
+// tile kernel ran at 30 GFMA/s unchunked against 54 chunked (the block of 201 stations x 64
+// steps x 1,387 modes: 0.60 against 0.33 ms, AMD EPYC, AVX-512F). A chunk is a whole number
+// of vector widths and the chunks run in order, so every lane sums the same modes in the same
+// order as one pass over all of them: the numbers are the same bit for bit. The AVX2 and
+// baseline tiles gained nothing from chunks on that machine (AVX2: 0.72 ms either way, 0.74
+// chunked), so they take all the modes in one pass.
+constexpr int kChunkModes = 768;
+// Column tiles whose partial sums are kept between chunks (on the stack): 64 steps, the
+// envelope's block.
+constexpr int kGroupTiles = 16;
+
+// The chunk length: n split into equal chunks of at most kChunkModes, rounded up to `width`
+// (all of n when the tile is not chunked).
+int chunk_length(int n, int width, bool chunked) {
+  if (!chunked) return std::max(1, n);
+  const int chunks = std::max(1, (n + kChunkModes - 1) / kChunkModes);
+  const int per = (n + chunks - 1) / chunks;
+  return std::max(width, (per + width - 1) / width * width);
+}
+
+// The tile kernels, one per instruction set. Each keeps a tile's partial sums in `state`
+// (kStateFloats floats, 64-byte aligned) between chunks: start() clears it, accumulate() adds
+// the modes [m0, m1), finish() gives the sixteen sums t[4 p + q] = sum_m a_p[m] b_q[m].
+
+// t[4 p + q] += sum_{from <= m < to} a_p[m] b_q[m], in order of m.
+[[gnu::always_inline]] inline void tile_body(const float* const* a, const float* const* b, float* t,
+                                             int from, int to) {
+  for (int m = from; m < to; ++m)
     for (int p = 0; p < 4; ++p)
       for (int q = 0; q < 4; ++q) t[4 * p + q] += a[p][m] * b[q][m];
 }
 
-void tile_default(int n, const float* const* a, const float* const* b, float* t) {
-  for (int k = 0; k < 16; ++k) t[k] = 0.0f;
-  tile_body(n, a, b, t, 0);
-}
+struct DefaultTile {
+  static constexpr int kWidth = 1, kStateFloats = 16;
+  static constexpr bool kChunked = false;
+  static void start(float* state) { std::fill(state, state + 16, 0.0f); }
+  static void accumulate(const float* const* a, const float* const* b, int m0, int m1, int /*n*/,
+                         float* state) {
+    tile_body(a, b, state, m0, m1);
+  }
+  static void finish(const float* const* /*a*/, const float* const* /*b*/, int /*n*/,
+                     const float* state, float* t) {
+    std::copy(state, state + 16, t);
+  }
+};
 
 #ifdef VBI_X86_DISPATCH
 // Sixteen floats per register, sixteen accumulators, eight loads per sixteen FMAs; the
-// remainder of the modes through masked loads (zeros beyond n).
-[[gnu::target("avx512f,avx2,fma")]] void tile_avx512(int n, const float* const* a,
-                                                     const float* const* b, float* t) {
-  __m512 acc[16];
-  for (auto& x : acc) x = _mm512_setzero_ps();
-  for (int m = 0; m < n; m += 16) {
-    const __mmask16 k =
-        m + 16 <= n ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1u << (n - m)) - 1u);
-    const __m512 b0 = _mm512_maskz_loadu_ps(k, b[0] + m), b1 = _mm512_maskz_loadu_ps(k, b[1] + m);
-    const __m512 b2 = _mm512_maskz_loadu_ps(k, b[2] + m), b3 = _mm512_maskz_loadu_ps(k, b[3] + m);
-    for (int p = 0; p < 4; ++p) {
-      const __m512 x = _mm512_maskz_loadu_ps(k, a[p] + m);
-      acc[4 * p] = _mm512_fmadd_ps(x, b0, acc[4 * p]);
-      acc[4 * p + 1] = _mm512_fmadd_ps(x, b1, acc[4 * p + 1]);
-      acc[4 * p + 2] = _mm512_fmadd_ps(x, b2, acc[4 * p + 2]);
-      acc[4 * p + 3] = _mm512_fmadd_ps(x, b3, acc[4 * p + 3]);
-    }
+// remainder of the modes through masked loads (zeros beyond n). Lane l sums the modes
+// m = l mod 16 by FMA from zero; the sum adds the lane pairs (l, l + 8) in order of l to a zero
+// (station_extremes and the tests rely on this order).
+struct Avx512Tile {
+  static constexpr int kWidth = 16, kStateFloats = 16 * 16;
+  static constexpr bool kChunked = true;
+  [[gnu::target("avx512f,avx2,fma")]] static void start(float* state) {
+    for (int k = 0; k < 16; ++k) _mm512_store_ps(state + 16 * k, _mm512_setzero_ps());
   }
-  // Through memory: GCC 12's reduce/extract intrinsics warn inside a target function.
-  for (int k = 0; k < 16; ++k) {
-    alignas(64) float v[16];
-    _mm512_store_ps(v, acc[k]);
-    float s = 0.0f;
-    for (int i = 0; i < 8; ++i) s += v[i] + v[i + 8];
-    t[k] = s;
-  }
-}
-
-// Eight floats per register; two rows of the tile per pass so that the eight accumulators,
-// two row and four column registers fit the sixteen.
-[[gnu::target("avx2,fma")]] void tile_avx2(int n, const float* const* a, const float* const* b,
-                                           float* t) {
-  const int vec_end = n - n % 8;
-  for (int p0 = 0; p0 < 4; p0 += 2) {
-    __m256 acc[8];
-    for (auto& x : acc) x = _mm256_setzero_ps();
-    for (int m = 0; m < vec_end; m += 8) {
-      const __m256 x0 = _mm256_loadu_ps(a[p0] + m), x1 = _mm256_loadu_ps(a[p0 + 1] + m);
-      for (int q = 0; q < 4; ++q) {
-        const __m256 y = _mm256_loadu_ps(b[q] + m);
-        acc[q] = _mm256_fmadd_ps(x0, y, acc[q]);
-        acc[4 + q] = _mm256_fmadd_ps(x1, y, acc[4 + q]);
+  [[gnu::target("avx512f,avx2,fma")]] static void accumulate(const float* const* a,
+                                                             const float* const* b, int m0, int m1,
+                                                             int n, float* state) {
+    __m512* const held = reinterpret_cast<__m512*>(state);
+    __m512 acc[16];
+#pragma GCC unroll 16
+    for (int k = 0; k < 16; ++k) acc[k] = held[k];
+    for (int m = m0; m < m1; m += 16) {
+      const __mmask16 k = m + 16 <= n ? static_cast<__mmask16>(0xFFFF)
+                                      : static_cast<__mmask16>((1u << (n - m)) - 1u);
+      const __m512 b0 = _mm512_maskz_loadu_ps(k, b[0] + m), b1 = _mm512_maskz_loadu_ps(k, b[1] + m);
+      const __m512 b2 = _mm512_maskz_loadu_ps(k, b[2] + m), b3 = _mm512_maskz_loadu_ps(k, b[3] + m);
+      for (int p = 0; p < 4; ++p) {
+        const __m512 x = _mm512_maskz_loadu_ps(k, a[p] + m);
+        acc[4 * p] = _mm512_fmadd_ps(x, b0, acc[4 * p]);
+        acc[4 * p + 1] = _mm512_fmadd_ps(x, b1, acc[4 * p + 1]);
+        acc[4 * p + 2] = _mm512_fmadd_ps(x, b2, acc[4 * p + 2]);
+        acc[4 * p + 3] = _mm512_fmadd_ps(x, b3, acc[4 * p + 3]);
       }
     }
-    for (int k = 0; k < 8; ++k) {
-      alignas(32) float v[8];
-      _mm256_store_ps(v, acc[k]);
-      t[4 * p0 + k] = ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
+#pragma GCC unroll 16
+    for (int k = 0; k < 16; ++k) held[k] = acc[k];
+  }
+  static void finish(const float* const* /*a*/, const float* const* /*b*/, int /*n*/,
+                     const float* state, float* t) {
+    for (int k = 0; k < 16; ++k) {
+      const float* v = state + 16 * k;
+      float s = 0.0f;
+      for (int i = 0; i < 8; ++i) s += v[i] + v[i + 8];
+      t[k] = s;
     }
   }
-  tile_body(n, a, b, t, vec_end);
+};
+
+// Eight floats per register; two rows of the tile per pass so that the eight accumulators,
+// two row and four column registers fit the sixteen. The last n mod 8 modes are added after
+// the lanes' sum, in order of m.
+struct Avx2Tile {
+  static constexpr int kWidth = 8, kStateFloats = 16 * 8;
+  static constexpr bool kChunked = false;
+  static void start(float* state) { std::fill(state, state + kStateFloats, 0.0f); }
+  [[gnu::target("avx2,fma")]] static void accumulate(const float* const* a, const float* const* b,
+                                                     int m0, int m1, int n, float* state) {
+    const int end = std::min(m1, n - n % 8);
+    for (int p0 = 0; p0 < 4; p0 += 2) {
+      float* s = state + 8 * 8 * (p0 / 2);
+      __m256 acc[8];
+#pragma GCC unroll 8
+      for (int k = 0; k < 8; ++k) acc[k] = _mm256_load_ps(s + 8 * k);
+      for (int m = m0; m < end; m += 8) {
+        const __m256 x0 = _mm256_loadu_ps(a[p0] + m), x1 = _mm256_loadu_ps(a[p0 + 1] + m);
+        for (int q = 0; q < 4; ++q) {
+          const __m256 y = _mm256_loadu_ps(b[q] + m);
+          acc[q] = _mm256_fmadd_ps(x0, y, acc[q]);
+          acc[4 + q] = _mm256_fmadd_ps(x1, y, acc[4 + q]);
+        }
+      }
+#pragma GCC unroll 8
+      for (int k = 0; k < 8; ++k) _mm256_store_ps(s + 8 * k, acc[k]);
+    }
+  }
+  [[gnu::target("avx2,fma")]] static void finish(const float* const* a, const float* const* b,
+                                                 int n, const float* state, float* t) {
+    for (int p0 = 0; p0 < 4; p0 += 2)
+      for (int k = 0; k < 8; ++k) {
+        const float* v = state + 8 * 8 * (p0 / 2) + 8 * k;
+        t[4 * p0 + k] = ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
+      }
+    tile_body(a, b, t, n - n % 8, n);
+  }
+};
+#endif
+
+// out = R^T Q by 4 x 4 tiles: per group of column tiles and row tile, the modes in chunks.
+template <class Tile>
+void blocked_rows_dot_columns(int n, int rows, const float* R, long ldr, int cols, const float* Q,
+                              long ldq, const float* zeros, double* out, long ldo) {
+  const int chunk = chunk_length(n, Tile::kWidth, Tile::kChunked);
+  alignas(64) float state[kGroupTiles][Tile::kStateFloats];
+  for (int g0 = 0; g0 < cols; g0 += 4 * kGroupTiles) {
+    const int tiles = std::min(kGroupTiles, (cols - g0 + 3) / 4);
+    for (int i0 = 0; i0 < rows; i0 += 4) {
+      const float* a[4];
+      for (int k = 0; k < 4; ++k) a[k] = i0 + k < rows ? R + (i0 + k) * ldr : zeros;
+      // The column pointers of tile t (padded with the zero vector past the last column).
+      auto columns = [&](int t, const float** b) {
+        for (int k = 0; k < 4; ++k) {
+          const int j = g0 + 4 * t + k;
+          b[k] = j < cols ? Q + j * ldq : zeros;
+        }
+      };
+      for (int t = 0; t < tiles; ++t) Tile::start(state[t]);
+      for (int m0 = 0; m0 < n; m0 += chunk)
+        for (int t = 0; t < tiles; ++t) {
+          const float* b[4];
+          columns(t, b);
+          Tile::accumulate(a, b, m0, std::min(n, m0 + chunk), n, state[t]);
+        }
+      for (int t = 0; t < tiles; ++t) {
+        const float* b[4];
+        columns(t, b);
+        float sums[16];
+        Tile::finish(a, b, n, state[t], sums);
+        const int j0 = g0 + 4 * t;
+        for (int p = 0; p < 4 && i0 + p < rows; ++p)
+          for (int q = 0; q < 4 && j0 + q < cols; ++q)
+            out[(j0 + q) * ldo + (i0 + p)] = static_cast<double>(sums[4 * p + q]);
+      }
+    }
+  }
 }
 
+#ifdef VBI_X86_DISPATCH
 // The extremes of one step's sixteen stations (lambdas do not inherit the target). The
 // zero-masked forms with every lane set: the plain min/max intrinsics read an undefined
 // register, which GCC 12 warns about inside a target function.
@@ -265,27 +371,14 @@ void probe_products_default(int n, int probes, const double* R, long ldr, const 
 
 void rows_dot_columns(int n, int rows, const float* R, long ldr, int cols, const float* Q, long ldq,
                       const float* zeros, double* out, long ldo) {
-  [[maybe_unused]] const int l = level();
-  for (int i0 = 0; i0 < rows; i0 += 4)
-    for (int j0 = 0; j0 < cols; j0 += 4) {
-      const float *a[4], *b[4];
-      for (int k = 0; k < 4; ++k) {
-        a[k] = i0 + k < rows ? R + (i0 + k) * ldr : zeros;
-        b[k] = j0 + k < cols ? Q + (j0 + k) * ldq : zeros;
-      }
-      float t[16];
 #ifdef VBI_X86_DISPATCH
-      if (l == 2)
-        tile_avx512(n, a, b, t);
-      else if (l == 1)
-        tile_avx2(n, a, b, t);
-      else
+  const int l = level();
+  if (l == 2)
+    return blocked_rows_dot_columns<Avx512Tile>(n, rows, R, ldr, cols, Q, ldq, zeros, out, ldo);
+  if (l == 1)
+    return blocked_rows_dot_columns<Avx2Tile>(n, rows, R, ldr, cols, Q, ldq, zeros, out, ldo);
 #endif
-        tile_default(n, a, b, t);
-      for (int p = 0; p < 4 && i0 + p < rows; ++p)
-        for (int q = 0; q < 4 && j0 + q < cols; ++q)
-          out[(j0 + q) * ldo + (i0 + p)] = static_cast<double>(t[4 * p + q]);
-    }
+  blocked_rows_dot_columns<DefaultTile>(n, rows, R, ldr, cols, Q, ldq, zeros, out, ldo);
 }
 
 bool stations_kernel_applies(int n) {

@@ -5,6 +5,9 @@
 //  - BM_EnvelopeStep: the observer alone, per step, on a state of that size.
 // Run: build/release/bench/simulation/bench_envelope --benchmark_repetitions=3
 //      (VBI_BENCH_CACHE=DIR reuses a mode cache; default: none, the modal analysis runs once)
+// Measured (AMD EPYC, AVX-512F; medians of 5, three runs alternating with the build before):
+//  - BM_EnvelopeStep: 15.1 / 14.2 / 14.4 us with every tile over all 874 modes, 7.59 / 8.38 /
+//    8.37 us with the modes in chunks (envelope_kernels.cpp, kChunkModes).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>

@@ -34,13 +34,18 @@ std::string command_list(const std::vector<vbi::cli::Command>& commands) {
 int main(int argc, char** argv) {
   using namespace vbi;
 #if defined(__GLIBC__)
-  // glibc's allocator starts by giving blocks over 128 kB their own mappings and handing
-  // freed heap tops back to the system, and only raises both limits as it sees such blocks
-  // freed, up to 32 MB and 64 MB (mallopt(3), M_MMAP_THRESHOLD: "dynamic mmap threshold").
-  // Starting at those limits, a short run reuses the pages its modal analysis freed instead
-  // of faulting in new ones (about 3 us each on this VM: a tenth of the small case's system
-  // time, issue 11); a long run ends up there anyway.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  // Every page a process takes from the kernel is cleared on its first write, and on this
+  // project's VMs that costs about 3.8 ms per MB (0.28 GB/s; a page from the page cache maps
+  // at 1.4 GB/s), so a run should reuse what it freed rather than ask for new memory. glibc
+  // gives blocks over a threshold (at most 32 MB) their own mappings and unmaps them on free,
+  // trims freed heap tops, and gives each thread an arena of its own, whose freed blocks the
+  // other threads cannot reuse (mallopt(3)). Here every block comes from one heap that keeps
+  // what was freed. A cold numbers-only default study took 290-455k page faults and
+  // 2.4-3.9 s of system time this way, against 875-963k and 6.6-7.4 s (three runs each,
+  // issue 11); its peak resident size went from 0.9-1.1 to 1.1-1.3 GB. vbi's time loops do
+  // not allocate, so one arena costs them no lock traffic.
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_ARENA_MAX, 1);
   mallopt(M_TRIM_THRESHOLD, 64 << 20);
 #endif
   CLI::App app{

@@ -1,16 +1,21 @@
-// The report's building blocks: min/max decimation, nice ticks, base64, CSV reading.
+// The report's building blocks: min/max decimation, nice ticks, base64, CSV reading, the
+// line plot's peak labels.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <regex>
+#include <string>
+#include <vector>
 
 #include "synthetic_results.h"
 #include "vbi/core/error.h"
 #include "vbi/report/base64.h"
 #include "vbi/report/csv.h"
 #include "vbi/report/decimate.h"
+#include "vbi/report/svg_plot.h"
 #include "vbi/report/ticks.h"
 
 namespace vbi::report {
@@ -121,6 +126,66 @@ TEST(Csv, ARowWithTheWrongCellCountNamesFileAndLine) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("h.csv:3"), std::string::npos) << e.what();
   }
+}
+
+// The values written beside the peak rings, in the order drawn: the ring's centre and the
+// label's anchor, in px.
+struct PeakLabel {
+  double ring_x, ring_y, x, y;
+};
+std::vector<PeakLabel> peak_labels(const std::string& svg) {
+  std::vector<PeakLabel> out;
+  const std::regex label(
+      R"re(<circle cx="([-0-9.]+)" cy="([-0-9.]+)"[^>]*/><text x="([-0-9.]+)" y="([-0-9.]+)")re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), label); it != std::sregex_iterator();
+       ++it)
+    out.push_back(
+        {std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]), std::stod((*it)[4])});
+  return out;
+}
+
+// Two schemes' envelopes peaking at the same station (the deck's end in the built-in study's
+// acceleration envelope): their values must not be drawn over each other, and a peak with
+// no neighbour keeps its place beside the ring.
+TEST(LinePlot, PeakValuesAtTheSamePlaceDoNotOverlap) {
+  LinePlot plot;
+  plot.x_label = "x (m)";
+  plot.y_label = "a (m/s2)";
+  // Cases 0, 1 and 3 peak at the right end (2.85, 2.88, 2.88: the built-in study's
+  // suspender scheme and its baseline), case 2 in the middle.
+  const double end_peak[] = {2.85, 2.88, 0.0, 2.88};
+  for (int c = 0; c < 4; ++c) {
+    LineSeries s;
+    s.label = "case " + std::to_string(c);
+    s.colour = c;
+    s.peak = 1;
+    for (int i = 0; i <= 400; ++i) {
+      s.x.push_back(i);
+      s.y.push_back(i == 400 ? end_peak[c] : (c == 2 && i == 200 ? 2.5 : 1.0));
+    }
+    plot.series.push_back(std::move(s));
+  }
+  const auto labels = peak_labels(render_line_plot(plot));
+  ASSERT_EQ(labels.size(), 4u);
+  // No two labels at the end within a line of each other.
+  for (std::size_t a : {0u, 1u, 3u})
+    for (std::size_t b : {0u, 1u, 3u}) {
+      if (a >= b) continue;
+      EXPECT_GE(std::abs(labels[a].y - labels[b].y), 14.0 - 0.11) << a << ", " << b;
+    }
+  // px, as the SVG writes them (one decimal).
+  constexpr double kPx = 0.11;
+  // The first at the end is right-aligned left of its ring, where a lone label goes: 6 px
+  // above a maximum, or 14 px below it at the top of the plot.
+  EXPECT_NEAR(labels[0].x, labels[0].ring_x - 6, kPx);
+  const double dy = labels[0].y - labels[0].ring_y;
+  EXPECT_TRUE(std::abs(dy + 6) < kPx || std::abs(dy - 14) < kPx) << dy;
+  // The second shares its x and is moved at least a line (14 px) off the first.
+  EXPECT_NEAR(labels[1].x, labels[0].x, kPx);
+  EXPECT_GE(std::abs(labels[1].y - labels[0].y), 14.0 - kPx);
+  // The middle one has no neighbour: right of its ring, 6 px above it.
+  EXPECT_NEAR(labels[2].x, labels[2].ring_x + 6, kPx);
+  EXPECT_NEAR(labels[2].y, labels[2].ring_y - 6, kPx);
 }
 
 }  // namespace

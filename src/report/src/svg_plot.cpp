@@ -274,6 +274,12 @@ std::string render_line_plot(const LinePlot& plot) {
         html_escape(rline.label));
   }
   // Peak markers: a ring at the sample that decides the series' peak, with its value.
+  // Labels already written, as boxes in px: a second series peaking at the same place (two
+  // schemes' envelopes at the deck's end) moves its value off the first one's.
+  struct Box {
+    double x0, x1, y0, y1;
+  };
+  std::vector<Box> placed;
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const auto& s = plot.series[i];
     if (s.peak == 0 || data[i].y.empty()) continue;
@@ -285,19 +291,48 @@ std::string render_line_plot(const LinePlot& plot) {
     }
     const double vx = px(data[i].x[k]), vy = py(data[i].y[k]);
     const double shown = plot.log_y ? std::pow(10.0, data[i].y[k]) : data[i].y[k];
+    const std::string value = fmt::format("{:.3g}", shown);
     // The value beside the ring, kept inside the plot area: left of the ring near the right
     // edge (a peak at the deck's end), above it near the bottom, below it near the top.
     const bool flip_x = vx + 50 > left + pw;
+    const double tx = flip_x ? vx - 6 : vx + 6;
     double ty = vy + (data[i].y[k] < 0 ? 14 : -6);
     if (ty > top + ph - 2) ty = vy - 6;
     if (ty < top + 12) ty = vy + 14;
+    // 11 px bold digits are about 7 px wide; the box spans the digits' height and descent
+    // (13 px), a pixel less than the 14 px a moved label steps, so that labels a step apart
+    // never count as overlapping.
+    const double text_w = 7.0 * static_cast<double>(value.size());
+    auto box_at = [&](double y) {
+      return flip_x ? Box{tx - text_w, tx, y - 10, y + 3} : Box{tx, tx + text_w, y - 10, y + 3};
+    };
+    auto free_at = [&](double y) {
+      const Box b = box_at(y);
+      for (const Box& o : placed)
+        if (b.x0 < o.x1 && o.x0 < b.x1 && b.y0 < o.y1 && o.y0 < b.y1) return false;
+      return true;
+    };
+    // Away from the ring first (down for a minimum, up for a maximum), then the other way,
+    // one line at a time, inside the plot area; failing both, the first place.
+    const double away = data[i].y[k] < 0 ? 14.0 : -14.0;
+    const double first = ty;
+    const int steps = 2 * static_cast<int>(placed.size()) + 2;
+    for (int step = 1; !free_at(ty) && step <= steps; ++step) {
+      const double down = first + away * step, up = first - away * step;
+      if (down >= top + 12 && down <= top + ph - 2 && free_at(down))
+        ty = down;
+      else if (up >= top + 12 && up <= top + ph - 2 && free_at(up))
+        ty = up;
+    }
+    if (!free_at(ty)) ty = first;
+    placed.push_back(box_at(ty));
     svg += fmt::format(
         "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"none\" stroke=\"{}\" "
         "stroke-width=\"1.8\"/><text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"{}\" "
-        "font-weight=\"bold\"{}>{:.3g}</text>\n",
-        num(vx), num(vy), s.stroke.empty() ? colour(s.colour) : s.stroke,
-        num(flip_x ? vx - 6 : vx + 6), num(ty), s.stroke.empty() ? colour(s.colour) : s.stroke,
-        flip_x ? " text-anchor=\"end\"" : "", shown);
+        "font-weight=\"bold\"{}>{}</text>\n",
+        num(vx), num(vy), s.stroke.empty() ? colour(s.colour) : s.stroke, num(tx), num(ty),
+        s.stroke.empty() ? colour(s.colour) : s.stroke, flip_x ? " text-anchor=\"end\"" : "",
+        value);
   }
 
   // Frame, ticks and labels.

@@ -15,20 +15,33 @@
 
 namespace {
 
+// Station rows R (rows x n, leading dimension ldr) and states Q (cols x n, ldq) of uniform
+// random floats, and rows_dot_columns' product of them in `out` (ldo), set to -7 first.
+struct Product {
+  std::vector<float> R, Q;
+  std::vector<double> out;
+};
+Product random_product(std::mt19937& g, int n, int rows, int cols, long ldr, long ldq, long ldo) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  Product p;
+  p.R.resize(static_cast<std::size_t>(ldr * rows));
+  p.Q.resize(static_cast<std::size_t>(ldq * cols));
+  for (float& x : p.R) x = u(g);
+  for (float& x : p.Q) x = u(g);
+  const std::vector<float> zeros(static_cast<std::size_t>(n), 0.0f);
+  p.out.assign(static_cast<std::size_t>(ldo * cols), -7.0);
+  vbi::simulation::kernels::rows_dot_columns(n, rows, p.R.data(), ldr, cols, p.Q.data(), ldq,
+                                             zeros.data(), p.out.data(), ldo);
+  return p;
+}
+
 TEST(EnvelopeKernels, RowsDotColumnsIsTheProductOfTheStationRowsAndTheStates) {
   std::mt19937 g(5);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (int n : {1, 7, 16, 17, 33, 874})
     for (int rows : {1, 4, 5, 201})
       for (int cols : {1, 3, 64}) {
         const long ldr = n + 2, ldq = n + 1, ldo = rows + 3;
-        std::vector<float> R(static_cast<std::size_t>(ldr * rows)),
-            Q(static_cast<std::size_t>(ldq * cols)), zeros(static_cast<std::size_t>(n), 0.0f);
-        for (float& x : R) x = u(g);
-        for (float& x : Q) x = u(g);
-        std::vector<double> out(static_cast<std::size_t>(ldo * cols), -7.0);
-        vbi::simulation::kernels::rows_dot_columns(n, rows, R.data(), ldr, cols, Q.data(), ldq,
-                                                   zeros.data(), out.data(), ldo);
+        const auto [R, Q, out] = random_product(g, n, rows, cols, ldr, ldq, ldo);
         for (int j = 0; j < cols; ++j) {
           for (int i = 0; i < rows; ++i) {
             double ref = 0, mag = 0;
@@ -126,18 +139,11 @@ TEST(EnvelopeKernels, RowsDotColumnsSumInTheTileOrderAcrossChunksOfModes) {
   if (vbi::core::simd_level() != vbi::core::SimdLevel::avx512)
     GTEST_SKIP() << "the order is written out for the AVX-512F tiles";
   std::mt19937 g(17);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (int n : {767, 768, 769, 1387, 1537, 2400})
     for (int rows : {3, 9})
       for (int cols : {5, 64, 65, 130}) {
         const long ldr = n + 5, ldq = n + 3, ldo = rows + 1;
-        std::vector<float> R(static_cast<std::size_t>(ldr * rows)),
-            Q(static_cast<std::size_t>(ldq * cols)), zeros(static_cast<std::size_t>(n), 0.0f);
-        for (float& x : R) x = u(g);
-        for (float& x : Q) x = u(g);
-        std::vector<double> out(static_cast<std::size_t>(ldo * cols), -7.0);
-        vbi::simulation::kernels::rows_dot_columns(n, rows, R.data(), ldr, cols, Q.data(), ldq,
-                                                   zeros.data(), out.data(), ldo);
+        const auto [R, Q, out] = random_product(g, n, rows, cols, ldr, ldq, ldo);
         for (int j = 0; j < cols; ++j) {
           for (int i = 0; i < rows; ++i)
             ASSERT_EQ(out[j * ldo + i],

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
-#include <regex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -133,14 +133,26 @@ TEST(Csv, ARowWithTheWrongCellCountNamesFileAndLine) {
 struct PeakLabel {
   double ring_x, ring_y, x, y;
 };
+// The number after the first `attr="` at or after `from` in `svg`, and where it ends.
+double attribute(const std::string& svg, const std::string& attr, std::size_t& from) {
+  const std::string key = attr + "=\"";
+  from = svg.find(key, from);
+  if (from == std::string::npos) throw std::runtime_error("no " + attr);
+  from += key.size();
+  return std::stod(svg.substr(from, svg.find('"', from) - from));
+}
 std::vector<PeakLabel> peak_labels(const std::string& svg) {
+  // A peak is a ring followed by its label: <circle cx cy .../><text x y ...>.
   std::vector<PeakLabel> out;
-  const std::regex label(
-      R"re(<circle cx="([-0-9.]+)" cy="([-0-9.]+)"[^>]*/><text x="([-0-9.]+)" y="([-0-9.]+)")re");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), label); it != std::sregex_iterator();
-       ++it)
-    out.push_back(
-        {std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]), std::stod((*it)[4])});
+  for (std::size_t at = svg.find("<circle "); at != std::string::npos;
+       at = svg.find("<circle ", at)) {
+    PeakLabel p{};
+    p.ring_x = attribute(svg, "cx", at);
+    p.ring_y = attribute(svg, "cy", at);
+    p.x = attribute(svg, "x", at = svg.find("<text ", at));
+    p.y = attribute(svg, "y", at);
+    out.push_back(p);
+  }
   return out;
 }
 

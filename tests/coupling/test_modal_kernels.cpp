@@ -48,6 +48,26 @@ struct Members {
   }
 };
 
+// `count` rows of random cubic coefficients at s = (r + 0.5) / count, in two lists that
+// differ only in where U goes (each its own buffer): the same rows swept twice.
+struct TwinRows {
+  std::vector<std::vector<double>> c;
+  std::vector<double> u[2];
+  std::vector<HornerRow> lists[2];
+  TwinRows(std::mt19937& g, int n, int count) : c(4 * static_cast<std::size_t>(count)) {
+    for (auto& x : c) x = random_vector(g, n);
+    for (int l = 0; l < 2; ++l) {
+      u[l].resize(static_cast<std::size_t>(n) * count);
+      for (int r = 0; r < count; ++r)
+        lists[l].push_back(
+            {{c[4 * r].data(), c[4 * r + 1].data(), c[4 * r + 2].data(), c[4 * r + 3].data()},
+             (r + 0.5) / count,
+             u[l].data() + static_cast<std::size_t>(n) * r,
+             nullptr});
+    }
+  }
+};
+
 // VBI_SIMD caps the variants (ctest runs this file at avx2 and at baseline too): the level
 // in use must not exceed the cap, or those runs would test the widest variants again.
 TEST(ModalKernels, TheLevelInUseRespectsVbiSimd) {
@@ -217,23 +237,12 @@ TEST(ModalKernels, SweepsWithoutTheSlopeKeepTheOtherDotsBitForBit) {
   for (int n : {1, 5, 16, 21, 256, 300, 1387})
     for (int members : {1, 3, 4, 7, 10}) {
       const int count = 6;
-      std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
-      for (auto& x : c) x = random_vector(g, n);
+      TwinRows rows(g, n, count);
       const Members mv(g, n, members);
       const auto &dp = mv.dp, &vp = mv.vp, &ap = mv.ap;
-      std::vector<double> u_with(static_cast<std::size_t>(n) * count),
-          u_without(static_cast<std::size_t>(n) * count);
-      std::vector<HornerRow> with, without;
-      for (int r = 0; r < count; ++r) {
-        const HornerRow row{
-            {c[4 * r].data(), c[4 * r + 1].data(), c[4 * r + 2].data(), c[4 * r + 3].data()},
-            (r + 0.5) / count,
-            u_with.data() + static_cast<std::size_t>(n) * r,
-            nullptr};
-        with.push_back(row);
-        without.push_back(row);
-        without.back().u = u_without.data() + static_cast<std::size_t>(n) * r;
-      }
+      const auto& with = rows.lists[0];
+      auto& without = rows.lists[1];
+      const auto &u_with = rows.u[0], &u_without = rows.u[1];
       const auto nd = 4 * static_cast<std::size_t>(count * members);
       std::vector<double> dots_with(nd), dots_without(nd, 1.0);
       horner_dots_shared(n, count, with.data(), members, dp.data(), vp.data(), ap.data(),
@@ -378,8 +387,7 @@ TEST(ModalKernels, SharedHornerDotsFromTheInterleavedLayoutAreThoseFromTheVector
   for (int n : {1, 16, 21, 127, 128, 129, 1387})
     for (int members = 2; members <= kMaxBlockMembers; ++members) {
       const int count = 12;
-      std::vector<std::vector<double>> c(4 * static_cast<std::size_t>(count));
-      for (auto& x : c) x = random_vector(g, n);
+      TwinRows rows(g, n, count);
       const Members mv(g, n, members);
       Eigen::VectorXd X = Eigen::VectorXd::Zero(member_blocks_size(n, members));
       for (int t = 0; t < members; ++t)
@@ -390,18 +398,8 @@ TEST(ModalKernels, SharedHornerDotsFromTheInterleavedLayoutAreThoseFromTheVector
           X[at + 8] = mv.v[t][um];
           X[at + 16] = mv.a[t][um];
         }
-      std::vector<double> u1(static_cast<std::size_t>(n) * count), u2 = u1;
-      std::vector<HornerRow> r1, r2;
-      for (int r = 0; r < count; ++r) {
-        const HornerRow row{
-            {c[4 * r].data(), c[4 * r + 1].data(), c[4 * r + 2].data(), c[4 * r + 3].data()},
-            (r + 0.5) / count,
-            u1.data() + static_cast<std::size_t>(n) * r,
-            nullptr};
-        r1.push_back(row);
-        r2.push_back(row);
-        r2.back().u = u2.data() + static_cast<std::size_t>(n) * r;
-      }
+      const auto &r1 = rows.lists[0], &r2 = rows.lists[1];
+      const auto &u1 = rows.u[0], &u2 = rows.u[1];
       const auto nd = 4 * static_cast<std::size_t>(count * members);
       std::vector<double> from_vectors(nd), from_blocks(nd);
       horner_dots_shared(n, count, r1.data(), members, mv.dp.data(), mv.vp.data(), mv.ap.data(),

@@ -40,10 +40,10 @@ int main(int argc, char** argv) {
   // gives blocks over a threshold (at most 32 MB) their own mappings and unmaps them on free,
   // trims freed heap tops, and gives each thread an arena of its own, whose freed blocks the
   // other threads cannot reuse (mallopt(3)). Here every block comes from one heap that keeps
-  // what was freed. A cold numbers-only default study took 290-455k page faults and
-  // 2.4-3.9 s of system time this way, against 875-963k and 6.6-7.4 s (three runs each,
-  // issue 11); its peak resident size went from 0.9-1.1 to 1.1-1.3 GB. vbi's time loops do
-  // not allocate, so one arena costs them no lock traffic.
+  // what was freed. A cold numbers-only default study took 289-458k page faults and
+  // 2.4-3.9 s of system time this way (seven runs), against 850-963k and 6.6-7.4 s (five
+  // runs, issue 11); its peak resident size went from 0.91-1.14 to 1.07-1.29 GB. vbi's time
+  // loops do not allocate, so one arena costs them no lock traffic.
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_ARENA_MAX, 1);
   mallopt(M_TRIM_THRESHOLD, 64 << 20);

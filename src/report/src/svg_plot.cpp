@@ -314,17 +314,17 @@ std::string render_line_plot(const LinePlot& plot) {
     };
     // Away from the ring first (down for a minimum, up for a maximum), then the other way,
     // one line at a time, inside the plot area; failing both, the first place.
+    auto inside = [&](double y) { return y >= top + 12 && y <= top + ph - 2; };
     const double away = data[i].y[k] < 0 ? 14.0 : -14.0;
     const double first = ty;
     const int steps = 2 * static_cast<int>(placed.size()) + 2;
     for (int step = 1; !free_at(ty) && step <= steps; ++step) {
       const double down = first + away * step, up = first - away * step;
-      if (down >= top + 12 && down <= top + ph - 2 && free_at(down))
+      if (inside(down) && free_at(down))
         ty = down;
-      else if (up >= top + 12 && up <= top + ph - 2 && free_at(up))
+      else if (inside(up) && free_at(up))
         ty = up;
     }
-    if (!free_at(ty)) ty = first;
     placed.push_back(box_at(ty));
     svg += fmt::format(
         "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"none\" stroke=\"{}\" "

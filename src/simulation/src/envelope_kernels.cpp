@@ -30,16 +30,17 @@ constexpr int kChunkModes = 768;
 constexpr int kGroupTiles = 16;
 
 // The chunk length: n split into equal chunks of at most kChunkModes, rounded up to `width`
-// (all of n when the tile is not chunked).
-int chunk_length(int n, int width, bool chunked) {
-  if (!chunked) return std::max(1, n);
+// (all of n in one pass when width is 0).
+int chunk_length(int n, int width) {
+  if (width == 0) return std::max(1, n);
   const int chunks = std::max(1, (n + kChunkModes - 1) / kChunkModes);
   const int per = (n + chunks - 1) / chunks;
   return std::max(width, (per + width - 1) / width * width);
 }
 
 // The tile kernels, one per instruction set. Each keeps a tile's partial sums in `state`
-// (kStateFloats floats, 64-byte aligned) between chunks: start() clears it, accumulate() adds
+// (kStateFloats floats, 64-byte aligned) between chunks of kChunkWidth-mode multiples (0: the
+// tile takes all modes in one pass): start() clears it, accumulate() adds
 // the modes [m0, m1), finish() gives the sixteen sums t[4 p + q] = sum_m a_p[m] b_q[m].
 
 // t[4 p + q] += sum_{from <= m < to} a_p[m] b_q[m], in order of m.
@@ -51,8 +52,7 @@ int chunk_length(int n, int width, bool chunked) {
 }
 
 struct DefaultTile {
-  static constexpr int kWidth = 1, kStateFloats = 16;
-  static constexpr bool kChunked = false;
+  static constexpr int kChunkWidth = 0, kStateFloats = 16;
   static void start(float* state) { std::fill(state, state + 16, 0.0f); }
   static void accumulate(const float* const* a, const float* const* b, int m0, int m1, int /*n*/,
                          float* state) {
@@ -70,8 +70,7 @@ struct DefaultTile {
 // m = l mod 16 by FMA from zero; the sum adds the lane pairs (l, l + 8) in order of l to a zero
 // (station_extremes and the tests rely on this order).
 struct Avx512Tile {
-  static constexpr int kWidth = 16, kStateFloats = 16 * 16;
-  static constexpr bool kChunked = true;
+  static constexpr int kChunkWidth = 16, kStateFloats = 16 * 16;
   [[gnu::target("avx512f,avx2,fma")]] static void start(float* state) {
     for (int k = 0; k < 16; ++k) _mm512_store_ps(state + 16 * k, _mm512_setzero_ps());
   }
@@ -113,8 +112,7 @@ struct Avx512Tile {
 // two row and four column registers fit the sixteen. The last n mod 8 modes are added after
 // the lanes' sum, in order of m.
 struct Avx2Tile {
-  static constexpr int kWidth = 8, kStateFloats = 16 * 8;
-  static constexpr bool kChunked = false;
+  static constexpr int kChunkWidth = 0, kStateFloats = 16 * 8;
   static void start(float* state) { std::fill(state, state + kStateFloats, 0.0f); }
   [[gnu::target("avx2,fma")]] static void accumulate(const float* const* a, const float* const* b,
                                                      int m0, int m1, int n, float* state) {
@@ -152,7 +150,7 @@ struct Avx2Tile {
 template <class Tile>
 void blocked_rows_dot_columns(int n, int rows, const float* R, long ldr, int cols, const float* Q,
                               long ldq, const float* zeros, double* out, long ldo) {
-  const int chunk = chunk_length(n, Tile::kWidth, Tile::kChunked);
+  const int chunk = chunk_length(n, Tile::kChunkWidth);
   alignas(64) float state[kGroupTiles][Tile::kStateFloats];
   for (int g0 = 0; g0 < cols; g0 += 4 * kGroupTiles) {
     const int tiles = std::min(kGroupTiles, (cols - g0 + 3) / 4);

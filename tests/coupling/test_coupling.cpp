@@ -98,12 +98,13 @@ TEST(ModalBridge, KeptRowsProjectLikeEveryRow) {
   rows.column.assign(static_cast<std::size_t>(full.rows()), -1);
   std::vector<int> kept;
   for (int dof = 1; dof < full.rows(); dof += 3) kept.push_back(dof);
-  rows.by_dof.resize(full.cols(), static_cast<Eigen::Index>(kept.size()));
+  Matrix by_dof(full.cols(), static_cast<Eigen::Index>(kept.size()));
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const auto col = static_cast<Eigen::Index>(kept.size() - 1 - i);
     rows.column[static_cast<std::size_t>(kept[i])] = static_cast<int>(col);
-    rows.by_dof.col(col) = full.row(kept[i]).transpose();
+    by_dof.col(col) = full.row(kept[i]).transpose();
   }
+  rows.own(std::move(by_dof));
   Vector bound = Vector::Zero(b.modes.omega.size());
   for (Eigen::Index m = 0; m < bound.size(); ++m) bound[m] = full.col(m).cwiseAbs().maxCoeff();
   const ModalBridge some(rows, b.modes.omega, zeta, bound);

@@ -73,6 +73,31 @@ void flip_bit(const fs::path& file, std::uintmax_t offset) {
   f.write(&c, 1);
 }
 
+/// A cantilever's lowest `count` modes solved and stored in a fresh cache of its own: the
+/// set-up of the tests that then damage, replace or map the one entry.
+struct StoredEntry {
+  StoredEntry(int elements, int count)
+      : cache(tmp.path()),
+        model(cantilever(elements)),
+        sys(assemble(model)),
+        full(modal_analysis(model, sys, lowest(count), &cache)),
+        file(entries(tmp.path()).at(0)),
+        key(file.stem().string()),
+        size(fs::file_size(file)),
+        shapes_at(size - sizeof(double) * static_cast<std::size_t>(count) *
+                             static_cast<std::size_t>(sys.full_size())) {}
+  TempDir tmp;
+  const ModeCache cache;
+  const Model model;
+  const AssembledModel sys;
+  const ModalResult full;
+  const fs::path file;
+  const std::string key;
+  const std::uintmax_t size;
+  /// The shapes are the file's last full DOFs x count doubles, DOF-major.
+  const std::uintmax_t shapes_at;
+};
+
 void expect_identical(const ModalResult& a, const ModalResult& b) {
   ASSERT_EQ(a.omega.size(), b.omega.size());
   for (Eigen::Index k = 0; k < a.omega.size(); ++k) EXPECT_EQ(a.omega[k], b.omega[k]) << k;
@@ -175,14 +200,16 @@ TEST(ModeCache, RowsAreTheFullShapesRowsBitForBit) {
   for (const ModalResult* r : {&fresh, &read}) {
     EXPECT_EQ(r->shapes.size(), 0);
     EXPECT_EQ(r->shapes_full.size(), 0);
-    ASSERT_EQ(r->rows.by_dof.rows(), 8);
-    ASSERT_EQ(r->rows.by_dof.cols(), static_cast<Eigen::Index>(dofs.size()));
+    ASSERT_EQ(r->rows.modes(), 8);
+    EXPECT_EQ(
+        std::count_if(r->rows.column.begin(), r->rows.column.end(), [](int c) { return c >= 0; }),
+        static_cast<long>(dofs.size()));
     EXPECT_FALSE(r->rows.has(4));
     EXPECT_FALSE(r->rows.complete());
     for (int dof : dofs) {
       ASSERT_TRUE(r->rows.has(dof));
       for (int k = 0; k < 8; ++k)
-        EXPECT_EQ(r->rows.by_dof(k, r->rows.column[static_cast<std::size_t>(dof)]),
+        EXPECT_EQ(r->rows.by_dof()(k, r->rows.column[static_cast<std::size_t>(dof)]),
                   full.shapes_full(dof, k))
             << dof << " " << k;
     }
@@ -205,36 +232,103 @@ TEST(ModeCache, RowsAreTheFullShapesRowsBitForBit) {
 TEST(ModeCache, APartialReadChecksTheBlocksItReads) {
   // A damaged block is detected by a read that needs it, however few rows it reads, and
   // the modes are then recomputed; a read that needs only sound blocks still succeeds.
-  TempDir tmp;
-  const ModeCache cache(tmp.path());
-  const Model m = cantilever(30);  // 31 nodes, 186 full DOFs: 31 blocks of 6
-  const AssembledModel sys = assemble(m);
-  const ModalResult full = modal_analysis(m, sys, lowest(8), &cache);
-  const fs::path file = entries(tmp.path()).at(0);
-  const std::string key = file.stem().string();
-  const auto size = fs::file_size(file);
+  const StoredEntry e(30, 8);  // 31 nodes, 186 full DOFs: 31 blocks of 6
   const int block = ModeCache::block_dofs();
-  ASSERT_GE(sys.full_size(), 3 * block);
-  // The shapes are the file's last full DOFs x 8 doubles, DOF-major: damage DOF 2 * block + 1.
-  const std::uintmax_t shapes_at = size - sizeof(double) * 8 * sys.full_size();
-  flip_bit(file, shapes_at + sizeof(double) * (8 * (2 * block + 1) + 3));
+  ASSERT_GE(e.sys.full_size(), 3 * block);
+  // Damage DOF 2 * block + 1.
+  flip_bit(e.file, e.shapes_at + sizeof(double) * (8 * (2 * block + 1) + 3));
   {
-    auto entry = cache.open(key);
+    auto entry = e.cache.open(e.key);
     ASSERT_TRUE(entry.has_value());  // the table is sound
     Eigen::MatrixXd rows;
     EXPECT_TRUE(entry->read_rows({0, block + 5}, 8, rows));
-    EXPECT_EQ(rows(3, 1), full.shapes_full(block + 5, 3));
+    EXPECT_EQ(rows(3, 1), e.full.shapes_full(block + 5, 3));
     EXPECT_FALSE(entry->read_rows({2 * block + 4}, 8, rows));  // same block, another row
+    ModeRows mapped;
+    EXPECT_TRUE(entry->map_rows({0, block + 5}, 8, mapped));
+    EXPECT_EQ(mapped.by_dof()(3, mapped.column[static_cast<std::size_t>(block + 5)]),
+              e.full.shapes_full(block + 5, 3));
+    EXPECT_FALSE(entry->map_rows({2 * block + 4}, 8, mapped));
+    EXPECT_FALSE(entry->map_rows({0, 2 * block + 1}, 8, mapped));  // a checked block first
   }
-  const ModalResult again = modal_analysis(m, sys, rows_of(8, {0, 2 * block + 4}), &cache);
-  EXPECT_EQ(again.rows.by_dof(5, 1), full.shapes_full(2 * block + 4, 5));
-  EXPECT_TRUE(readable(cache, key));  // rewritten
+  const ModalResult again =
+      modal_analysis(e.model, e.sys, rows_of(8, {0, 2 * block + 4}), &e.cache);
+  EXPECT_EQ(mode_at(again, {{2 * block + 4, 1.0}}, 5), e.full.shapes_full(2 * block + 4, 5));
+  EXPECT_TRUE(readable(e.cache, e.key));  // rewritten
   // A truncated last block: the entry no longer has its size.
-  fs::resize_file(file, size - 16);
-  EXPECT_FALSE(cache.open(key).has_value());
-  const ModalResult third = modal_analysis(m, sys, rows_of(8, {sys.full_size() - 1}), &cache);
-  EXPECT_EQ(third.rows.by_dof(7, 0), full.shapes_full(sys.full_size() - 1, 7));
-  EXPECT_TRUE(readable(cache, key));
+  fs::resize_file(e.file, e.size - 16);
+  EXPECT_FALSE(e.cache.open(e.key).has_value());
+  const ModalResult third =
+      modal_analysis(e.model, e.sys, rows_of(8, {e.sys.full_size() - 1}), &e.cache);
+  EXPECT_EQ(mode_at(third, {{e.sys.full_size() - 1, 1.0}}, 7),
+            e.full.shapes_full(e.sys.full_size() - 1, 7));
+  EXPECT_TRUE(readable(e.cache, e.key));
+}
+
+TEST(ModeCache, MappedRowsAreTheReadRowsAndOutliveTheirEntry) {
+  // map_rows views the entry's file in place: the bits read_rows copies, each DOF asked for
+  // at its own column, and a view that stays valid after the entry, the cache and the
+  // file's name are gone (the mapping holds the file's pages). A view that outlived its
+  // mapping would fault here, and under AddressSanitizer a freed buffer would be reported.
+  const std::vector<int> dofs = {150, 7, 8, 61};
+  ModeRows mapped;
+  Eigen::MatrixXd read;
+  int full_dofs = 0;
+  {
+    const StoredEntry e(30, 8);
+    full_dofs = e.sys.full_size();
+    auto entry = e.cache.open(e.key);
+    ASSERT_TRUE(entry.has_value());
+    ASSERT_TRUE(entry->read_rows(dofs, 6, read));
+    ASSERT_TRUE(entry->map_rows(dofs, 6, mapped));
+  }  // the entry, the cache and the folder with the file are gone
+  ASSERT_EQ(mapped.modes(), 6);
+  ASSERT_EQ(mapped.column.size(), static_cast<std::size_t>(full_dofs));
+  for (int dof = 0; dof < full_dofs; ++dof) {
+    const bool asked = std::find(dofs.begin(), dofs.end(), dof) != dofs.end();
+    EXPECT_EQ(mapped.column[static_cast<std::size_t>(dof)], asked ? dof : -1) << dof;
+  }
+  for (std::size_t k = 0; k < dofs.size(); ++k)
+    for (int mode = 0; mode < 6; ++mode)
+      EXPECT_EQ(mapped.by_dof()(mode, mapped.column[static_cast<std::size_t>(dofs[k])]),
+                read(mode, static_cast<Eigen::Index>(k)))
+          << dofs[k] << " " << mode;
+  EXPECT_FALSE(mapped.complete());
+  // The leading modes share the mapping; a compact copy owns just the asked DOFs' rows.
+  const ModeRows first = mapped.leading(2);
+  EXPECT_EQ(first.modes(), 2);
+  EXPECT_EQ(first.by_dof().data(), mapped.by_dof().data());
+  const ModeRows own = mapped.compact(3);
+  ASSERT_EQ(own.by_dof().rows(), 3);
+  ASSERT_EQ(own.by_dof().cols(), static_cast<Eigen::Index>(dofs.size()));
+  EXPECT_EQ(own.by_dof()(2, own.column[61]), read(2, 3));
+  EXPECT_EQ(own.column[4], -1);
+}
+
+TEST(ModeCache, AnOpenEntryReadsItsOwnFileWhenAnotherIsRenamedOverIt) {
+  // Two runs share a cache: one may store (rename) an entry while another has it open. The
+  // open entry's table, mapped rows and read rows all come from the file it opened, so
+  // they stay consistent; the next open sees the new file.
+  const StoredEntry e(30, 8);
+  auto entry = e.cache.open(e.key);
+  ASSERT_TRUE(entry.has_value());
+  // A damaged copy renamed over the entry: every shape block has a flipped bit.
+  const fs::path other = e.tmp.path() / "other";
+  fs::copy_file(e.file, other);
+  for (std::uintmax_t at = e.shapes_at; at < e.size;
+       at += sizeof(double) * 8 * ModeCache::block_dofs())
+    flip_bit(other, at + 2);
+  fs::rename(other, e.file);
+  const int n = e.sys.full_size();
+  std::vector<int> all(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
+  ModeRows mapped;
+  ASSERT_TRUE(entry->map_rows(all, 8, mapped));
+  EXPECT_TRUE(mapped.complete());
+  EXPECT_TRUE(Eigen::MatrixXd(mapped.by_dof().transpose()) == e.full.shapes_full);
+  Eigen::MatrixXd rows;
+  EXPECT_TRUE(entry->read_rows(all, 8, rows));
+  EXPECT_FALSE(readable(e.cache, e.key));  // a fresh open reads the damaged file
 }
 
 TEST(ModeCache, AnEntryOfTheFirstFormatIsAMiss) {

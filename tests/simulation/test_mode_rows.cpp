@@ -3,6 +3,7 @@
 // and refuses what it cannot give (full displacements, rows it does not hold).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 
@@ -87,8 +88,10 @@ TEST(ModeRows, DeckRowsGiveTheRunOfEveryRowBitForBit) {
   const PreparedCase deck(spec, {}, ShapeScope::deck());
   const auto dofs = fem::deck_dofs(spec.bridge->model, spec.bridge->deck, deck_positions(spec));
   ASSERT_LT(static_cast<int>(dofs.size()), every.system().full_size());  // the pier is left out
-  EXPECT_EQ(deck.modes().rows.by_dof.cols(), static_cast<Eigen::Index>(dofs.size()));
-  EXPECT_EQ(deck.modes().rows.by_dof.rows(), kDeckModes);
+  const std::vector<int>& column = deck.modes().rows.column;
+  EXPECT_EQ(std::count_if(column.begin(), column.end(), [](int c) { return c >= 0; }),
+            static_cast<long>(dofs.size()));
+  EXPECT_EQ(deck.modes().rows.modes(), kDeckModes);
   EXPECT_EQ(deck.modes().shapes_full.size(), 0);
   EXPECT_EQ(deck.modes().shapes.size(), 0);
   EXPECT_EQ(deck.modes_used(), every.modes_used());

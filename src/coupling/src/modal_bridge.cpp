@@ -58,25 +58,28 @@ ModalBridge::ModalBridge(const fem::ModalResult& modes, Vector damping_ratio)
 
 ModalBridge::ModalBridge(const Eigen::Ref<const Matrix>& shapes_full, const Vector& omega,
                          Vector damping_ratio)
-    : shapes_by_dof_(shapes_full.transpose()), omega_(omega), zeta_(std::move(damping_ratio)) {
+    : omega_(omega), zeta_(std::move(damping_ratio)) {
+  shapes_.own(shapes_full.transpose());
   set_up();
   max_translation_ = Vector::Zero(omega_.size());
-  for (Eigen::Index dof = 0; dof < shapes_by_dof_.cols(); ++dof)
+  const fem::ModeRows::View rows = by_dof();
+  for (Eigen::Index dof = 0; dof < rows.cols(); ++dof)
     if (dof % fem::kDofsPerNode < 3)
-      max_translation_ = max_translation_.cwiseMax(shapes_by_dof_.col(dof).cwiseAbs());
+      max_translation_ = max_translation_.cwiseMax(rows.col(dof).cwiseAbs());
 }
 
 ModalBridge::ModalBridge(fem::ModeRows rows, const Vector& omega, Vector damping_ratio,
                          Vector max_translation)
-    : shapes_by_dof_(std::move(rows.by_dof)),
+    : shapes_(std::move(rows)),
       omega_(omega),
       zeta_(std::move(damping_ratio)),
       max_translation_(std::move(max_translation)) {
   // Every DOF in order: plain indexing, as from a full matrix.
-  bool identity = static_cast<Eigen::Index>(rows.column.size()) == shapes_by_dof_.cols();
-  for (std::size_t i = 0; identity && i < rows.column.size(); ++i)
-    identity = rows.column[i] == static_cast<int>(i);
-  if (!identity) column_ = std::move(rows.column);
+  const std::vector<int>& column = shapes_.column;
+  bool identity = static_cast<Eigen::Index>(column.size()) == shapes_.by_dof().cols();
+  for (std::size_t i = 0; identity && i < column.size(); ++i)
+    identity = column[i] == static_cast<int>(i);
+  if (identity) shapes_.column.clear();
   set_up();
   if (max_translation_.size() != omega_.size())
     throw Error(
@@ -84,9 +87,8 @@ ModalBridge::ModalBridge(fem::ModeRows rows, const Vector& omega, Vector damping
 }
 
 void ModalBridge::set_up() {
-  if (shapes_by_dof_.rows() != omega_.size())
-    throw Error(
-        fmt::format("{} mode shapes for {} frequencies", shapes_by_dof_.rows(), omega_.size()));
+  if (shapes_.modes() != omega_.size())
+    throw Error(fmt::format("{} mode shapes for {} frequencies", shapes_.modes(), omega_.size()));
   if (zeta_.size() != omega_.size())
     throw Error(fmt::format("{} damping ratios for {} modes", zeta_.size(), omega_.size()));
   for (Eigen::Index i = 0; i < zeta_.size(); ++i)
@@ -128,13 +130,15 @@ std::shared_ptr<const EffectiveOperator> ModalBridge::effective(double beta_dt2,
 
 void ModalBridge::add_projection(const fem::DofWeights& weights, double scale,
                                  Eigen::Ref<Vector> out) const {
-  for (const auto& [dof, w] : weights) out += (scale * w) * shapes_by_dof_.col(column(dof));
+  const fem::ModeRows::View rows = by_dof();
+  for (const auto& [dof, w] : weights) out += (scale * w) * rows.col(column(dof));
 }
 
 Eigen::Index ModalBridge::column(int dof) const {
-  if (column_.empty()) return dof;
-  const int c = dof >= 0 && dof < static_cast<int>(column_.size())
-                    ? column_[static_cast<std::size_t>(dof)]
+  const std::vector<int>& column = shapes_.column;
+  if (column.empty()) return dof;
+  const int c = dof >= 0 && dof < static_cast<int>(column.size())
+                    ? column[static_cast<std::size_t>(dof)]
                     : -1;
   if (c < 0)
     throw Error(fmt::format(
@@ -145,15 +149,16 @@ Eigen::Index ModalBridge::column(int dof) const {
 
 void ModalBridge::add_cubic_projection(const CubicTerm* terms, int count,
                                        Eigen::Ref<Matrix> out) const {
-  // The rows of the DOFs are contiguous over the modes (shapes_by_dof_ columns): one pass over
+  // The rows of the DOFs are contiguous over the modes (by_dof() columns): one pass over
   // each, four accumulators per mode (modal_kernels.h), in chunks of a fixed size on the stack.
   constexpr int kChunk = 32;
+  const fem::ModeRows::View shapes = by_dof();
   const double* rows[kChunk];
   double c[4 * kChunk];
   for (int k0 = 0; k0 < count; k0 += kChunk) {
     const int k1 = std::min(count, k0 + kChunk);
     for (int k = k0; k < k1; ++k) {
-      rows[k - k0] = shapes_by_dof_.col(column(terms[k].dof)).data();
+      rows[k - k0] = shapes.col(column(terms[k].dof)).data();
       for (int p = 0; p < 4; ++p) c[4 * (k - k0) + p] = terms[k].c[p];
     }
     kernels::add_cubic_rows(size(), k1 - k0, rows, c, out.data(), out.outerStride());
@@ -161,7 +166,7 @@ void ModalBridge::add_cubic_projection(const CubicTerm* terms, int count,
 }
 
 void ModalBridge::require_every_row() const {
-  if (!column_.empty())
+  if (!shapes_.column.empty())
     throw Error(
         "the modal bridge keeps only the mode shape rows of the deck; full displacements (frames, "
         "VTK) need the analysis to keep every DOF");
@@ -169,7 +174,7 @@ void ModalBridge::require_every_row() const {
 
 Vector ModalBridge::full_displacement(const Vector& q) const {
   require_every_row();
-  return shapes_by_dof_.transpose() * q;
+  return by_dof().transpose() * q;
 }
 
 Matrix ModalBridge::full_displacements(const Matrix& qs) const {
@@ -179,11 +184,12 @@ Matrix ModalBridge::full_displacements(const Matrix& qs) const {
   // page faults; 128 ms against 77 ms for 32 states, measured). Each output entry sums
   // over the modes in the same order either way, so the bits are the same.
   constexpr Eigen::Index kRows = 512;
-  const Eigen::Index n = shapes_by_dof_.cols();
+  const fem::ModeRows::View shapes = by_dof();
+  const Eigen::Index n = shapes.cols();
   Matrix out(n, qs.cols());
   for (Eigen::Index r0 = 0; r0 < n; r0 += kRows) {
     const Eigen::Index rows = std::min(kRows, n - r0);
-    out.middleRows(r0, rows).noalias() = shapes_by_dof_.middleCols(r0, rows).transpose() * qs;
+    out.middleRows(r0, rows).noalias() = shapes.middleCols(r0, rows).transpose() * qs;
   }
   return out;
 }

@@ -19,6 +19,53 @@
 #include "vbi/linsolve/ldlt_factor.h"
 
 namespace vbi::fem {
+
+void ModeRows::own(Eigen::MatrixXd values) {
+  auto held = std::make_shared<const Eigen::MatrixXd>(std::move(values));
+  const Eigen::MatrixXd& v = *held;
+  view(held, v.data(), v.rows(), v.cols(), v.rows());
+}
+
+void ModeRows::view(std::shared_ptr<const void> owner, const double* data, Eigen::Index modes,
+                    Eigen::Index columns, Eigen::Index stride) {
+  if (modes < 0 || columns < 0 || (columns > 1 && stride < modes))
+    throw Error(fmt::format("mode rows of {} modes x {} DOFs cannot have a column stride of {}",
+                            modes, columns, stride));
+  owner_ = std::move(owner);
+  data_ = data;
+  modes_ = modes;
+  columns_ = columns;
+  stride_ = std::max<Eigen::Index>(stride, 1);
+}
+
+ModeRows ModeRows::leading(Eigen::Index count) const {
+  ModeRows r = *this;
+  r.modes_ = std::clamp<Eigen::Index>(count, 0, modes_);
+  return r;
+}
+
+ModeRows ModeRows::compact(Eigen::Index count) const {
+  const Eigen::Index k = std::clamp<Eigen::Index>(count, 0, modes_);
+  const View all = by_dof();
+  ModeRows r;
+  r.column.assign(column.size(), -1);
+  Eigen::Index kept = 0;
+  for (const int c : column) kept += c >= 0 ? 1 : 0;
+  Eigen::MatrixXd values(k, kept);
+  Eigen::Index next = 0;
+  for (std::size_t dof = 0; dof < column.size(); ++dof)
+    if (column[dof] >= 0) {
+      values.col(next) = all.col(column[dof]).head(k);
+      r.column[dof] = static_cast<int>(next++);
+    }
+  r.own(std::move(values));
+  return r;
+}
+
+bool ModeRows::complete() const {
+  return !column.empty() && std::all_of(column.begin(), column.end(), [](int c) { return c >= 0; });
+}
+
 namespace {
 
 // Shift (rad^2/s^2) just below zero: K - sigma M stays positive definite for
@@ -220,10 +267,10 @@ std::optional<ModalResult> from_entry(const Model& model, const AssembledModel& 
   if (want.matrices) {
     std::vector<int> all(static_cast<std::size_t>(full));
     for (int i = 0; i < full; ++i) all[static_cast<std::size_t>(i)] = i;
-    Eigen::MatrixXd by_dof;
-    if (!entry.read_rows(all, nm, by_dof)) return std::nullopt;
-    r.shapes_full = by_dof.transpose();
-    by_dof = Eigen::MatrixXd();
+    ModeRows every;
+    if (!entry.map_rows(all, nm, every)) return std::nullopt;
+    r.shapes_full = every.by_dof().transpose();
+    every = ModeRows();
     // Each reduced DOF is one full DOF with coefficient 1 in T (a master or a free DOF),
     // so its rows of T * shapes are the reduced shapes exactly.
     const detail::DofMap map = detail::build_dof_map(model);
@@ -232,8 +279,7 @@ std::optional<ModalResult> from_entry(const Model& model, const AssembledModel& 
       r.shapes.row(j) = r.shapes_full.row(map.full_of_reduced[static_cast<std::size_t>(j)]);
   } else {
     const std::vector<int> dofs = row_dofs(want);
-    r.rows = empty_rows(full, dofs);
-    if (!entry.read_rows(dofs, nm, r.rows.by_dof)) return std::nullopt;
+    if (!entry.map_rows(dofs, nm, r.rows)) return std::nullopt;
   }
   return r;
 }
@@ -293,9 +339,10 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   if (!req.shapes.matrices) {
     const std::vector<int> dofs = row_dofs(req.shapes);
     r.rows = empty_rows(sys.full_size(), dofs);
-    r.rows.by_dof.resize(r.omega.size(), static_cast<Eigen::Index>(dofs.size()));
+    Eigen::MatrixXd by_dof(r.omega.size(), static_cast<Eigen::Index>(dofs.size()));
     for (std::size_t k = 0; k < dofs.size(); ++k)
-      r.rows.by_dof.col(static_cast<Eigen::Index>(k)) = r.shapes_full.row(dofs[k]).transpose();
+      by_dof.col(static_cast<Eigen::Index>(k)) = r.shapes_full.row(dofs[k]).transpose();
+    r.rows.own(std::move(by_dof));
     r.shapes = Eigen::MatrixXd();
     r.shapes_full = Eigen::MatrixXd();
   }
@@ -308,11 +355,11 @@ double mode_at(const ModalResult& modes, const DofWeights& weights, int mode) {
     for (const auto& [dof, w] : weights) s += w * modes.shapes_full(dof, mode);
     return s;
   }
-  if (mode >= modes.rows.by_dof.rows())
+  if (mode >= modes.rows.modes())
     throw Error(fmt::format("the shape of mode {} was not kept", mode + 1));
   for (const auto& [dof, w] : weights) {
     if (!modes.rows.has(dof)) throw Error(fmt::format("mode shapes of DOF {} were not kept", dof));
-    s += w * modes.rows.by_dof(mode, modes.rows.column[static_cast<std::size_t>(dof)]);
+    s += w * modes.rows.by_dof()(mode, modes.rows.column[static_cast<std::size_t>(dof)]);
   }
   return s;
 }
@@ -389,8 +436,7 @@ ModalResult leading_modes(const ModalResult& modes, int count) {
   r.dominant_direction.assign(modes.dominant_direction.begin(),
                               modes.dominant_direction.begin() + k);
   r.max_translation = modes.max_translation.head(k);
-  r.rows.column = modes.rows.column;
-  if (modes.rows.by_dof.size() > 0) r.rows.by_dof = modes.rows.by_dof.topRows(k);
+  r.rows = modes.rows.leading(k);
   return r;
 }
 

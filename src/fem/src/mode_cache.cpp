@@ -1,9 +1,14 @@
 #include "vbi/fem/mode_cache.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -12,6 +17,7 @@
 #include "vbi/core/atomic_file.h"
 #include "vbi/core/error.h"
 #include "vbi/core/log.h"
+#include "vbi/fem/modal.h"
 #include "vbi/linsolve/compressed.h"
 
 namespace vbi::fem {
@@ -286,26 +292,66 @@ std::filesystem::path ModeCache::path_of(const std::string& key) const {
 
 int ModeCache::block_dofs() { return static_cast<int>(kBlockDofs); }
 
+/// One descriptor for the header, the table and the shapes, so they all come from the same
+/// file even if another run renames a new entry over the path meanwhile.
+struct ModeCache::Entry::File {
+  int fd = -1;
+  std::size_t size = 0;
+  void* base = MAP_FAILED;
+  bool map_tried = false;
+  File() = default;
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  ~File() {
+    if (base != MAP_FAILED) ::munmap(base, size);
+    if (fd >= 0) ::close(fd);
+  }
+  /// Exactly `bytes` at `offset`, or false.
+  bool read_at(std::uint64_t offset, void* dst, std::size_t bytes) const {
+    auto* p = static_cast<char*>(dst);
+    while (bytes > 0) {
+      const ssize_t got = ::pread(fd, p, bytes, static_cast<off_t>(offset));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return false;
+      p += got;
+      offset += static_cast<std::uint64_t>(got);
+      bytes -= static_cast<std::size_t>(got);
+    }
+    return true;
+  }
+  /// The whole file mapped read-only, or nullptr where it cannot be (the caller reads).
+  const unsigned char* mapping() {
+    if (!map_tried) {
+      map_tried = true;
+      base = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    }
+    return base == MAP_FAILED ? nullptr : static_cast<const unsigned char*>(base);
+  }
+};
+
 ModeCache::Entry::Entry(Entry&&) noexcept = default;
 ModeCache::Entry& ModeCache::Entry::operator=(Entry&&) noexcept = default;
 ModeCache::Entry::~Entry() = default;
 
 std::optional<ModeCache::Entry> ModeCache::open(const std::string& key) const {
   const std::filesystem::path path = path_of(key);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return std::nullopt;
   auto bad = [&](const char* why) -> std::optional<Entry> {
     log::warn("mode cache entry {} is unusable ({}); the modes are computed again", path.string(),
               why);
     return std::nullopt;
   };
-  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
-  if (ec) return bad("cannot be read");
-  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
-  if (!*in) return bad("cannot be read");
+  auto file = std::make_shared<Entry::File>();
+  file->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (file->fd < 0) {
+    if (errno == ENOENT) return std::nullopt;
+    return bad("cannot be read");
+  }
+  struct stat st {};
+  if (::fstat(file->fd, &st) != 0 || !S_ISREG(st.st_mode)) return bad("cannot be read");
+  file->size = static_cast<std::size_t>(st.st_size);
+  const std::uintmax_t file_size = file->size;
   Header h;
-  if (file_size < sizeof h || !in->read(reinterpret_cast<char*>(&h), sizeof h))
-    return bad("truncated");
+  if (file_size < sizeof h || !file->read_at(0, &h, sizeof h)) return bad("truncated");
   if (h.magic != kMagic || h.version != kFormatVersion) return bad("unknown format");
   if (std::string(h.key, 32) != key) return bad("holds another key");
   constexpr std::int64_t kLimit = std::int64_t{1} << 31;
@@ -320,8 +366,8 @@ std::optional<ModeCache::Entry> ModeCache::open(const std::string& key) const {
     return bad("truncated or oversized");
   std::vector<char> table(tbytes);
   std::uint64_t stored = 0;
-  if (!in->read(table.data(), static_cast<std::streamsize>(tbytes)) ||
-      !in->read(reinterpret_cast<char*>(&stored), sizeof stored))
+  if (!file->read_at(sizeof h, table.data(), tbytes) ||
+      !file->read_at(sizeof h + tbytes, &stored, sizeof stored))
     return bad("truncated");
   Hash128 sum;
   sum.words(&h, sizeof h);
@@ -331,7 +377,7 @@ std::optional<ModeCache::Entry> ModeCache::open(const std::string& key) const {
 
   Entry e;
   e.path_ = path;
-  e.in_ = std::move(in);
+  e.file_ = std::move(file);
   e.full_dofs_ = static_cast<int>(h.full_dofs);
   e.reduced_dofs_ = static_cast<int>(h.reduced_dofs);
   e.block_dofs_ = static_cast<int>(h.block_dofs);
@@ -388,11 +434,8 @@ bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen:
     const int end_dof = std::min(full_dofs_, (last + 1) * block_dofs_);
     const std::size_t count = static_cast<std::size_t>(end_dof - first_dof) * m;
     buffer.resize(count);
-    in_->clear();
-    in_->seekg(static_cast<std::streamoff>(
-        shapes_offset_ + sizeof(double) * static_cast<std::size_t>(first_dof) * m));
-    if (!in_->read(reinterpret_cast<char*>(buffer.data()),
-                   static_cast<std::streamsize>(sizeof(double) * count))) {
+    if (!file_->read_at(shapes_offset_ + sizeof(double) * static_cast<std::size_t>(first_dof) * m,
+                        buffer.data(), sizeof(double) * count)) {
       log::warn("mode cache entry {} is unusable (truncated block); the modes are computed again",
                 path_.string());
       return false;
@@ -421,6 +464,73 @@ bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen:
   log::verbose("mode cache: {} of {} DOFs' rows read from {} of {} blocks ({:.1f} MB)", dofs.size(),
                full_dofs_, blocks_read, block_sums_.size(),
                1e-6 * static_cast<double>(blocks_read * block_doubles * sizeof(double)));
+  return true;
+}
+
+bool ModeCache::Entry::map_rows(const std::vector<int>& dofs, int modes, ModeRows& out) {
+  if (modes < 0 || modes > this->modes()) throw Error("mode cache: more modes asked than stored");
+  for (const int dof : dofs)
+    if (dof < 0 || dof >= full_dofs_) throw Error("mode cache: DOF out of range");
+  const unsigned char* base = file_->mapping();
+  if (base == nullptr) {
+    // A file system without mmap: the rows are read and owned, column k for dofs[k].
+    Eigen::MatrixXd by_dof;
+    if (!read_rows(dofs, modes, by_dof)) return false;
+    out = ModeRows();
+    out.column.assign(static_cast<std::size_t>(full_dofs_), -1);
+    for (std::size_t k = 0; k < dofs.size(); ++k)
+      out.column[static_cast<std::size_t>(dofs[k])] = static_cast<int>(k);
+    out.own(std::move(by_dof));
+    return true;
+  }
+  const auto m = static_cast<std::size_t>(this->modes());
+  const auto bd = static_cast<std::size_t>(block_dofs_);
+  const auto* shapes = reinterpret_cast<const double*>(base + shapes_offset_);
+  std::vector<int> blocks;
+  blocks.reserve(dofs.size());
+  for (const int dof : dofs) blocks.push_back(dof / block_dofs_);
+  std::sort(blocks.begin(), blocks.end());
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  // Read-ahead of each run of consecutive blocks (a no-op for pages already in memory),
+  // before the checksums touch them one page at a time.
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  for (std::size_t i = 0; i < blocks.size();) {
+    std::size_t j = i + 1;
+    while (j < blocks.size() && blocks[j] == blocks[j - 1] + 1) ++j;
+    const std::size_t begin =
+        shapes_offset_ + sizeof(double) * m * bd * static_cast<std::size_t>(blocks[i]);
+    const std::size_t end =
+        std::min(file_->size, shapes_offset_ + sizeof(double) * m * bd *
+                                                   static_cast<std::size_t>(blocks[j - 1] + 1));
+    const std::size_t first_page = begin / page * page;
+    ::madvise(const_cast<unsigned char*>(base) + first_page, end - first_page, MADV_WILLNEED);
+    i = j;
+  }
+  checked_.resize(block_sums_.size(), false);
+  std::size_t newly_checked = 0;
+  for (const int b : blocks) {
+    const auto ub = static_cast<std::size_t>(b);
+    if (checked_[ub]) continue;
+    const std::size_t d0 = ub * bd;
+    const std::size_t d1 = std::min(static_cast<std::size_t>(full_dofs_), d0 + bd);
+    if (block_sum(b, shapes + d0 * m, sizeof(double) * (d1 - d0) * m) != block_sums_[ub]) {
+      log::warn(
+          "mode cache entry {} is unusable (checksum mismatch in block {}); the modes are "
+          "computed again",
+          path_.string(), b);
+      return false;
+    }
+    checked_[ub] = true;
+    ++newly_checked;
+  }
+  out = ModeRows();
+  out.column.assign(static_cast<std::size_t>(full_dofs_), -1);
+  for (const int dof : dofs) out.column[static_cast<std::size_t>(dof)] = dof;
+  // The aliasing pointer keeps the open file and its mapping alive with the rows.
+  out.view(std::shared_ptr<const void>(file_, shapes), shapes, modes, full_dofs_,
+           static_cast<Eigen::Index>(m));
+  log::verbose("mode cache: {} of {} DOFs' rows mapped from {} of {} blocks ({} checked now)",
+               dofs.size(), full_dofs_, blocks.size(), block_sums_.size(), newly_checked);
   return true;
 }
 

@@ -139,22 +139,16 @@ std::shared_ptr<const BridgeAnalysis> analyse_bridge(const CaseSpec& spec,
                                ? coupling::rayleigh_modal_damping(omega, damping.a0, damping.a1)
                                : Eigen::VectorXd::Constant(used, damping.ratio);
     // The retained modes' rows go to the bridge, the analysis keeps those of the first
-    // modes for the deck-modes CSV (kDeckModes): no second copy of the rows.
+    // modes for the deck-modes CSV (kDeckModes): both share one storage, no copy.
     const Eigen::Index keep = std::min<Eigen::Index>(kDeckModes, r->modes.omega.size());
-    Eigen::MatrixXd first = r->modes.rows.by_dof.topRows(keep);
-    fem::ModeRows rows;
-    rows.column = r->modes.rows.column;
-    if (used == r->modes.rows.by_dof.rows())
-      rows.by_dof = std::move(r->modes.rows.by_dof);
-    else
-      rows.by_dof = r->modes.rows.by_dof.topRows(used);
-    r->modes.rows.by_dof = std::move(first);
+    fem::ModeRows rows = r->modes.rows.leading(used);
+    r->modes.rows = r->modes.rows.leading(keep);
     r->bridge = std::make_unique<coupling::ModalBridge>(std::move(rows), omega, zeta,
                                                         r->modes.max_translation.head(used));
   } else {
     r->bridge = std::make_unique<coupling::FullBridge>(r->system, damping.a0, damping.a1, f_high);
     const Eigen::Index keep = std::min<Eigen::Index>(kDeckModes, r->modes.omega.size());
-    r->modes.rows.by_dof = r->modes.rows.by_dof.topRows(keep).eval();
+    r->modes.rows = r->modes.rows.compact(keep);
   }
   return r;
 }

@@ -143,8 +143,8 @@ void write_deck_modes(const fs::path& dir, const CaseOutcome& c, json& j) {
   const auto& modes = c.prepared->modes();
   const auto& deck = spec.bridge->deck;
   // The analysis keeps the deck rows of the first modes for this (run_case.h, kDeckModes).
-  const long count = std::min<long>(
-      kDeckModes, std::max<long>(modes.shapes_full.cols(), modes.rows.by_dof.rows()));
+  const long count =
+      std::min<long>(kDeckModes, std::max<long>(modes.shapes_full.cols(), modes.rows.modes()));
   if (count == 0 || !(deck.x_end > deck.x_start)) return;
   const double y = spec.vehicles.empty() ? 0.0 : spec.vehicles.front().lane_y;
   fmt::memory_buffer csv;

@@ -43,14 +43,15 @@ class ModalBridge : public BridgeRepresentation {
   const Vector& stiffness_diagonal() const { return k_; }
 
  private:
-  // Mode shapes stored DOF-major (modes x full DOFs, column-major), so the row of
+  // Mode shapes stored DOF-major (modes x kept DOFs, column-major), so the row of
   // one DOF over all modes is contiguous: the contact projection reads it at unit stride.
-  Matrix shapes_by_dof_;
-  std::vector<int> column_;  ///< per full DOF: its column of shapes_by_dof_ (-1: not kept);
-                             ///< empty when every DOF is kept in order
+  // Owned, or a view of a mode-cache entry mapped in place. shapes_.column is empty when
+  // every DOF is kept in order.
+  fem::ModeRows shapes_;
+  fem::ModeRows::View by_dof() const { return shapes_.by_dof(); }
   /// Checks the sizes and damping ratios, and forms C and K.
   void set_up();
-  Eigen::Index column(int dof) const;  ///< of shapes_by_dof_; throws when not kept
+  Eigen::Index column(int dof) const;  ///< of by_dof(); throws when not kept
   void require_every_row() const;      ///< throws when only some rows are kept
   Vector omega_, zeta_, c_, k_;
   Vector max_translation_;  ///< per mode, max |phi| over the translational DOFs

@@ -1,6 +1,7 @@
 #pragma once
 // Natural modes by shift-invert Lanczos (Spectra) on a CHOLMOD factorization.
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,15 +12,41 @@ namespace vbi::fem {
 
 /// Mode shapes of some full DOFs, DOF-major: the values of one DOF over every mode are
 /// contiguous, which is how the coupled step reads them (one row per tyre-path DOF).
-struct ModeRows {
-  std::vector<int> column;  ///< per full DOF: its column of `by_dof`, or -1 when not kept
-  Eigen::MatrixXd by_dof;   ///< modes x kept DOFs
+/// The values are either owned or a read-only view of a mode-cache entry mapped from disk
+/// (ModeCache::Entry::map_rows); copies share them, and the storage lives as long as the
+/// last copy does.
+class ModeRows {
+ public:
+  /// modes x columns, column-major with a column stride of at least `modes`.
+  using View = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+
+  std::vector<int> column;  ///< per full DOF: its column of by_dof(), or -1 when not kept
+
+  /// Takes `values` (modes x columns) over.
+  void own(Eigen::MatrixXd values);
+  /// Views `modes` x `columns` doubles at `data`, `stride` doubles from one column to the
+  /// next, kept valid by `owner` (which copies of these rows share).
+  void view(std::shared_ptr<const void> owner, const double* data, Eigen::Index modes,
+            Eigen::Index columns, Eigen::Index stride);
+  View by_dof() const { return View(data_, modes_, columns_, Eigen::OuterStride<>(stride_)); }
+  Eigen::Index modes() const { return modes_; }
+  /// The first `count` modes (clamped to modes()), sharing the storage: no copy.
+  ModeRows leading(Eigen::Index count) const;
+  /// The first `count` modes of the kept DOFs only, copied into storage of their own (so
+  /// the rest of a large storage can go).
+  ModeRows compact(Eigen::Index count) const;
+
   bool has(int dof) const {
     return dof >= 0 && dof < static_cast<int>(column.size()) &&
            column[static_cast<std::size_t>(dof)] >= 0;
   }
   /// Every full DOF kept (full displacements can be formed).
-  bool complete() const { return by_dof.cols() == static_cast<Eigen::Index>(column.size()); }
+  bool complete() const;
+
+ private:
+  std::shared_ptr<const void> owner_;
+  const double* data_ = nullptr;
+  Eigen::Index modes_ = 0, columns_ = 0, stride_ = 1;
 };
 
 /// Which shapes a modal analysis returns.

@@ -6,13 +6,14 @@
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace vbi::fem {
+
+class ModeRows;
 
 /// The per-mode part of a stored modal result: small next to the shapes.
 struct ModeTable {
@@ -41,12 +42,20 @@ class ModeCache {
     /// `modes` modes into a modes x dofs.size() matrix, column k for dofs[k]. Only the
     /// blocks holding them are read. False, with a warning, when a block fails its check.
     bool read_rows(const std::vector<int>& dofs, int modes, Eigen::MatrixXd& out);
+    /// The same rows as `out`, a view of the entry's file mapped read-only in place (no
+    /// copy), which `out` and its copies keep mapped: out.column[dof] is dof itself for
+    /// the DOFs asked for, -1 for the others. Only the blocks holding them are checked
+    /// (each once per entry). Where the file cannot be mapped the rows are read as by
+    /// read_rows and owned. False, with a warning, when a block fails its check.
+    bool map_rows(const std::vector<int>& dofs, int modes, ModeRows& out);
 
    private:
     friend class ModeCache;
+    struct File;  // the open file and, once asked for, its mapping
     Entry() = default;
     std::filesystem::path path_;
-    std::unique_ptr<std::ifstream> in_;
+    std::shared_ptr<File> file_;
+    std::vector<bool> checked_;  ///< per block: its checksum matched in the mapping
     ModeTable table_;
     int full_dofs_ = 0, reduced_dofs_ = 0, block_dofs_ = 0;
     std::vector<std::uint64_t> block_sums_;

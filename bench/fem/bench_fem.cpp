@@ -9,7 +9,9 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <vector>
 
+#include "basis_kernels.h"
 #include "vbi/bridges/cfst_arch.h"
 #include "vbi/fem/assembly.h"
 #include "vbi/fem/modal.h"
@@ -271,6 +273,34 @@ void BM_ArchModalAnalysis(benchmark::State& state) {
   state.counters["modes"] = static_cast<double>(modes);
 }
 
+// One Gram-Schmidt pass of the thick-restart Lanczos step on the arch's sizes (n = 20,292
+// DOFs, 32 of a 49-vector basis): c = Z^T w, w -= V c, by Eigen's products (arg 0, the
+// solver before) or by linsolve's kernels (arg 1). Between passes 16 MB are streamed
+// (untimed), as a sparse solve between two steps does, so V and Z come from memory, not
+// from a cache they would never sit in during a real run.
+void BM_GramSchmidtPass(benchmark::State& state) {
+  constexpr Eigen::Index n = 20292, m = 49, k = 32;
+  const Eigen::MatrixXd V = Eigen::MatrixXd::Random(n, m), Z = Eigen::MatrixXd::Random(n, m);
+  Eigen::VectorXd w = Eigen::VectorXd::Random(n), c(k);
+  std::vector<double> other(2'000'000, 1.0);
+  double sink = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (std::size_t i = 0; i < other.size(); i += 8) sink += other[i];
+    w = Eigen::VectorXd::Random(n);
+    state.ResumeTiming();
+    if (state.range(0) == 0) {
+      c.noalias() = Z.leftCols(k).transpose() * w;
+      w.noalias() -= V.leftCols(k) * c;
+    } else {
+      vbi::linsolve::kernels::transpose_product(n, k, Z.data(), n, w.data(), c.data());
+      vbi::linsolve::kernels::subtract_product(n, k, V.data(), n, c.data(), w.data());
+    }
+    benchmark::DoNotOptimize(w.data());
+  }
+  benchmark::DoNotOptimize(sink);
+}
+
 // Fixed iteration counts keep the whole run to about two minutes on two cores.
 BENCHMARK(BM_Assemble)->Unit(benchmark::kMillisecond)->Arg(0)->Iterations(50);
 BENCHMARK(BM_Assemble)->Unit(benchmark::kMillisecond)->Arg(1)->Iterations(10);
@@ -299,6 +329,11 @@ BENCHMARK(BM_ArchLanczosBlock)
     ->MeasureProcessCPUTime()
     ->Iterations(1);
 BENCHMARK(BM_ArchWindowSolversAgree)->Unit(benchmark::kSecond)->Arg(45)->Iterations(1);
+BENCHMARK(BM_GramSchmidtPass)
+    ->Unit(benchmark::kMicrosecond)
+    ->ArgName("kernels")
+    ->DenseRange(0, 1)
+    ->Iterations(500);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(0)->Iterations(10);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(1)->Iterations(200);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(2)->Iterations(500);

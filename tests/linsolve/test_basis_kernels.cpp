@@ -1,4 +1,5 @@
-// The restart's basis product (src/linsolve/src/basis_kernels.h) at the process's SIMD
+// The thick-restart Lanczos kernels (src/linsolve/src/basis_kernels.h). The restart's
+// basis product at the process's SIMD
 // level against the plain loop in long double, for shapes that hit every branch: fewer
 // rows than one register block, exact multiples of the 8- and 16-row blocks, every row
 // remainder, and column counts below, at and off the 4-column groups. Tolerance: a few ulp
@@ -16,6 +17,7 @@
 namespace {
 
 using vbi::linsolve::kernels::multiply;
+namespace kernels = vbi::linsolve::kernels;
 
 TEST(BasisKernels, ProductMatchesPlainLoops) {
   std::mt19937 g(7);
@@ -46,6 +48,50 @@ TEST(BasisKernels, ProductMatchesPlainLoops) {
         for (long c = 0; c < k; ++c)
           for (long r = n; r < ldc; ++r) ASSERT_EQ(C[r + c * ldc], 7.0);
       }
+}
+
+// The Gram-Schmidt pass's two products (c = Z^T w, w -= V c): at either vector level the
+// bits of the plain loops written in the order the header states (so AVX2 and AVX-512 runs
+// agree bit for bit), at the baseline (Eigen) within the reordered-sum bound above. The
+// row counts cover every remainder of the 4- and 8-row steps and the arch's 20,292; the
+// column counts fall below, on and off the 4-column groups; nothing past n is written.
+TEST(BasisKernels, GramSchmidtProductsFollowTheirStatedOrder) {
+  const bool vector_level = vbi::core::simd_level() != vbi::core::SimdLevel::baseline;
+  std::mt19937 g(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const long n : {1L, 3L, 7L, 8L, 9L, 12L, 15L, 16L, 17L, 100L, 20292L})
+    for (const long k : {1L, 3L, 4L, 5L, 8L, 31L, 36L}) {
+      const long lda = n + 3;
+      std::vector<double> A(static_cast<size_t>(lda * k)), x(static_cast<size_t>(n) + 2);
+      std::vector<double> c(static_cast<size_t>(k));
+      for (double& v : A) v = u(g);
+      for (double& v : x) v = u(g);
+      for (double& v : c) v = u(g);
+      std::vector<double> y(static_cast<size_t>(k)), y_ref(y.size());
+      kernels::transpose_product(n, k, A.data(), lda, x.data(), y.data());
+      kernels::transpose_product_reference(n, k, A.data(), lda, x.data(), y_ref.data());
+      std::vector<double> w = x, w_ref = x;
+      kernels::subtract_product(n, k, A.data(), lda, c.data(), w.data());
+      kernels::subtract_product_reference(n, k, A.data(), lda, c.data(), w_ref.data());
+      const char* level = vbi::core::simd_level_name(vbi::core::simd_level());
+      for (long j = 0; j < k; ++j) {
+        double abs_sum = 0.0;
+        for (long i = 0; i < n; ++i) abs_sum += std::fabs(A[i + j * lda] * x[i]);
+        if (vector_level)
+          ASSERT_EQ(y[j], y_ref[j]) << level << " n " << n << " k " << k << " col " << j;
+        else
+          ASSERT_NEAR(y[j], y_ref[j], abs_sum * 16 * 2.2e-16) << level << " n " << n << " k " << k;
+      }
+      for (long i = 0; i < n; ++i) {
+        double abs_sum = std::fabs(x[i]);
+        for (long j = 0; j < k; ++j) abs_sum += std::fabs(A[i + j * lda] * c[j]);
+        if (vector_level)
+          ASSERT_EQ(w[i], w_ref[i]) << level << " n " << n << " k " << k << " row " << i;
+        else
+          ASSERT_NEAR(w[i], w_ref[i], abs_sum * 16 * 2.2e-16) << level << " n " << n << " k " << k;
+      }
+      for (long i = n; i < n + 2; ++i) ASSERT_EQ(w[i], x[i]);
+    }
 }
 
 }  // namespace

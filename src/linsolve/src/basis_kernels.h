@@ -1,5 +1,5 @@
 #pragma once
-// The thick-restart Lanczos solver's one compute-bound kernel: the restart's change of
+// The thick-restart Lanczos solver's kernels. The compute-bound one: the restart's change of
 // basis V Y (n x m times m x k, n ~ 20,000, m ~ 50). Eigen, built for the baseline x86-64
 // target, multiplies with 2-wide SSE2; here the product also has AVX2+FMA and AVX-512F
 // variants chosen at run time (vbi/core/simd.h, VBI_SIMD caps the level). 6.5 ms with
@@ -17,5 +17,30 @@ void multiply(long n, long m, long k, const double* A, long lda, const double* B
 /// The same product by plain loops (each entry summed over i in order), for tests.
 void multiply_reference(long n, long m, long k, const double* A, long lda, const double* B,
                         long ldb, double* C, long ldc);
+
+// The Lanczos step's Gram-Schmidt pass, c = Z^T w then w -= V c over the basis's first k
+// columns (n ~ 20,000, k ~ 30 on the arch). Eigen's column-major product walks V a few
+// rows at a time across all k columns, k streams at once; when a sparse solve has just
+// pushed V out of the caches this ran at about 0.25 ms a pass against 0.1 ms for four
+// whole columns at a time (standalone loop, two threads, 16 MB streamed between passes;
+// 22 % of a cold modal phase's samples were Eigen's two products). Both kernels take the
+// columns four at a time over the full length.
+
+/// y = A^T x for column-major A (n x k, leading dimension lda). The vector variants (AVX2,
+/// AVX-512F) give the same bits: each y_j is the sum of eight lanes (lane l over the rows
+/// i = l mod 8 of the first n - n mod 8, in order, by fused multiply-adds), added lane 0
+/// to 7, then the last n mod 8 terms in order. The baseline is Eigen's product.
+void transpose_product(long n, long k, const double* A, long lda, const double* x, double* y);
+
+/// w -= A c for column-major A (n x k, leading dimension lda): every w_i by one fused
+/// multiply-subtract per column, columns in order, in both vector variants (so the same
+/// bits); the baseline is Eigen's product.
+void subtract_product(long n, long k, const double* A, long lda, const double* c, double* w);
+
+/// Plain loops with the vector variants' order of operations, for tests.
+void transpose_product_reference(long n, long k, const double* A, long lda, const double* x,
+                                 double* y);
+void subtract_product_reference(long n, long k, const double* A, long lda, const double* c,
+                                double* w);
 
 }  // namespace vbi::linsolve::kernels

@@ -25,6 +25,7 @@ class Basis {
     V_.resize(n, m);
     Z_.resize(n, m);
     H_ = Eigen::MatrixXd::Zero(m, m);
+    c_.resize(m);
     f_.resize(n);
     zf_.resize(n);
     w_.resize(n);
@@ -67,14 +68,20 @@ class Basis {
     apply(mr.data(), f_);  // C r = (K - sigma M)^-1 M r
     zf_.noalias() = M_.transpose() * f_;
     const double before2 = f_.dot(zf_);
-    for (int pass = 0; pass < 2 && j > 0; ++pass) {
-      const Eigen::VectorXd c = Z_.leftCols(j).transpose() * f_;
-      f_.noalias() -= V_.leftCols(j) * c;
-    }
+    for (int pass = 0; pass < 2 && j > 0; ++pass) gram_schmidt_pass(j, f_);
     zf_.noalias() = M_.transpose() * f_;
     const double after2 = f_.dot(zf_);
     // Nothing left but round-off of what the basis already spans.
     return before2 > 0.0 && after2 > 1e-20 * before2;
+  }
+
+  /// One pass of classical Gram-Schmidt in the M-inner product against the first k basis
+  /// vectors: c = Z^T x, x -= V c. Returns c (valid until the next pass).
+  Eigen::VectorBlock<Eigen::VectorXd> gram_schmidt_pass(Eigen::Index k, Eigen::VectorXd& x) {
+    const Eigen::Index n = V_.rows();
+    kernels::transpose_product(n, k, Z_.data(), n, x.data(), c_.data());
+    kernels::subtract_product(n, k, V_.data(), n, c_.data(), x.data());
+    return c_.head(k);
   }
 
   /// Sets column j of V and Z from the residual f (normalised by its M-norm).
@@ -94,8 +101,9 @@ class Basis {
     apply(Z_.col(j).data(), w_);
     // The recurrence's known components: the arrowhead right after a restart (from > 0),
     // else beta_{j-1} v_{j-1}; then alpha_j v_j.
+    const Eigen::Index n = V_.rows();
     if (j == from && from > 0)
-      w_.noalias() -= V_.leftCols(from) * H_.col(j).head(from);
+      kernels::subtract_product(n, from, V_.data(), n, H_.col(j).data(), w_.data());
     else if (j > 0)
       w_ -= H_(j - 1, j) * V_.col(j - 1);
     const double alpha = Z_.col(j).dot(w_);
@@ -104,8 +112,7 @@ class Basis {
     // Full re-orthogonalisation by classical Gram-Schmidt in the M-inner product.
     double scale2 = alpha * alpha + H_.col(j).head(j).squaredNorm();
     for (int pass = 0; pass < 2; ++pass) {
-      const Eigen::VectorXd c = Z_.leftCols(j + 1).transpose() * w_;
-      w_.noalias() -= V_.leftCols(j + 1) * c;
+      const auto c = gram_schmidt_pass(j + 1, w_);
       H_.col(j).head(j + 1) += c;
       zf_.noalias() = M_.transpose() * w_;
       const double b2 = std::max(w_.dot(zf_), 0.0);
@@ -160,6 +167,7 @@ class Basis {
   Eigen::MatrixXd MD_;
   Eigen::MatrixXd V_, Z_, H_;
   Eigen::VectorXd f_, zf_, w_;
+  Eigen::VectorXd c_;  ///< a Gram-Schmidt pass's coefficients
   double beta_ = 0.0;
   long operations_ = 0;
   int fresh_starts_ = 0;

@@ -75,10 +75,10 @@ ModalBridge::ModalBridge(fem::ModeRows rows, const Vector& omega, Vector damping
       zeta_(std::move(damping_ratio)),
       max_translation_(std::move(max_translation)) {
   // Every DOF in order: plain indexing, as from a full matrix.
-  const std::vector<int>& column = shapes_.column;
-  bool identity = static_cast<Eigen::Index>(column.size()) == shapes_.by_dof().cols();
-  for (std::size_t i = 0; identity && i < column.size(); ++i)
-    identity = column[i] == static_cast<int>(i);
+  const std::vector<int>& of_dof = shapes_.column;
+  bool identity = static_cast<Eigen::Index>(of_dof.size()) == shapes_.by_dof().cols();
+  for (std::size_t i = 0; identity && i < of_dof.size(); ++i)
+    identity = of_dof[i] == static_cast<int>(i);
   if (identity) shapes_.column.clear();
   set_up();
   if (max_translation_.size() != omega_.size())
@@ -135,10 +135,10 @@ void ModalBridge::add_projection(const fem::DofWeights& weights, double scale,
 }
 
 Eigen::Index ModalBridge::column(int dof) const {
-  const std::vector<int>& column = shapes_.column;
-  if (column.empty()) return dof;
-  const int c = dof >= 0 && dof < static_cast<int>(column.size())
-                    ? column[static_cast<std::size_t>(dof)]
+  const std::vector<int>& of_dof = shapes_.column;
+  if (of_dof.empty()) return dof;
+  const int c = dof >= 0 && dof < static_cast<int>(of_dof.size())
+                    ? of_dof[static_cast<std::size_t>(dof)]
                     : -1;
   if (c < 0)
     throw Error(fmt::format(

@@ -62,6 +62,17 @@ ModeRows ModeRows::compact(Eigen::Index count) const {
   return r;
 }
 
+std::vector<int> ModeRows::columns_in_order(int full_dofs, const std::vector<int>& dofs) {
+  std::vector<int> column(static_cast<std::size_t>(full_dofs), -1);
+  for (std::size_t k = 0; k < dofs.size(); ++k) {
+    if (dofs[k] < 0 || dofs[k] >= full_dofs)
+      throw Error(
+          fmt::format("mode shape row of DOF {} asked for a model of {} DOFs", dofs[k], full_dofs));
+    column[static_cast<std::size_t>(dofs[k])] = static_cast<int>(k);
+  }
+  return column;
+}
+
 bool ModeRows::complete() const {
   return !column.empty() && std::all_of(column.begin(), column.end(), [](int c) { return c >= 0; });
 }
@@ -239,18 +250,6 @@ std::vector<int> row_dofs(const ShapeSelection& s) {
   return d;
 }
 
-ModeRows empty_rows(int full_dofs, const std::vector<int>& dofs) {
-  ModeRows rows;
-  rows.column.assign(static_cast<std::size_t>(full_dofs), -1);
-  for (std::size_t k = 0; k < dofs.size(); ++k) {
-    if (dofs[k] < 0 || dofs[k] >= full_dofs)
-      throw Error(
-          fmt::format("mode shape row of DOF {} asked for a model of {} DOFs", dofs[k], full_dofs));
-    rows.column[static_cast<std::size_t>(dofs[k])] = static_cast<int>(k);
-  }
-  return rows;
-}
-
 /// The result an entry holds, with the shapes `want` asks for; nothing when a block fails.
 std::optional<ModalResult> from_entry(const Model& model, const AssembledModel& sys,
                                       ModeCache::Entry& entry, const ShapeSelection& want) {
@@ -338,7 +337,7 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
                  r.shapes_full, n);
   if (!req.shapes.matrices) {
     const std::vector<int> dofs = row_dofs(req.shapes);
-    r.rows = empty_rows(sys.full_size(), dofs);
+    r.rows.column = ModeRows::columns_in_order(sys.full_size(), dofs);
     Eigen::MatrixXd by_dof(r.omega.size(), static_cast<Eigen::Index>(dofs.size()));
     for (std::size_t k = 0; k < dofs.size(); ++k)
       by_dof.col(static_cast<Eigen::Index>(k)) = r.shapes_full.row(dofs[k]).transpose();

@@ -405,6 +405,19 @@ std::optional<ModeCache::Entry> ModeCache::open(const std::string& key) const {
   return e;
 }
 
+bool ModeCache::Entry::block_sound(int block, const double* data) const {
+  const auto m = static_cast<std::size_t>(modes());
+  const int dofs = std::min(full_dofs_, (block + 1) * block_dofs_) - block * block_dofs_;
+  if (block_sum(block, data, sizeof(double) * static_cast<std::size_t>(dofs) * m) ==
+      block_sums_[static_cast<std::size_t>(block)])
+    return true;
+  log::warn(
+      "mode cache entry {} is unusable (checksum mismatch in block {}); the modes are computed "
+      "again",
+      path_.string(), block);
+  return false;
+}
+
 bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen::MatrixXd& out) {
   const auto m = static_cast<std::size_t>(this->modes());
   if (modes < 0 || modes > this->modes()) throw Error("mode cache: more modes asked than stored");
@@ -443,17 +456,7 @@ bool ModeCache::Entry::read_rows(const std::vector<int>& dofs, int modes, Eigen:
     blocks_read += static_cast<std::size_t>(last - first + 1);
     for (int b = first; b <= last; ++b) {
       const std::size_t offset = static_cast<std::size_t>(b - first) * block_doubles;
-      const std::size_t size =
-          static_cast<std::size_t>(std::min(full_dofs_, (b + 1) * block_dofs_) - b * block_dofs_) *
-          m;
-      if (block_sum(b, buffer.data() + offset, sizeof(double) * size) !=
-          block_sums_[static_cast<std::size_t>(b)]) {
-        log::warn(
-            "mode cache entry {} is unusable (checksum mismatch in block {}); the modes are "
-            "computed again",
-            path_.string(), b);
-        return false;
-      }
+      if (!block_sound(b, buffer.data() + offset)) return false;
     }
     for (; next < order.size() && order[next].first < end_dof; ++next) {
       const double* row =
@@ -477,9 +480,7 @@ bool ModeCache::Entry::map_rows(const std::vector<int>& dofs, int modes, ModeRow
     Eigen::MatrixXd by_dof;
     if (!read_rows(dofs, modes, by_dof)) return false;
     out = ModeRows();
-    out.column.assign(static_cast<std::size_t>(full_dofs_), -1);
-    for (std::size_t k = 0; k < dofs.size(); ++k)
-      out.column[static_cast<std::size_t>(dofs[k])] = static_cast<int>(k);
+    out.column = ModeRows::columns_in_order(full_dofs_, dofs);
     out.own(std::move(by_dof));
     return true;
   }
@@ -511,15 +512,7 @@ bool ModeCache::Entry::map_rows(const std::vector<int>& dofs, int modes, ModeRow
   for (const int b : blocks) {
     const auto ub = static_cast<std::size_t>(b);
     if (checked_[ub]) continue;
-    const std::size_t d0 = ub * bd;
-    const std::size_t d1 = std::min(static_cast<std::size_t>(full_dofs_), d0 + bd);
-    if (block_sum(b, shapes + d0 * m, sizeof(double) * (d1 - d0) * m) != block_sums_[ub]) {
-      log::warn(
-          "mode cache entry {} is unusable (checksum mismatch in block {}); the modes are "
-          "computed again",
-          path_.string(), b);
-      return false;
-    }
+    if (!block_sound(b, shapes + ub * bd * m)) return false;
     checked_[ub] = true;
     ++newly_checked;
   }

@@ -53,8 +53,9 @@ void transpose_product_with(long n, long k, const double* A, long lda, const dou
   for (; j < k; ++j) {
     const double* a[4] = {A + j * lda, A + j * lda, A + j * lda, A + j * lda};
     alignas(64) double lanes[4][8];
-    Lanes::dot4(nb, a, x, lanes);  // one column four times: no slower than one, as it is
-                                   // the memory traffic that counts
+    // The column in all four slots, so one kernel serves: it is read from memory once, the
+    // other three slots' loads hit L1 (at most three such columns a pass).
+    Lanes::dot4(nb, a, x, lanes);
     y[j] = finish_dot(lanes[0], nb, n, a[0], x);
   }
 }

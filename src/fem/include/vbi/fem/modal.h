@@ -21,6 +21,9 @@ class ModeRows {
   using View = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
   std::vector<int> column;  ///< per full DOF: its column of by_dof(), or -1 when not kept
+  /// The `column` table of rows stored in the order of `dofs` (column k for dofs[k]) in a
+  /// model of `full_dofs` DOFs; throws vbi::Error for a DOF outside it.
+  static std::vector<int> columns_in_order(int full_dofs, const std::vector<int>& dofs);
 
   /// Takes `values` (modes x columns) over.
   void own(Eigen::MatrixXd values);

@@ -53,6 +53,9 @@ class ModeCache {
     friend class ModeCache;
     struct File;  // the open file and, once asked for, its mapping
     Entry() = default;
+    /// Whether shape block `block`, whose values start at `data`, matches its checksum;
+    /// warns when it does not.
+    bool block_sound(int block, const double* data) const;
     std::filesystem::path path_;
     std::shared_ptr<File> file_;
     std::vector<bool> checked_;  ///< per block: its checksum matched in the mapping

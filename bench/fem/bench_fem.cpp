@@ -230,6 +230,30 @@ void BM_ArchShiftedLdlt(benchmark::State& state) {
   }
 }
 
+// One mass product y = M x with the arch's consistent mass (n = 20,292): arg 0 Eigen's
+// row-wise M^T x, arg 1 the Lanczos step's kernel (kernels::symmetric_product, the same
+// bits), arg 2 the restart's kernel for 36 columns at once (time per column).
+void BM_ArchMassProduct(benchmark::State& state) {
+  const AssembledModel& sys = arch_system();
+  const Eigen::SparseMatrix<double>& M = sys.M;
+  constexpr int kColumns = 36;
+  const Eigen::MatrixXd X = Eigen::MatrixXd::Random(M.rows(), kColumns);
+  Eigen::MatrixXd Y(M.rows(), kColumns);
+  for (auto _ : state) {
+    if (state.range(0) == 0)
+      Y.col(0).noalias() = M.transpose() * X.col(0);
+    else if (state.range(0) == 1)
+      vbi::linsolve::kernels::symmetric_product(M.rows(), M.outerIndexPtr(), M.innerIndexPtr(),
+                                                M.valuePtr(), X.data(), Y.data());
+    else
+      vbi::linsolve::kernels::symmetric_products(M.rows(), kColumns, M.outerIndexPtr(),
+                                                 M.innerIndexPtr(), M.valuePtr(), X.data(),
+                                                 X.rows(), Y.data(), Y.rows());
+    benchmark::DoNotOptimize(Y.data());
+  }
+  if (state.range(0) == 2) state.SetItemsProcessed(state.iterations() * kColumns);
+}
+
 // Spectrum slicing of the arch below f_max with window_modes = arg 1: small windows need
 // more factorizations, large ones a longer Lanczos basis to orthogonalise against.
 void BM_ArchSliceWindow(benchmark::State& state) {
@@ -338,6 +362,11 @@ BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(0)->Iterations
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(1)->Iterations(200);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->Arg(2)->Iterations(500);
 BENCHMARK(BM_ArchShiftedLdlt)->Unit(benchmark::kMillisecond)->DenseRange(3, 9)->Iterations(100);
+BENCHMARK(BM_ArchMassProduct)
+    ->Unit(benchmark::kMicrosecond)
+    ->ArgName("kernel")
+    ->DenseRange(0, 2)
+    ->Iterations(300);
 BENCHMARK(BM_ArchSliceWindow)
     ->Unit(benchmark::kSecond)
     ->ArgNames({"f_max_hz", "window"})

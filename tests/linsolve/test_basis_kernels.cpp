@@ -7,7 +7,9 @@
 // sum; Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., eq. 4.4).
 #include <gtest/gtest.h>
 
+#include <Eigen/SparseCore>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -92,6 +94,53 @@ TEST(BasisKernels, GramSchmidtProductsFollowTheirStatedOrder) {
       }
       for (long i = n; i < n + 2; ++i) ASSERT_EQ(w[i], x[i]);
     }
+}
+
+// The mass products must be Eigen's M^T x bit for bit (the Lanczos step used that product
+// before, and a cached solve must not depend on which ran): a symmetric pattern with rows of
+// 0 to 9 entries (so the four interleaved rows have different lengths and some none),
+// n = 4 q + 0..3 and column counts around the groups of 4.
+TEST(BasisKernels, MassProductsAreEigensBitForBit) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> extra(0, 4);
+  for (const long n : {1L, 3L, 4L, 5L, 37L, 202L, 403L}) {
+    std::vector<Eigen::Triplet<double>> t;
+    for (long i = 0; i < n; ++i) {
+      if (i % 11 == 5) continue;  // an empty row and column
+      t.emplace_back(i, i, 2.0 + u(rng));
+      for (int e = extra(rng); e > 0; --e) {
+        const long j = static_cast<long>(rng() % static_cast<std::uint64_t>(n));
+        if (j == i || j % 11 == 5 || i % 11 == 5) continue;
+        const double v = u(rng);
+        t.emplace_back(i, j, v);
+        t.emplace_back(j, i, v);
+      }
+    }
+    Eigen::SparseMatrix<double> M(n, n);
+    M.setFromTriplets(t.begin(), t.end());
+    M.makeCompressed();
+    for (const long k : {1L, 3L, 4L, 5L, 9L}) {
+      Eigen::MatrixXd X(n, k);
+      for (long i = 0; i < X.size(); ++i) X.data()[i] = u(rng);
+      Eigen::MatrixXd want(n, k);
+      for (long c = 0; c < k; ++c) want.col(c).noalias() = M.transpose() * X.col(c);
+      Eigen::MatrixXd one(n, k), many = Eigen::MatrixXd::Constant(n + 1, k, 7.0);
+      for (long c = 0; c < k; ++c)
+        kernels::symmetric_product(n, M.outerIndexPtr(), M.innerIndexPtr(), M.valuePtr(),
+                                   X.col(c).data(), one.col(c).data());
+      kernels::symmetric_products(n, k, M.outerIndexPtr(), M.innerIndexPtr(), M.valuePtr(),
+                                  X.data(), n, many.data(), n + 1);
+      for (long c = 0; c < k; ++c)
+        for (long i = 0; i < n; ++i) {
+          ASSERT_EQ(std::memcmp(&one(i, c), &want(i, c), sizeof(double)), 0)
+              << "n " << n << " column " << c << " row " << i;
+          ASSERT_EQ(std::memcmp(&many(i, c), &want(i, c), sizeof(double)), 0)
+              << "n " << n << " of " << k << " columns, column " << c << " row " << i;
+        }
+      for (long c = 0; c < k; ++c) ASSERT_EQ(many(n, c), 7.0);  // nothing past n written
+    }
+  }
 }
 
 }  // namespace

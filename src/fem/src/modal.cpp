@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -145,36 +146,68 @@ Eigen::MatrixXd influence(const Model& model, const detail::DofMap& map) {
   return r;
 }
 
-/// T * shapes (full DOFs x modes), row by row of T: each full DOF is a short combination
-/// of reduced ones (one entry 1 for a free or master DOF), so a column of the result is a
-/// gather written once, in order. Eigen's product of the column-major T zeroes the 225 MB
-/// result first and then scatters into it (0.6 s for the arch's 1,387 modes). The sums are
-/// the same as Eigen's, term by term in ascending reduced index, from zero.
-Eigen::MatrixXd full_shapes(const SparseMatrix& T, const Eigen::MatrixXd& shapes) {
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = T;
-  const Eigen::Index nf = rows.rows(), nm = shapes.cols();
-  Eigen::MatrixXd out(nf, nm);
-  const int* outer = rows.outerIndexPtr();
-  const int* inner = rows.innerIndexPtr();
-  const double* value = rows.valuePtr();
-  for (Eigen::Index m = 0; m < nm; ++m) {
-    const double* x = shapes.col(m).data();
-    double* y = out.col(m).data();
-    for (Eigen::Index i = 0; i < nf; ++i) {
+/// The full-DOF shapes T * shapes, made from the reduced ones on demand, row by row of T:
+/// each full DOF is a short combination of reduced ones (one entry 1 for a free or master
+/// DOF), so a column of the result is a gather written once, in order. Eigen's product of
+/// the column-major T zeroes the 225 MB result first and then scatters into it (0.6 s for
+/// the arch's 1,387 modes). The sums are the same as Eigen's, term by term in ascending
+/// reduced index, from zero, whichever of the three ways they are taken.
+class FullShapes {
+ public:
+  FullShapes(const SparseMatrix& T, const Eigen::MatrixXd& shapes) : T_(T), shapes_(shapes) {}
+
+  Eigen::Index rows() const { return T_.rows(); }
+  Eigen::Index modes() const { return shapes_.cols(); }
+
+  /// Column m (rows() values) into y.
+  void column(Eigen::Index m, double* y) const {
+    const double* x = shapes_.col(m).data();
+    const int* outer = T_.outerIndexPtr();
+    const int* inner = T_.innerIndexPtr();
+    const double* value = T_.valuePtr();
+    for (Eigen::Index i = 0; i < rows(); ++i) {
       double s = 0.0;
       for (int p = outer[i]; p < outer[i + 1]; ++p) s += value[p] * x[inner[p]];
       y[i] = s;
     }
   }
-  return out;
-}
+
+  /// Rows d0 .. d1 - 1 of every mode, DOF-major (block[(d - d0) * modes() + m]). Mode by
+  /// mode, so the few reduced values a range of DOFs reads share cache lines.
+  void rows(Eigen::Index d0, Eigen::Index d1, double* block) const {
+    const int* outer = T_.outerIndexPtr();
+    const int* inner = T_.innerIndexPtr();
+    const double* value = T_.valuePtr();
+    const Eigen::Index nm = modes();
+    for (Eigen::Index m = 0; m < nm; ++m) {
+      const double* x = shapes_.col(m).data();
+      for (Eigen::Index i = d0; i < d1; ++i) {
+        double s = 0.0;
+        for (int p = outer[i]; p < outer[i + 1]; ++p) s += value[p] * x[inner[p]];
+        block[(i - d0) * nm + m] = s;
+      }
+    }
+  }
+
+  /// Every row, as a full DOFs x modes matrix.
+  Eigen::MatrixXd matrix() const {
+    Eigen::MatrixXd out(rows(), modes());
+    for (Eigen::Index m = 0; m < modes(); ++m) column(m, out.col(m).data());
+    return out;
+  }
+
+ private:
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> T_;
+  const Eigen::MatrixXd& shapes_;
+};
 
 constexpr const char* kDirectionNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
 
-/// Everything after the eigensolver: sign convention, full-DOF shapes, effective masses,
-/// dominant directions, translation bounds. `dominant` receives the direction codes.
+/// Everything after the eigensolver: sign convention, full-DOF shapes (when `full`; else
+/// the caller makes the rows it needs from the reduced shapes), effective masses, dominant
+/// directions, translation bounds. `dominant` receives the direction codes.
 ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve::EigenPairs& ep,
-                         std::vector<std::int32_t>& dominant) {
+                         std::vector<std::int32_t>& dominant, bool full) {
   const int n = sys.reduced_size();
   const Eigen::Index nm = ep.values.size();
   ModalResult r;
@@ -192,12 +225,16 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
       if (std::abs(col[j]) > best) best = std::abs(col[j]), i = j;
     if (n > 0 && col[i] < 0.0) r.shapes.col(m) *= -1.0;
   }
-  r.shapes_full = full_shapes(sys.T, r.shapes);
+  const FullShapes full_shapes(sys.T, r.shapes);
+  if (full) r.shapes_full = full_shapes.matrix();
   r.max_translation = Eigen::VectorXd::Zero(nm);
+  Eigen::VectorXd column;  // one full column at a time when the full matrix is not made
+  if (!full) column.resize(full_shapes.rows());
   for (Eigen::Index m = 0; m < nm; ++m) {
-    const double* col = r.shapes_full.col(m).data();
+    const double* col = full ? r.shapes_full.col(m).data() : column.data();
+    if (!full) full_shapes.column(m, column.data());
     double mx = 0.0;
-    for (Eigen::Index node = 0; node + kDofsPerNode <= r.shapes_full.rows(); node += kDofsPerNode)
+    for (Eigen::Index node = 0; node + kDofsPerNode <= full_shapes.rows(); node += kDofsPerNode)
       for (int k = 0; k < 3; ++k) mx = std::max(mx, std::abs(col[node + k]));
     r.max_translation[m] = mx;
   }
@@ -219,12 +256,14 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
   constexpr Eigen::Index kBlock = 64;
   Eigen::MatrixXd Mphi;
   dominant.clear();
-  // Each reduced DOF's direction type, once (not a lookup and a division per mode and DOF).
+  // Each direction type's reduced DOFs, once, in ascending order: each type's sum is then
+  // its own chain (one running sum per type indexed by the DOF's type waited on the
+  // previous DOF's store: half of post_process's time, perf), with the same terms in the
+  // same order.
   static constexpr int kType[6] = {0, 1, 2, 3, 2, 1};
-  std::vector<std::uint8_t> type(static_cast<std::size_t>(n));
+  std::vector<int> of_type[4];
   for (int j = 0; j < n; ++j)
-    type[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(
-        kType[map.full_of_reduced[static_cast<std::size_t>(j)] % kDofsPerNode]);
+    of_type[kType[map.full_of_reduced[static_cast<std::size_t>(j)] % kDofsPerNode]].push_back(j);
   for (Eigen::Index m0 = 0; m0 < nm; m0 += kBlock) {
     const Eigen::Index width = std::min(kBlock, nm - m0);
     Mphi.noalias() = sys.M * r.shapes.middleCols(m0, width);
@@ -233,7 +272,8 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
       double e[4] = {0, 0, 0, 0};  // longitudinal, lateral, vertical, torsional
       const double* phi = r.shapes.col(m).data();
       const double* mphi = Mphi.col(b).data();
-      for (int j = 0; j < n; ++j) e[type[static_cast<std::size_t>(j)]] += phi[j] * mphi[j];
+      for (int t = 0; t < 4; ++t)
+        for (const int j : of_type[t]) e[t] += phi[j] * mphi[j];
       const auto code = static_cast<std::int32_t>(std::max_element(e, e + 4) - e);
       dominant.push_back(code);
       r.dominant_direction.emplace_back(kDirectionNames[code]);
@@ -328,23 +368,53 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
       converted = true;
     }
   }
+  const auto t_solve = std::chrono::steady_clock::now();
+  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   if (!converted) ep = solve_pairs_uncached(model, sys, nev, lambda_max);
+  const double solve_s = seconds_since(t_solve);
+  const auto t_after = std::chrono::steady_clock::now();
   const Eigen::VectorXd lambda = ep.values;
   std::vector<std::int32_t> dominant;
-  ModalResult r = post_process(model, sys, ep, dominant);
-  if (cache)
-    cache->store(key, {lambda, r.effective_mass, r.total_mass, r.max_translation, dominant},
-                 r.shapes_full, n);
-  if (!req.shapes.matrices) {
+  // Numbers only: the full shapes are never held, only made row by row for the cache and
+  // for the rows the runs read (a 225 MB matrix per bridge of the arch, written once and
+  // read twice, was 2-3 % of a cold modal solve).
+  const bool full = req.shapes.matrices;
+  ModalResult r = post_process(model, sys, ep, dominant, full);
+  const FullShapes full_shapes(sys.T, r.shapes);
+  if (cache) {
+    const ModeTable table{lambda, r.effective_mass, r.total_mass, r.max_translation, dominant};
+    if (full) {
+      cache->store(key, table, r.shapes_full, n);
+    } else {
+      ModeCache::ShapeSource source;
+      source.full_dofs = full_shapes.rows();
+      source.modes = full_shapes.modes();
+      source.rows = [&](Eigen::Index d0, Eigen::Index d1, double* block) {
+        full_shapes.rows(d0, d1, block);
+      };
+      cache->store(key, table, source, n);
+    }
+  }
+  if (!full) {
     const std::vector<int> dofs = row_dofs(req.shapes);
     r.rows.column = ModeRows::columns_in_order(sys.full_size(), dofs);
-    Eigen::MatrixXd by_dof(r.omega.size(), static_cast<Eigen::Index>(dofs.size()));
-    for (std::size_t k = 0; k < dofs.size(); ++k)
-      by_dof.col(static_cast<Eigen::Index>(k)) = r.shapes_full.row(dofs[k]).transpose();
+    const Eigen::Index nm = r.omega.size();
+    Eigen::MatrixXd by_dof(nm, static_cast<Eigen::Index>(dofs.size()));
+    // Runs of consecutive DOFs at a time (a deck node's six), DOF-major as by_dof is.
+    for (std::size_t k = 0; k < dofs.size();) {
+      std::size_t e = k + 1;
+      while (e < dofs.size() && dofs[e] == dofs[e - 1] + 1 && e - k < 64) ++e;
+      full_shapes.rows(dofs[k], dofs[e - 1] + 1, by_dof.col(static_cast<Eigen::Index>(k)).data());
+      k = e;
+    }
     r.rows.own(std::move(by_dof));
     r.shapes = Eigen::MatrixXd();
-    r.shapes_full = Eigen::MatrixXd();
   }
+  log::verbose("{} modes {} in {:.2f} s, post-processed{} in {:.2f} s", r.omega.size(),
+               converted ? "converted" : "solved", solve_s, cache ? " and stored" : "",
+               seconds_since(t_after));
   return r;
 }
 

@@ -529,9 +529,22 @@ bool ModeCache::Entry::map_rows(const std::vector<int>& dofs, int modes, ModeRow
 
 void ModeCache::store(const std::string& key, const ModeTable& table,
                       const Eigen::MatrixXd& shapes_full, int reduced_dofs) const {
+  ShapeSource source;
+  source.full_dofs = shapes_full.rows();
+  source.modes = shapes_full.cols();
+  source.rows = [&](Eigen::Index d0, Eigen::Index d1, double* block) {
+    const Eigen::Index nm = shapes_full.cols();
+    for (Eigen::Index d = d0; d < d1; ++d)
+      for (Eigen::Index k = 0; k < nm; ++k) block[(d - d0) * nm + k] = shapes_full(d, k);
+  };
+  store(key, table, source, reduced_dofs);
+}
+
+void ModeCache::store(const std::string& key, const ModeTable& table, const ShapeSource& shapes,
+                      int reduced_dofs) const {
   try {
     const Eigen::Index nm = table.values.size();
-    if (shapes_full.cols() != nm || table.effective_mass.rows() != nm ||
+    if (shapes.modes != nm || table.effective_mass.rows() != nm ||
         table.max_translation.size() != nm ||
         static_cast<Eigen::Index>(table.dominant.size()) != nm)
       throw Error("inconsistent modal result");
@@ -540,7 +553,7 @@ void ModeCache::store(const std::string& key, const ModeTable& table,
     h.magic = kMagic;
     h.version = kFormatVersion;
     std::memcpy(h.key, key.data(), std::min<std::size_t>(key.size(), 32));
-    h.full_dofs = shapes_full.rows();
+    h.full_dofs = shapes.full_dofs;
     h.reduced_dofs = reduced_dofs;
     h.modes = nm;
     h.block_dofs = kBlockDofs;
@@ -555,10 +568,7 @@ void ModeCache::store(const std::string& key, const ModeTable& table,
       const std::size_t d0 = static_cast<std::size_t>(b * kBlockDofs);
       const std::size_t d1 = std::min(full, static_cast<std::size_t>((b + 1) * kBlockDofs));
       block.resize((d1 - d0) * modes);
-      for (std::size_t d = d0; d < d1; ++d)
-        for (std::size_t k = 0; k < modes; ++k)
-          block[(d - d0) * modes + k] =
-              shapes_full(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k));
+      shapes.rows(static_cast<Eigen::Index>(d0), static_cast<Eigen::Index>(d1), block.data());
       return sizeof(double) * block.size();
     };
     std::vector<std::uint64_t> sums(static_cast<std::size_t>(h.blocks));

@@ -1,6 +1,7 @@
 #include "basis_kernels.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 #include "vbi/core/simd.h"
@@ -284,6 +285,61 @@ void subtract_product_reference(long n, long k, const double* A, long lda, const
 void multiply_reference(long n, long m, long k, const double* A, long lda, const double* B,
                         long ldb, double* C, long ldc) {
   multiply_rows(0, n, m, k, A, lda, B, ldb, C, ldc);
+}
+
+void symmetric_product(long n, const int* outer, const int* inner, const double* value,
+                       const double* x, double* y) {
+  long i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const int p0 = outer[i], p1 = outer[i + 1], p2 = outer[i + 2], p3 = outer[i + 3],
+              p4 = outer[i + 4];
+    const int common = std::min({p1 - p0, p2 - p1, p3 - p2, p4 - p3});
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (int t = 0; t < common; ++t) {
+      s0 += value[p0 + t] * x[inner[p0 + t]];
+      s1 += value[p1 + t] * x[inner[p1 + t]];
+      s2 += value[p2 + t] * x[inner[p2 + t]];
+      s3 += value[p3 + t] * x[inner[p3 + t]];
+    }
+    for (int p = p0 + common; p < p1; ++p) s0 += value[p] * x[inner[p]];
+    for (int p = p1 + common; p < p2; ++p) s1 += value[p] * x[inner[p]];
+    for (int p = p2 + common; p < p3; ++p) s2 += value[p] * x[inner[p]];
+    for (int p = p3 + common; p < p4; ++p) s3 += value[p] * x[inner[p]];
+    y[i] = 0.0 + s0;
+    y[i + 1] = 0.0 + s1;
+    y[i + 2] = 0.0 + s2;
+    y[i + 3] = 0.0 + s3;
+  }
+  for (; i < n; ++i) {
+    double s = 0.0;
+    for (int p = outer[i]; p < outer[i + 1]; ++p) s += value[p] * x[inner[p]];
+    y[i] = 0.0 + s;
+  }
+}
+
+void symmetric_products(long n, long k, const int* outer, const int* inner, const double* value,
+                        const double* X, long ldx, double* Y, long ldy) {
+  long c = 0;
+  for (; c + 4 <= k; c += 4) {
+    const double *x0 = X + c * ldx, *x1 = x0 + ldx, *x2 = x1 + ldx, *x3 = x2 + ldx;
+    double *y0 = Y + c * ldy, *y1 = y0 + ldy, *y2 = y1 + ldy, *y3 = y2 + ldy;
+    for (long i = 0; i < n; ++i) {
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+      for (int p = outer[i]; p < outer[i + 1]; ++p) {
+        const double v = value[p];
+        const int r = inner[p];
+        s0 += v * x0[r];
+        s1 += v * x1[r];
+        s2 += v * x2[r];
+        s3 += v * x3[r];
+      }
+      y0[i] = 0.0 + s0;
+      y1[i] = 0.0 + s1;
+      y2[i] = 0.0 + s2;
+      y3[i] = 0.0 + s3;
+    }
+  }
+  for (; c < k; ++c) symmetric_product(n, outer, inner, value, X + c * ldx, Y + c * ldy);
 }
 
 }  // namespace vbi::linsolve::kernels

@@ -43,4 +43,19 @@ void transpose_product_reference(long n, long k, const double* A, long lda, cons
 void subtract_product_reference(long n, long k, const double* A, long lda, const double* c,
                                 double* w);
 
+// The Lanczos step's mass products y = M x (M symmetric, compressed column storage, so
+// column i is row i). Eigen's row-wise product sums each row in one chain of dependent
+// additions, about 6 terms for the arch's consistent mass; the two product loops were 57 %
+// of the Lanczos routine's own time (perf), with the restart's M V for the kept vectors.
+
+/// y_i = sum over column i's entries p of value[p] x[inner[p]], in stored order from zero:
+/// Eigen's M^T x bit for bit. Four rows' chains are interleaved.
+void symmetric_product(long n, const int* outer, const int* inner, const double* value,
+                       const double* x, double* y);
+
+/// The same for k columns (column-major X, Y with leading dimensions ldx, ldy; Y must not
+/// overlap X), four columns' chains at a time over each row's entries.
+void symmetric_products(long n, long k, const int* outer, const int* inner, const double* value,
+                        const double* X, long ldx, double* Y, long ldy);
+
 }  // namespace vbi::linsolve::kernels

@@ -175,13 +175,48 @@ class MassProduct {
 /// Eigenpairs found around one shift. Every eigenvalue with |lambda - sigma| < radius
 /// is among `values` (Lanczos nearest-to-sigma selection), which is what the Sturm
 /// checks then confirm.
+///
+/// A window's vectors stay where the Lanczos run left them: values[j]'s vector is column
+/// column[j], and it is M-normalised (and copied out) only when the pair is accepted. On the
+/// arch about a quarter of the pairs a window finds are never accepted, and sorting and
+/// normalising the whole window first was a copy of every vector and a mass product for
+/// each (normalise() alone was 1.7 % of a cold numbers-only study's CPU, perf). A settled
+/// window (the careful path's, which deflates against its vectors) holds them normalised
+/// and in ascending order.
 struct Window {
   double sigma = 0.0;
   double radius = 0.0;
-  int below = 0;            ///< Sturm count at sigma: eigenvalues below it
-  Eigen::VectorXd values;   // ascending
-  Eigen::MatrixXd vectors;  // M-orthonormal
+  int below = 0;           ///< Sturm count at sigma: eigenvalues below it
+  Eigen::VectorXd values;  // ascending
+  Eigen::MatrixXd vectors;
+  std::vector<Eigen::Index> column;  ///< vectors' column of values[j]
+  bool settled = false;              ///< vectors M-normalised, column[j] == j
+
+  /// The M-normalised vector of values[j] into dst (the same operations as normalise()).
+  void normalised_vector(const SpMat& M, Eigen::Index j, Eigen::Ref<Eigen::VectorXd> dst) const {
+    const auto src = vectors.col(column[static_cast<std::size_t>(j)]);
+    if (settled) {
+      dst = src;
+      return;
+    }
+    const double mm = src.dot(M * src);
+    if (mm > 0.0)
+      dst = src / std::sqrt(mm);
+    else
+      dst = src;
+  }
 };
+
+/// Puts the window's vectors M-normalised in ascending order of their values, as the
+/// careful path needs them (it deflates against them and merges windows).
+void settle(Window& w, const SpMat& M) {
+  if (w.settled) return;
+  Eigen::MatrixXd v(w.vectors.rows(), w.values.size());
+  for (Eigen::Index j = 0; j < w.values.size(); ++j) w.normalised_vector(M, j, v.col(j));
+  w.vectors = std::move(v);
+  std::iota(w.column.begin(), w.column.end(), Eigen::Index{0});
+  w.settled = true;
+}
 
 class Slicer {
  public:
@@ -189,6 +224,14 @@ class Slicer {
       : K_(K), M_(M), stats_(stats), spectra_(spectra), block_(block) {
     A_ = K - M;  // the pattern of K - sigma M for every sigma (Eigen keeps cancellations)
     A_.makeCompressed();
+    // K's and M's values on that pattern (zero where one has no entry), so that forming
+    // K - sigma M is one pass over two arrays; Eigen's sparse difference merged the two
+    // patterns again for every shift (1 % of a cold modal solve, perf).
+    const Eigen::Index nnz = A_.nonZeros();
+    k_on_a_.assign(static_cast<std::size_t>(nnz), 0.0);
+    m_on_a_.assign(static_cast<std::size_t>(nnz), 0.0);
+    spread(K, k_on_a_);
+    spread(M, m_on_a_);
   }
 
   /// Factors K - sigma M; returns the number of eigenvalues below sigma.
@@ -238,12 +281,17 @@ class Slicer {
     const Eigen::Index n = K_.rows();
     Eigen::Index ncv = std::min<Eigen::Index>(n, 2 * static_cast<Eigen::Index>(nev) + 1);
     auto window = [&](EigenPairs&& r) {
-      normalise(r, M_);
-      sort_ascending(r);
       Window w;
       w.sigma = sigma;
       w.below = below;
-      w.values = std::move(r.values);
+      // The order sort_ascending gives (the same sort of the same indices).
+      w.column.resize(static_cast<std::size_t>(r.values.size()));
+      std::iota(w.column.begin(), w.column.end(), Eigen::Index{0});
+      std::sort(w.column.begin(), w.column.end(),
+                [&](Eigen::Index a, Eigen::Index b) { return r.values[a] < r.values[b]; });
+      w.values.resize(r.values.size());
+      for (Eigen::Index j = 0; j < r.values.size(); ++j)
+        w.values[j] = r.values[w.column[static_cast<std::size_t>(j)]];
       w.vectors = std::move(r.vectors);
       w.radius = (w.values.array() - sigma).abs().maxCoeff();
       return w;
@@ -304,8 +352,25 @@ class Slicer {
 
  private:
   void assemble(double sigma) {
-    // A_ = K - sigma M on the fixed union pattern, without reallocating.
-    A_ = K_ - sigma * M_;
+    // A_ = K - sigma M on the fixed union pattern, without reallocating: k - sigma m, with
+    // k or m zero where only the other has an entry, is what Eigen's K_ - sigma * M_ gives
+    // there (k - 0, or 0 - sigma m), bit for bit.
+    double* a = A_.valuePtr();
+    const double* k = k_on_a_.data();
+    const double* m = m_on_a_.data();
+    const std::size_t nnz = k_on_a_.size();
+    for (std::size_t e = 0; e < nnz; ++e) a[e] = k[e] - sigma * m[e];
+  }
+
+  /// B's values at their places in A_'s pattern (which holds B's).
+  void spread(const SpMat& B, std::vector<double>& on_a) const {
+    for (Eigen::Index c = 0; c < B.outerSize(); ++c) {
+      Eigen::Index e = A_.outerIndexPtr()[c];
+      for (SpMat::InnerIterator it(B, c); it; ++it) {
+        while (A_.innerIndexPtr()[e] != it.row()) ++e;
+        on_a[static_cast<std::size_t>(e)] = it.value();
+      }
+    }
   }
 
   const SpMat& K_;
@@ -314,12 +379,15 @@ class Slicer {
   bool spectra_;
   int block_;
   SpMat A_;
+  std::vector<double> k_on_a_, m_on_a_;  ///< K's and M's values on A_'s pattern
   CholmodLdlt f_;
 };
 
 /// Merges a deflated run into w (same shift): the union holds every eigenvalue within
 /// the deflated run's radius, as that run saw the whole M-complement of w.
-void merge(Window& w, Window&& extra) {
+void merge(Window& w, Window&& extra, const SpMat& M) {
+  settle(w, M);
+  settle(extra, M);
   EigenPairs r;
   r.values.resize(w.values.size() + extra.values.size());
   r.values << w.values, extra.values;
@@ -328,6 +396,8 @@ void merge(Window& w, Window&& extra) {
   sort_ascending(r);
   w.values = std::move(r.values);
   w.vectors = std::move(r.vectors);
+  w.column.resize(static_cast<std::size_t>(w.values.size()));
+  std::iota(w.column.begin(), w.column.end(), Eigen::Index{0});
   w.radius = extra.radius;
 }
 
@@ -530,9 +600,9 @@ EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double u
     if (accepted >= wanted) return;  // a count request: the lowest `wanted` are kept
     out.values[accepted] = w.values[j];
     if (in_slot)
-      slot.matrix->col(slot.first + accepted) = w.vectors.col(j);
+      w.normalised_vector(M, j, slot.matrix->col(slot.first + accepted));
     else
-      out.vectors.col(accepted) = w.vectors.col(j);
+      w.normalised_vector(M, j, out.vectors.col(accepted));
     ++accepted;
   };
 
@@ -680,6 +750,7 @@ EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double u
       if (accepted >= wanted) break;
     } else {
       ++stats.careful_windows;
+      settle(w, M);  // its vectors deflate the next search
       bool verified = false;
       for (int pass = 0; pass < 6 && !verified; ++pass) {
         const double w_top = w.sigma + w.radius;
@@ -719,7 +790,7 @@ EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double u
           Window extra = slicer.solve(
               w.sigma, std::min<int>(std::max({8, m / 2, missing + 4}), static_cast<int>(n / 2)),
               &w.vectors);
-          merge(w, std::move(extra));
+          merge(w, std::move(extra), M);
         } else {
           throw SolverError(fmt::format(
               "spectrum slicing found {} eigenvalues in ({:g}, {:g}) but the Sturm count is {}",

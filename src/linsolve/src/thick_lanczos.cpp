@@ -36,6 +36,27 @@ class Basis {
   Eigen::MatrixXd& Z() { return Z_; }
   Eigen::MatrixXd& H() { return H_; }
   const SpMat& M() const { return M_; }
+
+  /// y = M x (M symmetric: column i is row i), bit for bit Eigen's M^T x.
+  void mass(const double* x, double* y) const {
+    if (!M_.isCompressed()) {
+      Eigen::Map<Eigen::VectorXd>(y, M_.rows()).noalias() =
+          M_.transpose() * Eigen::Map<const Eigen::VectorXd>(x, M_.rows());
+      return;
+    }
+    kernels::symmetric_product(M_.rows(), M_.outerIndexPtr(), M_.innerIndexPtr(), M_.valuePtr(), x,
+                               y);
+  }
+  /// Y = M X for k columns (leading dimensions ldx, ldy), each as mass() gives it.
+  void masses(Eigen::Index k, const double* X, Eigen::Index ldx, double* Y,
+              Eigen::Index ldy) const {
+    if (!M_.isCompressed()) {
+      for (Eigen::Index c = 0; c < k; ++c) mass(X + c * ldx, Y + c * ldy);
+      return;
+    }
+    kernels::symmetric_products(M_.rows(), k, M_.outerIndexPtr(), M_.innerIndexPtr(), M_.valuePtr(),
+                                X, ldx, Y, ldy);
+  }
   double beta() const { return beta_; }
   long operations() const { return operations_; }
   int fresh_starts() const { return fresh_starts_; }
@@ -64,12 +85,13 @@ class Basis {
       z ^= z >> 31;
       r[i] = static_cast<double>(z >> 11) * 0x1.0p-53 - 0.5;
     }
-    const Eigen::VectorXd mr = M_.transpose() * r;
+    Eigen::VectorXd mr(r.size());
+    mass(r.data(), mr.data());
     apply(mr.data(), f_);  // C r = (K - sigma M)^-1 M r
-    zf_.noalias() = M_.transpose() * f_;
+    mass(f_.data(), zf_.data());
     const double before2 = f_.dot(zf_);
     for (int pass = 0; pass < 2 && j > 0; ++pass) gram_schmidt_pass(j, f_);
-    zf_.noalias() = M_.transpose() * f_;
+    mass(f_.data(), zf_.data());
     const double after2 = f_.dot(zf_);
     // Nothing left but round-off of what the basis already spans.
     return before2 > 0.0 && after2 > 1e-20 * before2;
@@ -86,7 +108,7 @@ class Basis {
 
   /// Sets column j of V and Z from the residual f (normalised by its M-norm).
   void take_residual(Eigen::Index j) {
-    zf_.noalias() = M_.transpose() * f_;
+    mass(f_.data(), zf_.data());
     beta_ = std::sqrt(std::max(f_.dot(zf_), 0.0));
     V_.col(j) = f_ / beta_;
     Z_.col(j) = zf_ / beta_;
@@ -114,7 +136,7 @@ class Basis {
     for (int pass = 0; pass < 2; ++pass) {
       const auto c = gram_schmidt_pass(j + 1, w_);
       H_.col(j).head(j + 1) += c;
-      zf_.noalias() = M_.transpose() * w_;
+      mass(w_.data(), zf_.data());
       const double b2 = std::max(w_.dot(zf_), 0.0);
       scale2 += c.squaredNorm();
       // Twice is enough: a pass that removed less than what is left needs no second.
@@ -256,7 +278,7 @@ LanczosResult thick_restart_lanczos(const std::function<void(const double*, doub
     // Z = M V for the kept vectors by k mass products rather than Z Y_k: a product with
     // the arch's M costs 0.08 ms, a column of the n x m by m x k product twice that
     // (bench_fem BM_ArchShiftedLdlt/2).
-    for (Eigen::Index i = 0; i < k; ++i) Z.col(i).noalias() = basis.M().transpose() * V.col(i);
+    basis.masses(k, V.data(), V.rows(), Z.data(), Z.rows());
     H.setZero();
     for (Eigen::Index i = 0; i < k; ++i) {
       H(i, i) = theta[order[static_cast<size_t>(i)]];

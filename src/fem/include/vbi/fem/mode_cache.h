@@ -6,6 +6,7 @@
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -86,6 +87,16 @@ class ModeCache {
   /// same key at once are safe. A failure to write is a warning, not an error: the cache
   /// is an optimisation.
   void store(const std::string& key, const ModeTable& table, const Eigen::MatrixXd& shapes_full,
+             int reduced_dofs) const;
+  /// Full-DOF shape rows made on demand, for a store that never holds the full shapes
+  /// (225 MB on the arch): `rows(d0, d1, block)` writes rows d0 .. d1 - 1 of every mode
+  /// DOF-major, block[(d - d0) * modes + k].
+  struct ShapeSource {
+    Eigen::Index full_dofs = 0, modes = 0;
+    std::function<void(Eigen::Index d0, Eigen::Index d1, double* block)> rows;
+  };
+  /// As store() above, with the shapes from `shapes`.
+  void store(const std::string& key, const ModeTable& table, const ShapeSource& shapes,
              int reduced_dofs) const;
   /// The file of `key` (for tests and messages).
   std::filesystem::path path_of(const std::string& key) const;

@@ -15,6 +15,7 @@
 
 #include "basis_kernels.h"
 #include "vbi/core/simd.h"
+#include "vbi/linsolve/mass_product.h"
 
 namespace {
 
@@ -141,6 +142,43 @@ TEST(BasisKernels, MassProductsAreEigensBitForBit) {
       for (long c = 0; c < k; ++c) ASSERT_EQ(many(n, c), 7.0);  // nothing past n written
     }
   }
+}
+
+// The public form for a block of columns (a view into a larger matrix, as post_process
+// passes it): for a bitwise symmetric M the rows' sums are the columns' scatter sums term
+// for term, so Eigen's M X bit for bit; for a non-symmetric one it is M^T X.
+TEST(BasisKernels, SymmetricProductOfAColumnBlockIsEigensProduct) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr long n = 311;
+  std::vector<Eigen::Triplet<double>> t;
+  for (long i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 3.0 + u(rng));
+    for (int e = 0; e < 3; ++e) {
+      const long j = static_cast<long>(rng() % static_cast<std::uint64_t>(n));
+      if (j == i) continue;
+      const double v = u(rng);
+      t.emplace_back(i, j, v);
+      t.emplace_back(j, i, v);
+    }
+  }
+  Eigen::SparseMatrix<double> M(n, n);
+  M.setFromTriplets(t.begin(), t.end());
+  M.makeCompressed();
+  const Eigen::MatrixXd all = Eigen::MatrixXd::Random(n, 70);
+  Eigen::MatrixXd Y;
+  vbi::linsolve::symmetric_product(M, all.middleCols(3, 66), Y);
+  const Eigen::MatrixXd want = M * all.middleCols(3, 66);
+  ASSERT_EQ(Y.rows(), n);
+  ASSERT_EQ(Y.cols(), 66);
+  EXPECT_EQ(std::memcmp(Y.data(), want.data(), sizeof(double) * static_cast<std::size_t>(Y.size())),
+            0);
+  // Not symmetric: the rows of M^T, i.e. M^T X.
+  Eigen::SparseMatrix<double> A = M;
+  A.coeffRef(0, n - 1) += 1.0;
+  A.makeCompressed();
+  vbi::linsolve::symmetric_product(A, all, Y);
+  EXPECT_LT((Y - Eigen::MatrixXd(A.transpose() * all)).cwiseAbs().maxCoeff(), 1e-13);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "vbi/fem/mode_cache.h"
 #include "vbi/linsolve/eigen.h"
 #include "vbi/linsolve/ldlt_factor.h"
+#include "vbi/linsolve/mass_product.h"
 
 namespace vbi::fem {
 
@@ -253,6 +254,8 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
   // energy phi_i (M phi)_i. Bending rotations count with the translation they
   // accompany (ry with vertical, rz with lateral); rx is twist.
   // M phi in blocks of modes: a DOFs x modes product would be one more copy of the shapes.
+  // Row by row, four modes per pass over M: Eigen's M * block scattered into each column
+  // in turn, 45 % of post_process's time (perf).
   constexpr Eigen::Index kBlock = 64;
   Eigen::MatrixXd Mphi;
   dominant.clear();
@@ -266,7 +269,7 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
     of_type[kType[map.full_of_reduced[static_cast<std::size_t>(j)] % kDofsPerNode]].push_back(j);
   for (Eigen::Index m0 = 0; m0 < nm; m0 += kBlock) {
     const Eigen::Index width = std::min(kBlock, nm - m0);
-    Mphi.noalias() = sys.M * r.shapes.middleCols(m0, width);
+    linsolve::symmetric_product(sys.M, r.shapes.middleCols(m0, width), Mphi);
     for (Eigen::Index b = 0; b < width; ++b) {
       const Eigen::Index m = m0 + b;
       double e[4] = {0, 0, 0, 0};  // longitudinal, lateral, vertical, torsional

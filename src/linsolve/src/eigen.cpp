@@ -15,6 +15,7 @@
 #include <numeric>
 #include <vector>
 
+#include "basis_kernels.h"
 #include "block_lanczos.h"
 #include "thick_lanczos.h"
 #include "vbi/core/error.h"
@@ -192,14 +193,23 @@ struct Window {
   std::vector<Eigen::Index> column;  ///< vectors' column of values[j]
   bool settled = false;              ///< vectors M-normalised, column[j] == j
 
-  /// The M-normalised vector of values[j] into dst (the same operations as normalise()).
-  void normalised_vector(const SpMat& M, Eigen::Index j, Eigen::Ref<Eigen::VectorXd> dst) const {
+  /// The M-normalised vector of values[j] into dst (normalise()'s operations, with M x
+  /// taken row by row into `scratch` as the Lanczos step takes it: the same bits as
+  /// normalise()'s M x for the bitwise symmetric M that assembly gives).
+  void normalised_vector(const SpMat& M, Eigen::Index j, Eigen::Ref<Eigen::VectorXd> dst,
+                         Eigen::VectorXd& scratch) const {
     const auto src = vectors.col(column[static_cast<std::size_t>(j)]);
     if (settled) {
       dst = src;
       return;
     }
-    const double mm = src.dot(M * src);
+    scratch.resize(M.rows());
+    if (M.isCompressed())
+      kernels::symmetric_product(M.rows(), M.outerIndexPtr(), M.innerIndexPtr(), M.valuePtr(),
+                                 src.data(), scratch.data());
+    else
+      scratch.noalias() = M * src;
+    const double mm = src.dot(scratch);
     if (mm > 0.0)
       dst = src / std::sqrt(mm);
     else
@@ -212,7 +222,8 @@ struct Window {
 void settle(Window& w, const SpMat& M) {
   if (w.settled) return;
   Eigen::MatrixXd v(w.vectors.rows(), w.values.size());
-  for (Eigen::Index j = 0; j < w.values.size(); ++j) w.normalised_vector(M, j, v.col(j));
+  Eigen::VectorXd scratch;
+  for (Eigen::Index j = 0; j < w.values.size(); ++j) w.normalised_vector(M, j, v.col(j), scratch);
   w.vectors = std::move(v);
   std::iota(w.column.begin(), w.column.end(), Eigen::Index{0});
   w.settled = true;
@@ -596,13 +607,14 @@ EigenPairs slice_interval(const SpMat& K, const SpMat& M, double lower, double u
   // Accepted pairs go straight into `out` (or the slot), in ascending order (the windows
   // move up).
   int accepted = 0;
+  Eigen::VectorXd scratch;  // M x of the vector being normalised
   auto accept = [&](const Window& w, Eigen::Index j) {
     if (accepted >= wanted) return;  // a count request: the lowest `wanted` are kept
     out.values[accepted] = w.values[j];
     if (in_slot)
-      w.normalised_vector(M, j, slot.matrix->col(slot.first + accepted));
+      w.normalised_vector(M, j, slot.matrix->col(slot.first + accepted), scratch);
     else
-      w.normalised_vector(M, j, out.vectors.col(accepted));
+      w.normalised_vector(M, j, out.vectors.col(accepted), scratch);
     ++accepted;
   };
 

@@ -97,6 +97,32 @@ TEST(BasisKernels, GramSchmidtProductsFollowTheirStatedOrder) {
     }
 }
 
+// A bitwise symmetric sparse matrix: a diagonal of 2 + U(-1, 1) and, per row, min_extra
+// to max_extra tries at an off-diagonal pair; with `empty_rows`, rows and columns i with
+// i % 11 == 5 hold nothing.
+Eigen::SparseMatrix<double> random_symmetric(long n, std::mt19937_64& rng, int min_extra,
+                                             int max_extra, bool empty_rows) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> extra(min_extra, max_extra);
+  auto empty = [&](long i) { return empty_rows && i % 11 == 5; };
+  std::vector<Eigen::Triplet<double>> t;
+  for (long i = 0; i < n; ++i) {
+    if (empty(i)) continue;
+    t.emplace_back(i, i, 2.0 + u(rng));
+    for (int e = extra(rng); e > 0; --e) {
+      const long j = static_cast<long>(rng() % static_cast<std::uint64_t>(n));
+      if (j == i || empty(j)) continue;
+      const double v = u(rng);
+      t.emplace_back(i, j, v);
+      t.emplace_back(j, i, v);
+    }
+  }
+  Eigen::SparseMatrix<double> M(n, n);
+  M.setFromTriplets(t.begin(), t.end());
+  M.makeCompressed();
+  return M;
+}
+
 // The mass products must be Eigen's M^T x bit for bit (the Lanczos step used that product
 // before, and a cached solve must not depend on which ran): a symmetric pattern with rows of
 // 0 to 9 entries (so the four interleaved rows have different lengths and some none),
@@ -104,23 +130,8 @@ TEST(BasisKernels, GramSchmidtProductsFollowTheirStatedOrder) {
 TEST(BasisKernels, MassProductsAreEigensBitForBit) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_int_distribution<int> extra(0, 4);
   for (const long n : {1L, 3L, 4L, 5L, 37L, 202L, 403L}) {
-    std::vector<Eigen::Triplet<double>> t;
-    for (long i = 0; i < n; ++i) {
-      if (i % 11 == 5) continue;  // an empty row and column
-      t.emplace_back(i, i, 2.0 + u(rng));
-      for (int e = extra(rng); e > 0; --e) {
-        const long j = static_cast<long>(rng() % static_cast<std::uint64_t>(n));
-        if (j == i || j % 11 == 5 || i % 11 == 5) continue;
-        const double v = u(rng);
-        t.emplace_back(i, j, v);
-        t.emplace_back(j, i, v);
-      }
-    }
-    Eigen::SparseMatrix<double> M(n, n);
-    M.setFromTriplets(t.begin(), t.end());
-    M.makeCompressed();
+    const Eigen::SparseMatrix<double> M = random_symmetric(n, rng, 0, 4, true);
     for (const long k : {1L, 3L, 4L, 5L, 9L}) {
       Eigen::MatrixXd X(n, k);
       for (long i = 0; i < X.size(); ++i) X.data()[i] = u(rng);
@@ -151,20 +162,7 @@ TEST(BasisKernels, SymmetricProductOfAColumnBlockIsEigensProduct) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   constexpr long n = 311;
-  std::vector<Eigen::Triplet<double>> t;
-  for (long i = 0; i < n; ++i) {
-    t.emplace_back(i, i, 3.0 + u(rng));
-    for (int e = 0; e < 3; ++e) {
-      const long j = static_cast<long>(rng() % static_cast<std::uint64_t>(n));
-      if (j == i) continue;
-      const double v = u(rng);
-      t.emplace_back(i, j, v);
-      t.emplace_back(j, i, v);
-    }
-  }
-  Eigen::SparseMatrix<double> M(n, n);
-  M.setFromTriplets(t.begin(), t.end());
-  M.makeCompressed();
+  const Eigen::SparseMatrix<double> M = random_symmetric(n, rng, 3, 3, false);
   const Eigen::MatrixXd all = Eigen::MatrixXd::Random(n, 70);
   Eigen::MatrixXd Y;
   vbi::linsolve::symmetric_product(M, all.middleCols(3, 66), Y);

@@ -147,22 +147,21 @@ Eigen::MatrixXd influence(const Model& model, const detail::DofMap& map) {
   return r;
 }
 
-/// The full-DOF shapes T * shapes, made from the reduced ones on demand, row by row of T:
-/// each full DOF is a short combination of reduced ones (one entry 1 for a free or master
-/// DOF), so a column of the result is a gather written once, in order. Eigen's product of
-/// the column-major T zeroes the 225 MB result first and then scatters into it (0.6 s for
-/// the arch's 1,387 modes). The sums are the same as Eigen's, term by term in ascending
-/// reduced index, from zero, whichever of the three ways they are taken.
+/// The full-DOF shapes T * shapes, made from the reduced ones on demand, row by row of T
+/// (T converted to rows once per modal analysis): each full DOF is a short combination of
+/// reduced ones (one entry 1 for a free or master DOF), so a column of the result is a gather
+/// written once, in order. Eigen's product of the column-major T zeroes the 225 MB result first and
+/// then scatters into it (0.6 s for the arch's 1,387 modes). The sums are the same as Eigen's, term
+/// by term in ascending reduced index, from zero, whichever of the three ways they are taken.
 class FullShapes {
  public:
-  FullShapes(const SparseMatrix& T, const Eigen::MatrixXd& shapes) : T_(T), shapes_(shapes) {}
+  explicit FullShapes(const SparseMatrix& T) : T_(T) {}
 
   Eigen::Index rows() const { return T_.rows(); }
-  Eigen::Index modes() const { return shapes_.cols(); }
 
-  /// Column m (rows() values) into y.
-  void column(Eigen::Index m, double* y) const {
-    const double* x = shapes_.col(m).data();
+  /// Column m of T * shapes (rows() values) into y.
+  void column(const Eigen::MatrixXd& shapes, Eigen::Index m, double* y) const {
+    const double* x = shapes.col(m).data();
     const int* outer = T_.outerIndexPtr();
     const int* inner = T_.innerIndexPtr();
     const double* value = T_.valuePtr();
@@ -173,15 +172,15 @@ class FullShapes {
     }
   }
 
-  /// Rows d0 .. d1 - 1 of every mode, DOF-major (block[(d - d0) * modes() + m]). Mode by
-  /// mode, so the few reduced values a range of DOFs reads share cache lines.
-  void rows(Eigen::Index d0, Eigen::Index d1, double* block) const {
+  /// Rows d0 .. d1 - 1 of T * shapes for every mode, DOF-major (block[(d - d0) * modes +
+  /// m]). Mode by mode, so the few reduced values a range of DOFs reads share cache lines.
+  void rows(const Eigen::MatrixXd& shapes, Eigen::Index d0, Eigen::Index d1, double* block) const {
     const int* outer = T_.outerIndexPtr();
     const int* inner = T_.innerIndexPtr();
     const double* value = T_.valuePtr();
-    const Eigen::Index nm = modes();
+    const Eigen::Index nm = shapes.cols();
     for (Eigen::Index m = 0; m < nm; ++m) {
-      const double* x = shapes_.col(m).data();
+      const double* x = shapes.col(m).data();
       for (Eigen::Index i = d0; i < d1; ++i) {
         double s = 0.0;
         for (int p = outer[i]; p < outer[i + 1]; ++p) s += value[p] * x[inner[p]];
@@ -190,16 +189,15 @@ class FullShapes {
     }
   }
 
-  /// Every row, as a full DOFs x modes matrix.
-  Eigen::MatrixXd matrix() const {
-    Eigen::MatrixXd out(rows(), modes());
-    for (Eigen::Index m = 0; m < modes(); ++m) column(m, out.col(m).data());
+  /// T * shapes, full DOFs x modes.
+  Eigen::MatrixXd matrix(const Eigen::MatrixXd& shapes) const {
+    Eigen::MatrixXd out(rows(), shapes.cols());
+    for (Eigen::Index m = 0; m < shapes.cols(); ++m) column(shapes, m, out.col(m).data());
     return out;
   }
 
  private:
   const Eigen::SparseMatrix<double, Eigen::RowMajor> T_;
-  const Eigen::MatrixXd& shapes_;
 };
 
 constexpr const char* kDirectionNames[4] = {"longitudinal", "lateral", "vertical", "torsional"};
@@ -208,7 +206,8 @@ constexpr const char* kDirectionNames[4] = {"longitudinal", "lateral", "vertical
 /// the caller makes the rows it needs from the reduced shapes), effective masses, dominant
 /// directions, translation bounds. `dominant` receives the direction codes.
 ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve::EigenPairs& ep,
-                         std::vector<std::int32_t>& dominant, bool full) {
+                         std::vector<std::int32_t>& dominant, const FullShapes& full_shapes,
+                         bool full) {
   const int n = sys.reduced_size();
   const Eigen::Index nm = ep.values.size();
   ModalResult r;
@@ -226,14 +225,13 @@ ModalResult post_process(const Model& model, const AssembledModel& sys, linsolve
       if (std::abs(col[j]) > best) best = std::abs(col[j]), i = j;
     if (n > 0 && col[i] < 0.0) r.shapes.col(m) *= -1.0;
   }
-  const FullShapes full_shapes(sys.T, r.shapes);
-  if (full) r.shapes_full = full_shapes.matrix();
+  if (full) r.shapes_full = full_shapes.matrix(r.shapes);
   r.max_translation = Eigen::VectorXd::Zero(nm);
   Eigen::VectorXd column;  // one full column at a time when the full matrix is not made
   if (!full) column.resize(full_shapes.rows());
   for (Eigen::Index m = 0; m < nm; ++m) {
     const double* col = full ? r.shapes_full.col(m).data() : column.data();
-    if (!full) full_shapes.column(m, column.data());
+    if (!full) full_shapes.column(r.shapes, m, column.data());
     double mx = 0.0;
     for (Eigen::Index node = 0; node + kDofsPerNode <= full_shapes.rows(); node += kDofsPerNode)
       for (int k = 0; k < 3; ++k) mx = std::max(mx, std::abs(col[node + k]));
@@ -384,8 +382,8 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
   // for the rows the runs read (a 225 MB matrix per bridge of the arch, written once and
   // read twice, was 2-3 % of a cold modal solve).
   const bool full = req.shapes.matrices;
-  ModalResult r = post_process(model, sys, ep, dominant, full);
-  const FullShapes full_shapes(sys.T, r.shapes);
+  const FullShapes full_shapes(sys.T);
+  ModalResult r = post_process(model, sys, ep, dominant, full_shapes, full);
   if (cache) {
     const ModeTable table{lambda, r.effective_mass, r.total_mass, r.max_translation, dominant};
     if (full) {
@@ -393,9 +391,9 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
     } else {
       ModeCache::ShapeSource source;
       source.full_dofs = full_shapes.rows();
-      source.modes = full_shapes.modes();
+      source.modes = r.shapes.cols();
       source.rows = [&](Eigen::Index d0, Eigen::Index d1, double* block) {
-        full_shapes.rows(d0, d1, block);
+        full_shapes.rows(r.shapes, d0, d1, block);
       };
       cache->store(key, table, source, n);
     }
@@ -409,7 +407,8 @@ ModalResult modal_analysis(const Model& model, const AssembledModel& sys, const 
     for (std::size_t k = 0; k < dofs.size();) {
       std::size_t e = k + 1;
       while (e < dofs.size() && dofs[e] == dofs[e - 1] + 1 && e - k < 64) ++e;
-      full_shapes.rows(dofs[k], dofs[e - 1] + 1, by_dof.col(static_cast<Eigen::Index>(k)).data());
+      full_shapes.rows(r.shapes, dofs[k], dofs[e - 1] + 1,
+                       by_dof.col(static_cast<Eigen::Index>(k)).data());
       k = e;
     }
     r.rows.own(std::move(by_dof));

@@ -15,12 +15,12 @@
 #include <numeric>
 #include <vector>
 
-#include "basis_kernels.h"
 #include "block_lanczos.h"
 #include "thick_lanczos.h"
 #include "vbi/core/error.h"
 #include "vbi/linsolve/cholmod_factor.h"
 #include "vbi/linsolve/ldlt_factor.h"
+#include "vbi/linsolve/mass_product.h"
 
 namespace vbi::linsolve {
 namespace {
@@ -204,11 +204,7 @@ struct Window {
       return;
     }
     scratch.resize(M.rows());
-    if (M.isCompressed())
-      kernels::symmetric_product(M.rows(), M.outerIndexPtr(), M.innerIndexPtr(), M.valuePtr(),
-                                 src.data(), scratch.data());
-    else
-      scratch.noalias() = M * src;
+    symmetric_product(M, src.data(), scratch.data());
     const double mm = src.dot(scratch);
     if (mm > 0.0)
       dst = src / std::sqrt(mm);

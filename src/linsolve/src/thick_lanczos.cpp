@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "basis_kernels.h"
+#include "vbi/linsolve/mass_product.h"
 
 namespace vbi::linsolve::detail {
 namespace {
@@ -38,24 +39,11 @@ class Basis {
   const SpMat& M() const { return M_; }
 
   /// y = M x (M symmetric: column i is row i), bit for bit Eigen's M^T x.
-  void mass(const double* x, double* y) const {
-    if (!M_.isCompressed()) {
-      Eigen::Map<Eigen::VectorXd>(y, M_.rows()).noalias() =
-          M_.transpose() * Eigen::Map<const Eigen::VectorXd>(x, M_.rows());
-      return;
-    }
-    kernels::symmetric_product(M_.rows(), M_.outerIndexPtr(), M_.innerIndexPtr(), M_.valuePtr(), x,
-                               y);
-  }
+  void mass(const double* x, double* y) const { symmetric_product(M_, x, y); }
   /// Y = M X for k columns (leading dimensions ldx, ldy), each as mass() gives it.
   void masses(Eigen::Index k, const double* X, Eigen::Index ldx, double* Y,
               Eigen::Index ldy) const {
-    if (!M_.isCompressed()) {
-      for (Eigen::Index c = 0; c < k; ++c) mass(X + c * ldx, Y + c * ldy);
-      return;
-    }
-    kernels::symmetric_products(M_.rows(), k, M_.outerIndexPtr(), M_.innerIndexPtr(), M_.valuePtr(),
-                                X, ldx, Y, ldy);
+    symmetric_products(M_, k, X, ldx, Y, ldy);
   }
   double beta() const { return beta_; }
   long operations() const { return operations_; }

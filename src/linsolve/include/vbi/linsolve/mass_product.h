@@ -1,14 +1,24 @@
 #pragma once
 // Products with a symmetric sparse matrix (a mass or stiffness matrix) taken row by row:
-// the linsolve kernels the Lanczos solver uses, for callers outside it.
+// M^T x on the column-major storage, i.e. each entry summed over M's column in stored order
+// from zero, which is Eigen's M^T x bit for bit (and, for the bitwise symmetric matrices vbi
+// assembles, Eigen's M x too). The one entry point for the Lanczos solver, the slicer's
+// normalisation and the modal post-processing; a matrix that is not compressed goes
+// through Eigen's M^T x.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 namespace vbi::linsolve {
 
-/// Y = M X for symmetric M, column by column as Eigen's M^T X gives it (each entry summed
-/// over M's column in stored order: for the bitwise symmetric matrices vbi assembles, also
-/// Eigen's M X bit for bit), four columns per pass over M. Y is resized.
+/// y = M x (rows() values each; y must not overlap x). Four rows' sums are interleaved.
+void symmetric_product(const Eigen::SparseMatrix<double>& M, const double* x, double* y);
+
+/// Y = M X for k columns (column-major, leading dimensions ldx and ldy; Y must not overlap
+/// X), four columns per pass over M, each column as symmetric_product gives it.
+void symmetric_products(const Eigen::SparseMatrix<double>& M, Eigen::Index k, const double* X,
+                        Eigen::Index ldx, double* Y, Eigen::Index ldy);
+
+/// Y = M X for a block of columns (Y is resized).
 void symmetric_product(const Eigen::SparseMatrix<double>& M,
                        const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::MatrixXd& Y);
 
